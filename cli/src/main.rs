@@ -1,0 +1,26 @@
+//! `splice`: the Splice command line.
+
+use clap::{Parser, Subcommand};
+
+/// Teach a robot arm a skill from demonstrations and reproduce it in new scenes.
+#[derive(Debug, Parser)]
+#[command(name = "splice", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {}
+
+fn main() -> std::process::ExitCode {
+    let cli = Cli::parse();
+    let result: anyhow::Result<()> = match cli.command {};
+    match result {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(err) => {
+            eprintln!("error: {err:#}");
+            std::process::ExitCode::FAILURE
+        }
+    }
+}
