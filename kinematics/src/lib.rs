@@ -1,2 +1,20 @@
 #![doc = include_str!("../README.md")]
-#![cfg_attr(not(test), deny(clippy::unwrap_used, clippy::expect_used, clippy::panic))]
+#![cfg_attr(
+    not(test),
+    deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)
+)]
+
+pub mod chain;
+pub mod defaults;
+pub mod error;
+pub(crate) mod frame;
+pub mod joint;
+pub mod kinematics;
+
+pub use chain::SerialChain;
+pub use error::{IkError, KinError};
+pub use joint::{DhConvention, DhRow, Joint, JointKind, JointLimit};
+pub use kinematics::Kinematics;
+
+/// A rigid pose: rotation (unit quaternion) and translation, in metres.
+pub type Pose = nalgebra::Isometry3<f64>;

@@ -1,0 +1,3 @@
+//! Integration tests of splice-kinematics (one binary).
+
+mod chain;
