@@ -10,11 +10,15 @@ pub mod error;
 pub(crate) mod frame;
 pub mod joint;
 pub mod kinematics;
+pub mod robot;
+pub mod shape;
 
 pub use chain::SerialChain;
 pub use error::{IkError, KinError};
 pub use joint::{DhConvention, DhRow, Joint, JointKind, JointLimit};
 pub use kinematics::Kinematics;
+pub use robot::Robot;
+pub use shape::{LinkShape, Primitive};
 
 /// A rigid pose: rotation (unit quaternion) and translation, in metres.
 pub type Pose = nalgebra::Isometry3<f64>;

@@ -1,3 +1,4 @@
 //! Integration tests of splice-kinematics (one binary).
 
 mod chain;
+mod robots;

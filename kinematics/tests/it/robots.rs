@@ -1,0 +1,110 @@
+//! Built-in robots against references written straight from the published tables.
+
+use approx::assert_relative_eq;
+use nalgebra::{Matrix3, Matrix4, Rotation3, Vector3};
+use proptest::prelude::*;
+use splice_kinematics::{Kinematics, Robot};
+
+/// METHOD §3.1 closed form (URDF angles, 6M180): TCP position and approach axis.
+fn katana_closed_form(q: &[f64]) -> (Vector3<f64>, Vector3<f64>) {
+    let (l1, l2, l34) = (0.190, 0.139, 0.3028);
+    let e = q[1] + q[2] - q[3];
+    let rho = l1 * q[1].cos() + l2 * (q[1] + q[2]).cos() + l34 * e.cos();
+    let h = l1 * q[1].sin() + l2 * (q[1] + q[2]).sin() + l34 * e.sin();
+    let p = Vector3::new(rho * q[0].cos(), rho * q[0].sin(), 0.2015 + h);
+    let a = Vector3::new(e.cos() * q[0].cos(), e.cos() * q[0].sin(), e.sin());
+    (p, a)
+}
+
+/// Full closed-form rotation: R = Rz(q1) Ry(−e) Rx(−q5) (product of exponentials about the
+/// zero-configuration axes z, −y, −y, +y, −x; the tool frame at q = 0 is aligned with the base).
+fn katana_closed_rotation(q: &[f64]) -> Matrix3<f64> {
+    let e = q[1] + q[2] - q[3];
+    (Rotation3::from_axis_angle(&Vector3::z_axis(), q[0])
+        * Rotation3::from_axis_angle(&Vector3::y_axis(), -e)
+        * Rotation3::from_axis_angle(&Vector3::x_axis(), -q[4]))
+    .into_inner()
+}
+
+/// Modified DH transform written out as a 4×4 matrix (Craig 3.6).
+fn mdh(a: f64, d: f64, alpha: f64, theta: f64) -> Matrix4<f64> {
+    let (st, ct) = theta.sin_cos();
+    let (sa, ca) = alpha.sin_cos();
+    Matrix4::new(
+        ct,
+        -st,
+        0.0,
+        a, //
+        st * ca,
+        ct * ca,
+        -sa,
+        -sa * d, //
+        st * sa,
+        ct * sa,
+        ca,
+        ca * d, //
+        0.0,
+        0.0,
+        0.0,
+        1.0,
+    )
+}
+
+fn panda_reference(q: &[f64]) -> Matrix4<f64> {
+    let half_pi = std::f64::consts::FRAC_PI_2;
+    let table: [(f64, f64, f64); 7] = [
+        (0.0, 0.333, 0.0),
+        (0.0, 0.0, -half_pi),
+        (0.0, 0.316, half_pi),
+        (0.0825, 0.0, half_pi),
+        (-0.0825, 0.384, -half_pi),
+        (0.0, 0.0, half_pi),
+        (0.088, 0.0, half_pi),
+    ];
+    let mut t = Matrix4::<f64>::identity();
+    for (&(a, d, al), &qi) in table.iter().zip(q) {
+        t *= mdh(a, d, al, qi);
+    }
+    t * mdh(0.0, 0.107, 0.0, 0.0)
+}
+
+fn config_in(limits: Vec<(f64, f64)>) -> impl Strategy<Value = Vec<f64>> {
+    limits
+        .into_iter()
+        .map(|(lo, hi)| lo..hi)
+        .collect::<Vec<_>>()
+}
+
+fn limits_of(r: &Robot) -> Vec<(f64, f64)> {
+    r.chain.limits().iter().map(|l| (l.lo, l.hi)).collect()
+}
+
+proptest! {
+    #[test]
+    fn katana_matches_closed_form(q in config_in(limits_of(&Robot::katana()))) {
+        let k = Robot::katana();
+        let pose = k.chain.forward(&q).unwrap();
+        let (p, a) = katana_closed_form(&q);
+        let r = pose.rotation.to_rotation_matrix().into_inner();
+        assert_relative_eq!(pose.translation.vector, p, epsilon = 1e-12);
+        assert_relative_eq!(r.column(0).into_owned(), a, epsilon = 1e-12);
+        assert_relative_eq!(r, katana_closed_rotation(&q), epsilon = 1e-12);
+    }
+
+    #[test]
+    fn panda_matches_modified_dh_table(q in config_in(limits_of(&Robot::panda()))) {
+        let p = Robot::panda();
+        let got = p.chain.forward(&q).unwrap().to_homogeneous();
+        assert_relative_eq!(got, panda_reference(&q), epsilon = 1e-12);
+    }
+}
+
+#[test]
+fn katana_zero_is_stretched_along_x() {
+    let pose = Robot::katana().chain.forward(&[0.0; 5]).unwrap();
+    assert_relative_eq!(
+        pose.translation.vector,
+        Vector3::new(0.190 + 0.139 + 0.3028, 0.0, 0.2015),
+        epsilon = 1e-14
+    );
+}
