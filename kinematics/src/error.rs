@@ -84,6 +84,18 @@ pub enum KinError {
         /// Given size.
         got: usize,
     },
+    /// [`crate::check::jacobian_matches_fd`]: an analytic entry differs from finite differences.
+    #[error("Jacobian entry ({row}, {col}) is {analytic}, finite differences give {numeric}")]
+    JacobianMismatch {
+        /// Row (0–2 linear, 3–5 angular).
+        row: usize,
+        /// Column (joint).
+        col: usize,
+        /// Analytic value.
+        analytic: f64,
+        /// Central finite-difference value.
+        numeric: f64,
+    },
     /// The URDF text is not well-formed XML.
     #[error("URDF is not well-formed XML: {source}")]
     UrdfXml {

@@ -5,11 +5,14 @@
 )]
 
 pub mod chain;
+pub mod check;
 pub mod defaults;
 pub mod error;
 pub(crate) mod frame;
+pub mod fusion;
 pub mod joint;
 pub mod kinematics;
+pub mod pinv;
 pub mod robot;
 pub mod shape;
 
