@@ -1,6 +1,10 @@
 //! Public conformance checkers: run them on any [`Kinematics`] implementation.
 
 use nalgebra::Matrix6xX;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use crate::ik::{IkSolver, IkTarget};
 
 use crate::error::{KinError, Result};
 use crate::kinematics::Kinematics;
@@ -57,4 +61,101 @@ pub fn jacobian_matches_fd<K: Kinematics + ?Sized>(
         }
     }
     Ok(worst)
+}
+
+/// Which kind of target [`ik_round_trip`] builds from FK.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TargetKind {
+    /// [`IkTarget::Position`].
+    Position,
+    /// [`IkTarget::Pose`].
+    Pose,
+    /// [`IkTarget::Upright`] via [`IkTarget::upright_like`].
+    Upright,
+}
+
+/// Outcome of [`ik_round_trip`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct RoundTripReport {
+    /// Trials run.
+    pub trials: usize,
+    /// Trials whose solution is within the limits and reproduces the target to the tolerances.
+    pub successes: usize,
+    /// Largest position residual among the successes (m), re-measured by FK.
+    pub worst_pos_err: f64,
+    /// Largest rotation residual among the successes (rad).
+    pub worst_rot_err: f64,
+}
+
+/// FK → IK round trip: `trials` random configurations inside the limits, targets from FK, IK
+/// from the configuration perturbed by up to ±`perturbation` rad per joint (clamped to limits).
+/// A trial succeeds when the solver returns `Ok`, the solution lies in the limits and FK of it
+/// meets the target within `pos_tol` / `rot_tol` (independently re-measured).
+///
+/// # Errors
+/// Kinematics errors (e.g. infinite limits, which cannot be sampled, give
+/// [`KinError::InvalidModel`]).
+pub fn ik_round_trip<K: Kinematics + ?Sized, S: IkSolver<K>>(
+    solver: &S,
+    k: &K,
+    kind: TargetKind,
+    trials: usize,
+    perturbation: f64,
+    tols: (f64, f64),
+    seed: u64,
+) -> Result<RoundTripReport> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let limits = k.limits();
+    if let Some(index) = limits.iter().position(|l| !l.is_finite()) {
+        return Err(KinError::InvalidModel {
+            what: "joint limit",
+            index,
+            reason: "round trips need finite limits to sample from",
+        });
+    }
+    let mut rep = RoundTripReport {
+        trials,
+        successes: 0,
+        worst_pos_err: 0.0,
+        worst_rot_err: 0.0,
+    };
+    for _ in 0..trials {
+        let q: Vec<f64> = limits
+            .iter()
+            .map(|l| rng.random_range(l.lo..=l.hi))
+            .collect();
+        let seed_q: Vec<f64> = q
+            .iter()
+            .zip(limits)
+            .map(|(&x, l)| l.clamp(x + rng.random_range(-perturbation..=perturbation)))
+            .collect();
+        let goal = k.forward(&q)?;
+        let target = match kind {
+            TargetKind::Position => IkTarget::Position(goal.translation.vector),
+            TargetKind::Pose => IkTarget::Pose(goal),
+            TargetKind::Upright => IkTarget::upright_like(&goal),
+        };
+        let Ok(sol) = solver.solve(k, &target, &seed_q) else {
+            continue;
+        };
+        if k.check_limits(&sol.q).is_err() {
+            continue;
+        }
+        let got = k.forward(&sol.q)?;
+        let pos_err = (got.translation.vector - goal.translation.vector).norm();
+        let rot_err = match kind {
+            TargetKind::Position => 0.0,
+            TargetKind::Pose => got.rotation.angle_to(&goal.rotation),
+            TargetKind::Upright => {
+                let up = |p: &crate::Pose| p.rotation.inverse() * nalgebra::Vector3::z();
+                up(&got).angle(&up(&goal))
+            }
+        };
+        if pos_err <= tols.0 && rot_err <= tols.1 {
+            rep.successes += 1;
+            rep.worst_pos_err = rep.worst_pos_err.max(pos_err);
+            rep.worst_rot_err = rep.worst_rot_err.max(rot_err);
+        }
+    }
+    Ok(rep)
 }

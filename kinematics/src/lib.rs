@@ -10,6 +10,7 @@ pub mod defaults;
 pub mod error;
 pub(crate) mod frame;
 pub mod fusion;
+pub mod ik;
 pub mod joint;
 pub mod kinematics;
 pub mod pinv;

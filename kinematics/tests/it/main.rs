@@ -2,6 +2,7 @@
 
 mod chain;
 mod fusion;
+mod ik;
 mod jacobian;
 mod pinv;
 mod robots;
