@@ -96,6 +96,14 @@ pub enum KinError {
         /// Central finite-difference value.
         numeric: f64,
     },
+    /// A file could not be read.
+    #[error("cannot read {path}: {kind}")]
+    Io {
+        /// The path.
+        path: String,
+        /// What the operating system said.
+        kind: std::io::ErrorKind,
+    },
     /// The URDF text is not well-formed XML.
     #[error("URDF is not well-formed XML: {source}")]
     UrdfXml {

@@ -16,6 +16,7 @@ pub mod kinematics;
 pub mod pinv;
 pub mod robot;
 pub mod shape;
+pub mod urdf;
 
 pub use chain::SerialChain;
 pub use error::{IkError, KinError};

@@ -7,3 +7,4 @@ mod jacobian;
 mod pinv;
 mod robots;
 mod strategies;
+mod urdf;
