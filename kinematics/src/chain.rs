@@ -352,7 +352,6 @@ impl SerialChain {
 
     /// Internal frames of all bodies: `out[0]` = base, `out[1..=dof]` = internal joint frames,
     /// `out[dof + 1]` = tool. `q` must be validated and `out.len() >= dof + 2`.
-    #[allow(dead_code, reason = "used by the collision module")]
     #[inline]
     pub(crate) fn body_frames(&self, q: &[f64], out: &mut [Frame]) {
         out[0] = Frame::IDENTITY;
@@ -363,7 +362,6 @@ impl SerialChain {
 
     /// Offset from internal body frame `body` (as in [`Self::body_frames`]) to its reported
     /// link frame.
-    #[allow(dead_code, reason = "used by the collision module")]
     pub(crate) fn body_offset(&self, body: usize) -> Frame {
         if body == 0 || body > self.joints.len() {
             Frame::IDENTITY

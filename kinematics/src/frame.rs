@@ -47,12 +47,6 @@ impl Frame {
         }
     }
 
-    #[allow(dead_code, reason = "used by the collision module")]
-    #[inline(always)]
-    pub(crate) fn transform_point(&self, x: &Vector3<f64>) -> Vector3<f64> {
-        self.r * x + self.p
-    }
-
     pub(crate) fn inverse(&self) -> Frame {
         let rt = self.r.transpose();
         Frame {

@@ -6,6 +6,7 @@
 
 pub mod chain;
 pub mod check;
+pub mod collision;
 pub mod defaults;
 pub mod error;
 pub(crate) mod frame;

@@ -141,6 +141,25 @@ impl Robot {
         })
     }
 
+    /// The same robot with every non-adjacent body pair whose shapes touch at `q` added to the
+    /// allowed pairs (what MoveIt's setup assistant calls "in collision by default"; use a
+    /// configuration where the arm is known to be free, e.g. all zeros for the Katana). URDF
+    /// carries no such list, so call this after [`crate::urdf::parse_urdf`].
+    ///
+    /// # Errors
+    /// As [`crate::collision::ArmCollision::first_collision`].
+    pub fn allow_pairs_touching_at(mut self, q: &[f64]) -> Result<Self> {
+        loop {
+            let cc = crate::collision::ArmCollision::new(&self, &[], &[])?;
+            match cc.first_collision(q)? {
+                Some(crate::collision::Contact::SelfCollision { a, b }) => {
+                    self.allowed_pairs.push((a, b))
+                }
+                _ => return Ok(self),
+            }
+        }
+    }
+
     /// A built-in robot by name (`katana` or `panda`, case-insensitive).
     ///
     /// # Errors
@@ -225,7 +244,8 @@ fn katana_model() -> Result<Robot> {
         katana_tool(),
         "katana_gripper_tool_frame",
     )?;
-    Robot::new("katana", chain, katana_shapes(), Vec::new())
+    // The upper arm starts right above the base column at the shoulder: they touch in the model.
+    Robot::new("katana", chain, katana_shapes(), vec![(0, 2)])
 }
 
 /// Enclosing capsules of the Katana, per body (link frames of the URDF).

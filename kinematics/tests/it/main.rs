@@ -1,6 +1,7 @@
 //! Integration tests of splice-kinematics (one binary).
 
 mod chain;
+mod collision;
 mod fusion;
 mod ik;
 mod jacobian;
