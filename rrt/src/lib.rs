@@ -1,2 +1,38 @@
 #![doc = include_str!("../README.md")]
-#![cfg_attr(not(test), deny(clippy::unwrap_used, clippy::expect_used, clippy::panic))]
+#![cfg_attr(
+    not(test),
+    deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)
+)]
+
+pub mod check;
+pub mod constraint;
+pub mod cspace;
+pub mod defaults;
+pub mod error;
+pub mod format;
+pub mod motion;
+pub mod nn;
+pub mod path;
+pub mod planner;
+pub mod problem;
+pub mod simplify;
+pub mod space;
+pub mod termination;
+pub mod validity;
+
+pub use constraint::{
+    Constraint, EqualityFunction, NewtonProjection, ProjectionParams, Unconstrained,
+};
+pub use cspace::SphereWorld;
+pub use error::{Contact, Endpoint, PlanError, Result, StateDefect};
+pub use format::{ProblemFile, ProblemKind};
+pub use motion::{CheckStats, DiscreteMotionValidator, MotionValidator};
+pub use nn::{KdTree, LinearScan, NearestNeighbors};
+pub use path::{Path, PathDefect};
+pub use planner::{PlanStats, Planner, RrtConnect, RrtConnectParams, Solution, Status};
+pub use problem::{ConstrainedChecker, Problem};
+
+pub use simplify::{Simplifier, SimplifyParams, SimplifyReport};
+pub use space::{RealVectorSpace, StateSpace};
+pub use termination::{CancelFlag, IterationLimit, Termination, TerminationExt, TimeLimit};
+pub use validity::{AlwaysValid, ValidityChecker};

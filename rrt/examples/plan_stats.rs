@@ -1,0 +1,89 @@
+//! Planning-quality statistics over seeds, as OMPL's Benchmark reports them (criterion only
+//! measures time): success rate within a time limit, median / p90 solve time, median validity
+//! checks, tree sizes and path length, per shared C-space problem.
+//!
+//! `cargo run --release -p splice-rrt --example plan_stats -- [SEEDS] [TIME_LIMIT_S] [--simplify]`
+
+use std::time::Duration;
+
+use splice_rrt::{
+    Planner, ProblemFile, ProblemKind, RrtConnect, RrtConnectParams, Simplifier, SimplifyParams,
+    TimeLimit,
+};
+
+fn quantile(v: &mut [f64], q: f64) -> f64 {
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    v.sort_by(f64::total_cmp);
+    let pos = q * (v.len() - 1) as f64;
+    let (lo, hi) = (pos.floor() as usize, pos.ceil() as usize);
+    v[lo] + (v[hi] - v[lo]) * (pos - lo as f64)
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let simplify = args.iter().any(|a| a == "--simplify");
+    let nums: Vec<&String> = args.iter().filter(|a| !a.starts_with("--")).collect();
+    let seeds: u64 = nums.first().map(|s| s.parse()).transpose()?.unwrap_or(100);
+    let limit: f64 = nums.get(1).map(|s| s.parse()).transpose()?.unwrap_or(1.0);
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/problems");
+    let mut files: Vec<_> = std::fs::read_dir(dir)?
+        .filter_map(|e| e.ok())
+        .map(|e| e.path())
+        .collect();
+    files.sort();
+    println!(
+        "problem,seeds,solved,median_ms,p90_ms,max_ms,median_state_checks,median_iterations,median_tree_nodes,median_length,median_simplified_length,median_simplify_ms"
+    );
+    for f in files {
+        let file = ProblemFile::from_json_str(&std::fs::read_to_string(&f)?)?;
+        if file.kind != ProblemKind::Cspace {
+            continue;
+        }
+        let problem = file.cspace_problem()?;
+        let (mut t, mut checks, mut iters, mut nodes, mut len, mut slen, mut st) =
+            (vec![], vec![], vec![], vec![], vec![], vec![], vec![]);
+        let mut solved = 0;
+        for seed in 1..=seeds {
+            let mut rrt: RrtConnect = RrtConnect::new(RrtConnectParams {
+                seed,
+                ..Default::default()
+            });
+            let sol = rrt.solve(&problem, TimeLimit(Duration::from_secs_f64(limit)))?;
+            if !sol.is_exact() {
+                continue;
+            }
+            solved += 1;
+            t.push(sol.stats.time.as_secs_f64() * 1e3);
+            checks.push(sol.stats.checks.state_checks as f64);
+            iters.push(sol.stats.iterations as f64);
+            nodes.push((sol.stats.start_tree_size + sol.stats.goal_tree_size) as f64);
+            len.push(sol.path.length(problem.space()));
+            if simplify {
+                let mut path = sol.path.clone();
+                let mut s = Simplifier::new(SimplifyParams {
+                    seed,
+                    ..Default::default()
+                });
+                let rep = s.simplify(&problem, &mut path);
+                st.push(rep.time.as_secs_f64() * 1e3);
+                slen.push(path.length(problem.space()));
+            }
+        }
+        println!(
+            "{},{seeds},{solved},{:.4},{:.4},{:.4},{:.0},{:.0},{:.0},{:.3},{:.3},{:.4}",
+            file.name,
+            quantile(&mut t, 0.5),
+            quantile(&mut t, 0.9),
+            quantile(&mut t, 1.0),
+            quantile(&mut checks, 0.5),
+            quantile(&mut iters, 0.5),
+            quantile(&mut nodes, 0.5),
+            quantile(&mut len, 0.5),
+            quantile(&mut slen, 0.5),
+            quantile(&mut st, 0.5),
+        );
+    }
+    Ok(())
+}

@@ -1,0 +1,37 @@
+//! Named constants (OMPL keeps its equivalents in `ompl::magic`).
+
+/// RRT-Connect's range (longest extension step) as a fraction of the space's maximum extent:
+/// OMPL's `MAX_MOTION_LENGTH_AS_SPACE_EXTENT_FRACTION`.
+pub const RANGE_AS_EXTENT_FRACTION: f64 = 0.2;
+
+/// The motion-check resolution as a fraction of the space's maximum extent: OMPL's default
+/// `longestValidSegmentFraction`.
+pub const SEGMENT_FRACTION: f64 = 0.01;
+
+/// An extension whose (projected) new state is closer to its tree node than this fraction of the
+/// range made no progress and is TRAPPED (OpenRAVE's BiRRT uses 1 % of the step).
+pub const MIN_PROGRESS_FRACTION: f64 = 0.01;
+
+/// Newton projection: largest ‖f(q)‖ (Euclidean norm over the constraint's outputs) accepted as
+/// "on the constraint" (OMPL's `ProjectedStateSpace` uses 1e-4).
+pub const PROJECTION_TOLERANCE: f64 = 1e-4;
+
+/// Newton projection: iteration cap (OMPL: 50).
+pub const PROJECTION_MAX_ITERATIONS: usize = 50;
+
+/// Newton projection: Tikhonov damping added to J Jᵀ so that singular Jacobians stay solvable.
+pub const PROJECTION_DAMPING: f64 = 1e-10;
+
+/// Trees with fewer nodes than this are searched linearly even by the kd-tree (a scan over a few
+/// dozen contiguous states beats any pointer chasing).
+pub const KD_LEAF_SCAN: usize = 32;
+
+/// Path simplification: rounds of shortcutting (OMPL runs up to 5 per simplification loop).
+pub const SIMPLIFY_ROUNDS: usize = 5;
+
+/// Path simplification: random shortcut attempts per round, per path vertex.
+pub const SHORTCUT_ATTEMPTS_PER_VERTEX: usize = 3;
+
+/// Path simplification: shortcut endpoints are at most this fraction of the path's vertices
+/// apart (OMPL's `rangeRatio` = 0.33).
+pub const SHORTCUT_RANGE_RATIO: f64 = 0.33;

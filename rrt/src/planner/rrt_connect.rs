@@ -1,0 +1,360 @@
+//! RRT-Connect (Kuffner & LaValle, ICRA 2000), with OMPL's `RRTConnect` behaviour.
+
+use std::time::Instant;
+
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+use super::{PlanStats, Planner, Solution, Status};
+use crate::constraint::Constraint;
+use crate::defaults;
+use crate::error::{PlanError, Result};
+use crate::motion::{CheckStats, MotionValidator};
+use crate::nn::{KdTree, NearestNeighbors};
+use crate::path::Path;
+use crate::problem::Problem;
+use crate::space::StateSpace;
+use crate::termination::Termination;
+use crate::validity::ValidityChecker;
+
+/// Settings of [`RrtConnect`].
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct RrtConnectParams {
+    /// Longest extension step; `None`: [`defaults::RANGE_AS_EXTENT_FRACTION`] of the space's
+    /// maximum extent (OMPL's default).
+    pub range: Option<f64>,
+    /// Seed of the sampler: same seed, same problem, same path.
+    pub seed: u64,
+}
+
+/// Bidirectional RRT with greedy CONNECT (the EXT-CON variant).
+///
+/// Each iteration samples a state, EXTENDs the current tree one step toward it and, if that
+/// added a state, CONNECTs the other tree to the new state (repeated steps until REACHED or
+/// TRAPPED); then the trees swap roles. As in OMPL: no goal bias, the start tree checks motions
+/// `near → new`, the goal tree checks `new` and then `new → near` (the direction the path runs),
+/// the edge that joins the trees is checked like every other, and on timeout the path to the
+/// start-tree state closest to the goal is returned as an approximate solution.
+///
+/// Generic over the nearest-neighbour structure `N` and, per solve, over the problem's types,
+/// so the inner loop is monomorphised: no virtual calls, and no allocation beyond the trees'
+/// amortised growth (their buffers are kept between solves).
+///
+/// # Examples
+/// ```
+/// use splice_rrt::{Planner, Problem, RealVectorSpace, RrtConnect, RrtConnectParams, IterationLimit};
+/// let space = RealVectorSpace::new(vec![-1.0, -1.0], vec![1.0, 1.0]).unwrap();
+/// // A disc of radius 0.5 at the origin.
+/// let free = |q: &[f64]| q[0] * q[0] + q[1] * q[1] > 0.25;
+/// let problem = Problem::new(space, free, vec![-0.9, -0.9], vec![0.9, 0.9]).unwrap();
+/// let mut rrt = RrtConnect::new(RrtConnectParams { seed: 7, ..Default::default() });
+/// let sol = rrt.solve(&problem, IterationLimit(10_000)).unwrap();
+/// assert!(sol.is_exact());
+/// assert_eq!(sol.path.check(&problem), Ok(()));
+/// ```
+#[derive(Debug, Clone)]
+pub struct RrtConnect<N = KdTree> {
+    params: RrtConnectParams,
+    rng: ChaCha8Rng,
+    trees: [Tree<N>; 2],
+}
+
+#[derive(Debug, Clone, Default)]
+struct Tree<N> {
+    data: Vec<f64>,
+    parent: Vec<u32>,
+    nn: N,
+}
+
+impl<N: NearestNeighbors> Tree<N> {
+    fn reset(&mut self) {
+        self.data.clear();
+        self.parent.clear();
+        self.nn.clear();
+    }
+
+    fn len(&self) -> usize {
+        self.parent.len()
+    }
+
+    #[inline]
+    fn add<S: StateSpace>(&mut self, space: &S, state: &[f64], parent: u32) -> usize {
+        let id = self.parent.len();
+        self.data.extend_from_slice(state);
+        self.parent.push(parent);
+        self.nn.insert(space, &self.data, id);
+        id
+    }
+
+    #[inline]
+    fn state(&self, id: usize, d: usize) -> &[f64] {
+        &self.data[id * d..(id + 1) * d]
+    }
+}
+
+const ROOT: u32 = u32::MAX;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Grow {
+    Trapped,
+    Advanced,
+    Reached,
+}
+
+/// Buffers of one solve, allocated once.
+struct Work {
+    sample: Vec<f64>,
+    target: Vec<f64>,
+    new: Vec<f64>,
+    scratch: Vec<f64>,
+    stats: CheckStats,
+}
+
+impl RrtConnect<KdTree> {
+    /// A planner with the given settings and the default nearest-neighbour structure.
+    pub fn new(params: RrtConnectParams) -> Self {
+        Self::with_nn(params)
+    }
+}
+
+impl<N: NearestNeighbors> RrtConnect<N> {
+    /// A planner with the given settings and nearest-neighbour structure `N`
+    /// (`RrtConnect::<LinearScan>::with_nn(params)`).
+    pub fn with_nn(params: RrtConnectParams) -> Self {
+        Self {
+            params,
+            rng: ChaCha8Rng::seed_from_u64(params.seed),
+            trees: Default::default(),
+        }
+    }
+
+    /// The settings.
+    pub fn params(&self) -> &RrtConnectParams {
+        &self.params
+    }
+
+    /// Sets the seed and rewinds the random stream.
+    pub fn set_seed(&mut self, seed: u64) {
+        self.params.seed = seed;
+        self.rng = ChaCha8Rng::seed_from_u64(seed);
+    }
+
+    /// The range a solve of this space uses.
+    ///
+    /// # Errors
+    /// [`PlanError::InvalidParameter`] for a given range that is not finite and > 0.
+    pub fn range_for<S: StateSpace>(&self, space: &S) -> Result<f64> {
+        match self.params.range {
+            Some(r) if r.is_finite() && r > 0.0 => Ok(r),
+            Some(r) => Err(PlanError::InvalidParameter {
+                name: "range",
+                value: r,
+                reason: "must be finite and > 0",
+            }),
+            None => Ok(defaults::RANGE_AS_EXTENT_FRACTION * space.maximum_extent()),
+        }
+    }
+}
+
+impl<N: NearestNeighbors> Default for RrtConnect<N> {
+    fn default() -> Self {
+        Self::with_nn(RrtConnectParams::default())
+    }
+}
+
+/// One EXTEND step of `tree` toward `target`. `forward`: the tree grows from the start (motions
+/// are checked tree → new), else from the goal (new → tree). `target_is_state`: the target is a
+/// state of the other tree, already valid and on the constraint, so it is not projected.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn grow<N, S, V, C, M>(
+    tree: &mut Tree<N>,
+    problem: &Problem<S, V, C, M>,
+    range: f64,
+    forward: bool,
+    target: &[f64],
+    target_is_state: bool,
+    new: &mut [f64],
+    scratch: &mut [f64],
+    stats: &mut CheckStats,
+) -> Grow
+where
+    N: NearestNeighbors,
+    S: StateSpace,
+    V: ValidityChecker,
+    C: Constraint,
+    M: MotionValidator<S>,
+{
+    let space = problem.space();
+    let d = space.dimension();
+    let near_id = tree.nn.nearest(space, &tree.data, target);
+    let near = &tree.data[near_id * d..(near_id + 1) * d];
+    let dist = space.distance(near, target);
+    let mut reach = true;
+    if dist > range {
+        space.interpolate(near, target, range / dist, new);
+        reach = false;
+    } else {
+        new.copy_from_slice(target);
+    }
+    if !(C::IS_UNCONSTRAINED || target_is_state && reach) {
+        if !problem.constraint().apply(near, new) || !space.satisfies_bounds(new) {
+            return Grow::Trapped;
+        }
+        if space.distance(near, new) < defaults::MIN_PROGRESS_FRACTION * range {
+            return Grow::Trapped;
+        }
+        // A projected state is not the target any more.
+        reach = reach
+            && new
+                .iter()
+                .zip(target)
+                .all(|(a, b)| a.to_bits() == b.to_bits());
+    }
+    let valid = if forward {
+        problem.check_motion(near, new, scratch, stats)
+    } else {
+        problem.check_motion_to_valid(new, near, scratch, stats)
+    };
+    if !valid {
+        return Grow::Trapped;
+    }
+    tree.add(space, new, near_id as u32);
+    if reach { Grow::Reached } else { Grow::Advanced }
+}
+
+impl<N: NearestNeighbors> Planner for RrtConnect<N> {
+    fn solve<S, V, C, M, T>(&mut self, problem: &Problem<S, V, C, M>, stop: T) -> Result<Solution>
+    where
+        S: StateSpace,
+        V: ValidityChecker,
+        C: Constraint,
+        M: MotionValidator<S>,
+        T: Termination,
+    {
+        let started = Instant::now();
+        let space = problem.space();
+        let d = space.dimension();
+        let range = self.range_for(space)?;
+        let mut w = Work {
+            sample: vec![0.0; d],
+            target: vec![0.0; d],
+            new: vec![0.0; d],
+            scratch: vec![0.0; d],
+            stats: CheckStats::default(),
+        };
+        let [ts, tg] = &mut self.trees;
+        ts.reset();
+        tg.reset();
+        ts.add(space, problem.start(), ROOT);
+        tg.add(space, problem.goal(), ROOT);
+        let goal = problem.goal();
+        let mut best = (0usize, space.distance(problem.start(), goal));
+        let mut iterations = 0u64;
+        let mut start_turn = true;
+        let mut joined: Option<(usize, usize)> = None;
+
+        while !stop.should_stop(started, iterations) {
+            iterations += 1;
+            let (tree, other) = if start_turn {
+                (&mut *ts, &mut *tg)
+            } else {
+                (&mut *tg, &mut *ts)
+            };
+            space.sample_uniform(&mut self.rng, &mut w.sample);
+            let gs = grow(
+                tree,
+                problem,
+                range,
+                start_turn,
+                &w.sample,
+                false,
+                &mut w.new,
+                &mut w.scratch,
+                &mut w.stats,
+            );
+            if gs != Grow::Trapped {
+                let added = tree.len() - 1;
+                w.target.copy_from_slice(tree.state(added, d));
+                if start_turn {
+                    let dg = space.distance(&w.target, goal);
+                    if dg < best.1 {
+                        best = (added, dg);
+                    }
+                }
+                let mut gc = Grow::Advanced;
+                while gc == Grow::Advanced {
+                    gc = grow(
+                        other,
+                        problem,
+                        range,
+                        !start_turn,
+                        &w.target,
+                        true,
+                        &mut w.new,
+                        &mut w.scratch,
+                        &mut w.stats,
+                    );
+                }
+                if gc == Grow::Reached {
+                    let other_last = other.len() - 1;
+                    joined = Some(if start_turn {
+                        (added, other_last)
+                    } else {
+                        (other_last, added)
+                    });
+                    break;
+                }
+            }
+            start_turn = !start_turn;
+        }
+
+        let mut path = Path::new(d);
+        let status = match joined {
+            Some((s_id, g_id)) => {
+                chain(ts, s_id, d, &mut path);
+                path.reverse();
+                // The goal-tree state g_id equals the start-tree state s_id: skip it.
+                let mut id = tg.parent[g_id];
+                while id != ROOT {
+                    path.push(tg.state(id as usize, d));
+                    id = tg.parent[id as usize];
+                }
+                Status::Exact
+            }
+            None => {
+                chain(ts, best.0, d, &mut path);
+                path.reverse();
+                Status::Approximate
+            }
+        };
+        let goal_distance = if status == Status::Exact { 0.0 } else { best.1 };
+        let stats = PlanStats {
+            iterations,
+            start_tree_size: ts.len(),
+            goal_tree_size: tg.len(),
+            checks: w.stats,
+            goal_distance,
+            time: started.elapsed(),
+        };
+        Ok(Solution {
+            status,
+            path,
+            stats,
+        })
+    }
+
+    fn clear(&mut self) {
+        self.rng = ChaCha8Rng::seed_from_u64(self.params.seed);
+        self.trees = Default::default();
+    }
+}
+
+/// Appends the states from `id` up to the root of `tree` to `path`.
+fn chain<N>(tree: &Tree<N>, id: usize, d: usize, path: &mut Path) {
+    let mut id = id as u32;
+    while id != ROOT {
+        path.push(&tree.data[id as usize * d..(id as usize + 1) * d]);
+        id = tree.parent[id as usize];
+    }
+}

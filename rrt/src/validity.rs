@@ -1,0 +1,37 @@
+//! State validity: the one callback every planner needs.
+
+use crate::error::Contact;
+
+/// Says whether a state is valid (collision-free, within whatever the application requires).
+///
+/// Any `Fn(&[f64]) -> bool` is a checker, so a closure over a robot's collision model is enough.
+/// Called through `&self`; no `Send`/`Sync` bound, so a checker may count calls in a `Cell`
+/// (wrap a thread-safe one in an `Arc` to share it across planners on several threads).
+pub trait ValidityChecker {
+    /// Whether `q` is valid. Must be a pure function of `q`.
+    fn is_valid(&self, q: &[f64]) -> bool;
+
+    /// What touches what at an invalid `q`, for error messages about start and goal states.
+    /// `None`: unknown (the default), or `q` is valid.
+    fn contact(&self, _q: &[f64]) -> Option<Contact> {
+        None
+    }
+}
+
+impl<F: Fn(&[f64]) -> bool> ValidityChecker for F {
+    #[inline]
+    fn is_valid(&self, q: &[f64]) -> bool {
+        self(q)
+    }
+}
+
+/// Every state is valid (free space; tests and benches).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct AlwaysValid;
+
+impl ValidityChecker for AlwaysValid {
+    #[inline]
+    fn is_valid(&self, _q: &[f64]) -> bool {
+        true
+    }
+}
