@@ -3,6 +3,7 @@
 //! checks, tree sizes and path length, per shared C-space problem.
 //!
 //! `cargo run --release -p splice-rrt --example plan_stats -- [SEEDS] [TIME_LIMIT_S] [--simplify]`
+//! (`PROBLEM=6d_narrow` runs only the problems whose name contains it).
 
 use std::time::Duration;
 
@@ -38,7 +39,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     );
     for f in files {
         let file = ProblemFile::from_json_str(&std::fs::read_to_string(&f)?)?;
-        if file.kind != ProblemKind::Cspace {
+        let only = std::env::var("PROBLEM").unwrap_or_default();
+        if file.kind != ProblemKind::Cspace || !file.name.contains(&only) {
             continue;
         }
         let problem = file.cspace_problem()?;
@@ -50,7 +52,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 seed,
                 ..Default::default()
             });
-            let sol = rrt.solve(&problem, TimeLimit(Duration::from_secs_f64(limit)))?;
+            let sol = rrt.solve(&problem, TimeLimit::new(Duration::from_secs_f64(limit)))?;
             if !sol.is_exact() {
                 continue;
             }

@@ -27,7 +27,7 @@ pub use cspace::SphereWorld;
 pub use error::{Contact, Endpoint, PlanError, Result, StateDefect};
 pub use format::{ProblemFile, ProblemKind};
 pub use motion::{CheckStats, DiscreteMotionValidator, MotionValidator};
-pub use nn::{KdTree, LinearScan, NearestNeighbors};
+pub use nn::{KdTree, LinearScan, NearestNeighbors, SoaScan};
 pub use path::{Path, PathDefect};
 pub use planner::{PlanStats, Planner, RrtConnect, RrtConnectParams, Solution, Status};
 pub use problem::{ConstrainedChecker, Problem};

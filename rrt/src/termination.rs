@@ -1,5 +1,6 @@
 //! When a planner must stop: a time limit, an iteration budget, a cancel flag, or combinations.
 
+use std::cell::Cell;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
@@ -14,20 +15,53 @@ pub trait Termination {
 }
 
 /// Stop after a wall-clock duration.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct TimeLimit(pub Duration);
+///
+/// The clock is read on the first call and then every [`TimeLimit::CLOCK_STRIDE`]th call:
+/// reading it costs about as much as a cheap planner iteration, and the overshoot is a few
+/// iterations (microseconds). Not `Sync` (a `Cell` counts the calls): one per solve.
+#[derive(Debug, Clone)]
+pub struct TimeLimit {
+    limit: Duration,
+    calls: Cell<u32>,
+    expired: Cell<bool>,
+}
 
 impl TimeLimit {
+    /// Calls between clock reads.
+    pub const CLOCK_STRIDE: u32 = 16;
+
+    /// A limit of `limit`.
+    pub fn new(limit: Duration) -> Self {
+        Self {
+            limit,
+            calls: Cell::new(0),
+            expired: Cell::new(false),
+        }
+    }
+
     /// A limit in seconds (negative or NaN: zero; huge: effectively none).
     pub fn seconds(s: f64) -> Self {
-        Self(Duration::try_from_secs_f64(s.max(0.0)).unwrap_or(Duration::MAX))
+        Self::new(Duration::try_from_secs_f64(s.max(0.0)).unwrap_or(Duration::MAX))
+    }
+
+    /// The limit.
+    pub fn limit(&self) -> Duration {
+        self.limit
     }
 }
 
 impl Termination for TimeLimit {
     #[inline]
     fn should_stop(&self, started: Instant, _iterations: u64) -> bool {
-        started.elapsed() >= self.0
+        if self.expired.get() {
+            return true;
+        }
+        let c = self.calls.get();
+        self.calls.set(c.wrapping_add(1));
+        if c % Self::CLOCK_STRIDE == 0 && started.elapsed() >= self.limit {
+            self.expired.set(true);
+        }
+        self.expired.get()
     }
 }
 
@@ -128,7 +162,7 @@ mod tests {
         assert!(!t.should_stop(now, 1));
         flag.cancel();
         assert!(t.should_stop(now, 1));
-        let both = IterationLimit(3).and(TimeLimit(Duration::ZERO));
+        let both = IterationLimit(3).and(TimeLimit::new(Duration::ZERO));
         assert!(!both.should_stop(now, 2));
         assert!(both.should_stop(now, 3));
         assert!(TimeLimit::seconds(f64::NAN).should_stop(now, 0));
