@@ -58,7 +58,7 @@ impl Termination for TimeLimit {
         }
         let c = self.calls.get();
         self.calls.set(c.wrapping_add(1));
-        if c % Self::CLOCK_STRIDE == 0 && started.elapsed() >= self.limit {
+        if c.is_multiple_of(Self::CLOCK_STRIDE) && started.elapsed() >= self.limit {
             self.expired.set(true);
         }
         self.expired.get()
