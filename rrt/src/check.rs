@@ -2,7 +2,15 @@
 
 use rand::Rng;
 
-use crate::space::StateSpace;
+use crate::constraint::Constraint;
+use crate::error::PlanError;
+use crate::motion::MotionValidator;
+use crate::path::{Path, PathDefect};
+use crate::planner::{Planner, Solution};
+use crate::problem::Problem;
+use crate::space::{RealVectorSpace, StateSpace};
+use crate::termination::IterationLimit;
+use crate::validity::ValidityChecker;
 
 /// What a [`state_space`] check found wrong.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -89,4 +97,142 @@ pub fn state_space<S: StateSpace, R: Rng + ?Sized>(
         }
     }
     Ok(())
+}
+
+/// What a [`planner`] or [`planner_terminates`] check found wrong.
+#[derive(Debug, Clone, PartialEq)]
+pub enum PlannerDefect {
+    /// The planner returned an error on a valid problem.
+    Error(PlanError),
+    /// An exact solution failed [`Path::check`].
+    InvalidPath {
+        /// Which solve of the sequence (0-based).
+        solve: usize,
+        /// What was wrong.
+        defect: PathDefect,
+    },
+    /// An approximate path does not start at the start, or has an invalid edge.
+    InvalidApproximatePath {
+        /// Which solve of the sequence.
+        solve: usize,
+    },
+    /// Solve, clear, solve gave different paths.
+    NotReproducible,
+    /// The planner ran more iterations than its budget.
+    OverBudget {
+        /// The budget.
+        budget: u64,
+        /// The iterations reported.
+        iterations: u64,
+    },
+    /// A solve that cannot succeed reported an exact solution.
+    ImpossibleSolved,
+}
+
+impl From<PlanError> for PlannerDefect {
+    fn from(e: PlanError) -> Self {
+        PlannerDefect::Error(e)
+    }
+}
+
+fn check_solution<S, V, C, M>(
+    problem: &Problem<S, V, C, M>,
+    sol: &Solution,
+    solve: usize,
+    budget: u64,
+) -> Result<(), PlannerDefect>
+where
+    S: StateSpace,
+    V: ValidityChecker,
+    C: Constraint,
+    M: MotionValidator<S>,
+{
+    if sol.stats.iterations > budget {
+        return Err(PlannerDefect::OverBudget {
+            budget,
+            iterations: sol.stats.iterations,
+        });
+    }
+    if sol.is_exact() {
+        sol.path
+            .check(problem)
+            .map_err(|defect| PlannerDefect::InvalidPath { solve, defect })
+    } else {
+        let starts = !sol.path.is_empty() && sol.path.state(0) == problem.start();
+        if !starts
+            || sol
+                .path
+                .check_states_and_edges(problem, problem.motion_validator())
+                .is_err()
+        {
+            return Err(PlannerDefect::InvalidApproximatePath { solve });
+        }
+        Ok(())
+    }
+}
+
+/// OMPL's `PlannerTest` sequence on a solvable problem: solve, clear, solve (the same path
+/// again), solve without clearing, a zero-iteration solve, clear twice, solve. Every path must
+/// pass [`Path::check`] (approximate ones: start at the start, valid edges) and no solve may
+/// exceed its iteration budget.
+///
+/// # Errors
+/// The first [`PlannerDefect`] found.
+pub fn planner<P, S, V, C, M>(
+    planner: &mut P,
+    problem: &Problem<S, V, C, M>,
+    budget: u64,
+) -> Result<(), PlannerDefect>
+where
+    P: Planner,
+    S: StateSpace,
+    V: ValidityChecker,
+    C: Constraint,
+    M: MotionValidator<S>,
+{
+    planner.clear();
+    let first = planner.solve(problem, IterationLimit(budget))?;
+    check_solution(problem, &first, 0, budget)?;
+    planner.clear();
+    let again = planner.solve(problem, IterationLimit(budget))?;
+    check_solution(problem, &again, 1, budget)?;
+    if again.path != first.path || again.status != first.status {
+        return Err(PlannerDefect::NotReproducible);
+    }
+    let more = planner.solve(problem, IterationLimit(budget))?;
+    check_solution(problem, &more, 2, budget)?;
+    let none = planner.solve(problem, IterationLimit(0))?;
+    check_solution(problem, &none, 3, 0)?;
+    planner.clear();
+    planner.clear();
+    let last = planner.solve(problem, IterationLimit(budget))?;
+    check_solution(problem, &last, 4, budget)?;
+    if last.path != first.path {
+        return Err(PlannerDefect::NotReproducible);
+    }
+    Ok(())
+}
+
+/// The termination test: in the box `[-1, 1]^dim` only the start `(-0.5, …)` and the goal
+/// `(0.5, …)` are valid, so no motion is; the planner must return within `budget` iterations
+/// with an approximate solution.
+///
+/// # Errors
+/// [`PlannerDefect::ImpossibleSolved`], [`PlannerDefect::OverBudget`], or an error.
+pub fn planner_terminates<P: Planner>(
+    planner: &mut P,
+    dim: usize,
+    budget: u64,
+) -> Result<(), PlannerDefect> {
+    let space = RealVectorSpace::new(vec![-1.0; dim], vec![1.0; dim])?;
+    let start = vec![-0.5; dim];
+    let goal = vec![0.5; dim];
+    let (s2, g2) = (start.clone(), goal.clone());
+    let only_ends = move |q: &[f64]| q == s2.as_slice() || q == g2.as_slice();
+    let problem = Problem::new(space, only_ends, start, goal)?;
+    let sol = planner.solve(&problem, IterationLimit(budget))?;
+    if sol.is_exact() {
+        return Err(PlannerDefect::ImpossibleSolved);
+    }
+    check_solution(&problem, &sol, 0, budget)
 }

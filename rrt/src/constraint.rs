@@ -66,6 +66,11 @@ pub struct ProjectionParams {
     pub max_iterations: usize,
     /// Damping λ in the step `Jᵀ (J Jᵀ + λ I)⁻¹ f`.
     pub damping: f64,
+    /// [`Constraint::is_satisfied`] accepts ‖f(q)‖ ≤ this: the states *between* two projected
+    /// states of a straight edge lie off a curved manifold by about (step length)²/8 · curvature,
+    /// so edge states need a looser test than projected ones (OMPL walks a projected geodesic
+    /// instead). Must be ≥ `tolerance`.
+    pub edge_tolerance: f64,
 }
 
 impl Default for ProjectionParams {
@@ -74,6 +79,7 @@ impl Default for ProjectionParams {
             tolerance: defaults::PROJECTION_TOLERANCE,
             max_iterations: defaults::PROJECTION_MAX_ITERATIONS,
             damping: defaults::PROJECTION_DAMPING,
+            edge_tolerance: defaults::PROJECTION_EDGE_TOLERANCE,
         }
     }
 }
@@ -120,6 +126,13 @@ impl<F: EqualityFunction> NewtonProjection<F> {
                 name: "damping",
                 value: params.damping,
                 reason: "must be finite and >= 0",
+            });
+        }
+        if !(params.edge_tolerance.is_finite() && params.edge_tolerance >= params.tolerance) {
+            return Err(PlanError::InvalidParameter {
+                name: "edge_tolerance",
+                value: params.edge_tolerance,
+                reason: "must be finite and >= tolerance",
             });
         }
         if params.max_iterations == 0 {
@@ -194,13 +207,16 @@ impl<F: EqualityFunction> NewtonProjection<F> {
         false
     }
 
-    /// ‖f(q)‖ ≤ tolerance.
+    /// ‖f(q)‖ ≤ edge tolerance.
     pub fn satisfied(&self, q: &[f64]) -> bool {
+        if q.len() != self.dim {
+            return false;
+        }
         let Ok(mut s) = self.scratch.try_borrow_mut() else {
             return false;
         };
         self.f.value(q, &mut s.f);
-        s.f.iter().map(|v| v * v).sum::<f64>().sqrt() <= self.params.tolerance
+        s.f.iter().map(|v| v * v).sum::<f64>().sqrt() <= self.params.edge_tolerance
     }
 }
 
@@ -282,6 +298,7 @@ mod tests {
         let mut z = [0.0, 0.0];
         assert!(!p.apply(&[1.0, 0.0], &mut z));
         assert!(!p.is_satisfied(&[0.5, 0.5]));
+        assert!(p.is_satisfied(&[1.004, 0.0]));
     }
 
     #[test]

@@ -16,6 +16,9 @@ pub const MIN_PROGRESS_FRACTION: f64 = 0.01;
 /// "on the constraint" (OMPL's `ProjectedStateSpace` uses 1e-4).
 pub const PROJECTION_TOLERANCE: f64 = 1e-4;
 
+/// Newton projection: largest ‖f(q)‖ accepted for states between projected states (on edges).
+pub const PROJECTION_EDGE_TOLERANCE: f64 = 1e-2;
+
 /// Newton projection: iteration cap (OMPL: 50).
 pub const PROJECTION_MAX_ITERATIONS: usize = 50;
 

@@ -1,5 +1,9 @@
 //! Integration tests of splice-rrt (one binary).
 
 mod common;
+mod conformance;
+mod constrained;
 mod files;
+mod laws;
 mod planning;
+mod simplify;
