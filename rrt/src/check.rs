@@ -5,7 +5,7 @@ use rand::Rng;
 use crate::constraint::Constraint;
 use crate::error::PlanError;
 use crate::motion::MotionValidator;
-use crate::path::{Path, PathDefect};
+use crate::path::PathDefect;
 use crate::planner::{Planner, Solution};
 use crate::problem::Problem;
 use crate::space::{RealVectorSpace, StateSpace};
@@ -104,7 +104,7 @@ pub fn state_space<S: StateSpace, R: Rng + ?Sized>(
 pub enum PlannerDefect {
     /// The planner returned an error on a valid problem.
     Error(PlanError),
-    /// An exact solution failed [`Path::check`].
+    /// An exact solution failed [`Path::check`](crate::Path::check).
     InvalidPath {
         /// Which solve of the sequence (0-based).
         solve: usize,
@@ -173,7 +173,7 @@ where
 
 /// OMPL's `PlannerTest` sequence on a solvable problem: solve, clear, solve (the same path
 /// again), solve without clearing, a zero-iteration solve, clear twice, solve. Every path must
-/// pass [`Path::check`] (approximate ones: start at the start, valid edges) and no solve may
+/// pass [`Path::check`](crate::Path::check) (approximate ones: start at the start, valid edges) and no solve may
 /// exceed its iteration budget.
 ///
 /// # Errors
