@@ -58,7 +58,7 @@ const NONE: u32 = u32::MAX;
 /// Points per block of the structure-of-arrays copy: 4 × f64 is one AVX2 register.
 const LANES: usize = 4;
 
-/// A structure-of-arrays copy of the states, in blocks of [`LANES`] states (`blocks[b·d + k]`
+/// A structure-of-arrays copy of the states, in blocks of 4 states (`blocks[b·d + k]`
 /// holds coordinate k of states 4b..4b+3), so that a linear scan vectorises across states.
 /// Padding lanes hold +∞ (never nearest).
 #[derive(Debug, Default, Clone)]
