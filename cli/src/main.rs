@@ -2,6 +2,8 @@
 
 use clap::{Parser, Subcommand};
 
+mod plan_cmd;
+
 /// Teach a robot arm a skill from demonstrations and reproduce it in new scenes.
 #[derive(Debug, Parser)]
 #[command(name = "splice", version, about)]
@@ -11,11 +13,16 @@ struct Cli {
 }
 
 #[derive(Debug, Subcommand)]
-enum Command {}
+enum Command {
+    /// Solve a planning problem (JSON) with RRT-Connect.
+    Plan(plan_cmd::PlanArgs),
+}
 
 fn main() -> std::process::ExitCode {
     let cli = Cli::parse();
-    let result: anyhow::Result<()> = match cli.command {};
+    let result: anyhow::Result<()> = match cli.command {
+        Command::Plan(args) => plan_cmd::run(&args),
+    };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(err) => {

@@ -1,0 +1,111 @@
+//! `splice plan`.
+
+use std::process::Command;
+
+fn problem(name: &str) -> String {
+    format!(
+        "{}/../rrt/tests/problems/{name}.json",
+        env!("CARGO_MANIFEST_DIR")
+    )
+}
+
+fn splice(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_splice"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn json_output_has_the_promised_fields() {
+    let file = problem("cspace_2d_cluttered");
+    let out = splice(&["plan", &file, "--seed", "3", "--json", "--simplify"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["solved"], true);
+    assert!(v["time_s"].as_f64().unwrap() > 0.0);
+    let path = v["path"].as_array().unwrap();
+    assert!(path.len() >= 2);
+    assert_eq!(path[0], serde_json::json!([-0.9, -0.9]));
+    assert_eq!(path[path.len() - 1], serde_json::json!([0.9, 0.9]));
+    for key in [
+        "iterations",
+        "start_tree_size",
+        "goal_tree_size",
+        "state_checks",
+        "motion_checks",
+    ] {
+        assert!(v["stats"][key].as_u64().unwrap() > 0, "{key}");
+    }
+    assert!(
+        v["simplify"]["length_after"].as_f64().unwrap()
+            <= v["simplify"]["length_before"].as_f64().unwrap()
+    );
+}
+
+#[test]
+fn same_seed_same_path_different_seed_other_path() {
+    let file = problem("cspace_6d_cluttered");
+    let path = |seed: &str| {
+        let out = splice(&["plan", &file, "--seed", seed, "--json"]);
+        assert!(out.status.success());
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        v["path"].clone()
+    };
+    assert_eq!(path("7"), path("7"));
+    assert_ne!(path("7"), path("8"));
+}
+
+#[test]
+fn human_output_says_solved() {
+    let out = splice(&["plan", &problem("cspace_2d_open")]);
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("solved         yes"), "{text}");
+    assert!(text.contains("checks"), "{text}");
+}
+
+#[test]
+fn robot_problems_are_refused_with_a_clear_message() {
+    let out = splice(&["plan", &problem("robot_panda_sphere_cage")]);
+    assert!(!out.status.success());
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(
+        err.contains("robot problems need the hybrid crate"),
+        "{err}"
+    );
+    assert!(out.stdout.is_empty());
+}
+
+#[test]
+fn bad_input_names_what_is_wrong() {
+    let out = splice(&["plan", "/nonexistent/problem.json"]);
+    assert!(!out.status.success());
+    assert!(
+        String::from_utf8(out.stderr)
+            .unwrap()
+            .contains("cannot read")
+    );
+
+    let text = std::fs::read_to_string(problem("cspace_2d_open")).unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    v["goal"] = serde_json::json!([0.0, 0.1]);
+    let tmp =
+        std::env::temp_dir().join(format!("splice_plan_bad_goal_{}.json", std::process::id()));
+    std::fs::write(&tmp, v.to_string()).unwrap();
+    let out = splice(&["plan", tmp.to_str().unwrap()]);
+    let _ = std::fs::remove_file(&tmp);
+    assert!(!out.status.success());
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(
+        err.contains("goal state is invalid") && err.contains("obstacle 0"),
+        "{err}"
+    );
+
+    let out = splice(&["plan", &problem("cspace_2d_open"), "--time-limit", "-1"]);
+    assert!(!out.status.success());
+}
