@@ -1,0 +1,50 @@
+//! The crate's one error type.
+
+use splice_kinematics::KinError;
+use splice_rrt::PlanError;
+
+/// What went wrong in the hybrid layer. Bad input only: a planner that finds no path within its
+/// budget is a result, not an error.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum HybridError {
+    /// The robot model or a configuration was refused by `kinematics`.
+    #[error(transparent)]
+    Kinematics(#[from] KinError),
+    /// The planning layer refused the request.
+    #[error(transparent)]
+    Plan(#[from] PlanError),
+    /// A vector has the wrong length.
+    #[error("{what}: expected {expected} values, got {got}")]
+    DimensionMismatch {
+        /// Which vector.
+        what: &'static str,
+        /// The length it must have.
+        expected: usize,
+        /// The length it had.
+        got: usize,
+    },
+    /// A planning problem file is not a robot problem, or names no robot.
+    #[error("problem `{name}` is not a robot problem with a `robot` section")]
+    NotARobotProblem {
+        /// The problem's name.
+        name: String,
+    },
+    /// The reference configuration of an orientation constraint cannot be used.
+    #[error("upright constraint: {reason}")]
+    Upright {
+        /// Why.
+        reason: &'static str,
+    },
+    /// A start or goal configuration is in collision; names the parts that touch.
+    #[error("the {endpoint} configuration is in collision: {contact}")]
+    EndpointInCollision {
+        /// `"start"` or `"goal"`.
+        endpoint: &'static str,
+        /// What touches what, with names.
+        contact: String,
+    },
+}
+
+/// `Result` with [`HybridError`].
+pub type Result<T, E = HybridError> = std::result::Result<T, E>;

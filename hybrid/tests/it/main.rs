@@ -1,0 +1,5 @@
+//! Integration tests of `splice-hybrid`.
+
+mod robot_problem;
+mod subspace;
+mod upright;
