@@ -79,6 +79,10 @@ pub fn robot_problem(file: &ProblemFile) -> Result<RobotProblem> {
         .collect();
     let space = RealVectorSpace::new(lower, upper)?;
     // The file's motion rule: max step = resolution × the extent of *its* bounds.
-    let motion = DiscreteMotionValidator::with_max_step(file.resolution * file.space()?.maximum_extent())?;
-    Ok(Problem::new(space, checker, file.start.clone(), file.goal.clone())?.with_motion_validator(motion))
+    let motion =
+        DiscreteMotionValidator::with_max_step(file.resolution * file.space()?.maximum_extent())?;
+    Ok(
+        Problem::new(space, checker, file.start.clone(), file.goal.clone())?
+            .with_motion_validator(motion),
+    )
 }

@@ -164,7 +164,7 @@ impl AffineSubspace {
             })?
             .solve(&(m.transpose() * &rhs));
         let residual = (&m * &r - rhs).amax();
-        if !(residual <= ON_SUBSPACE_TOLERANCE) {
+        if residual.is_nan() || residual > ON_SUBSPACE_TOLERANCE {
             return Err(HybridError::Upright {
                 reason: "the configuration does not lie on the constraint subspace",
             });

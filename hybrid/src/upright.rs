@@ -78,8 +78,10 @@ impl TiltFunction {
 
     /// The tilt of the constrained axis from world-up at `q`, in radians (π for a NaN `q`).
     pub fn tilt(&self, q: &[f64]) -> f64 {
-        self.axis_direction(q)
-            .map_or(std::f64::consts::PI, |w| w.dot(&self.up).clamp(-1.0, 1.0).acos())
+        self.axis_direction(q).map_or(std::f64::consts::PI, |w| {
+            // atan2 stays accurate near 0, where acos of the dot product loses half the digits.
+            w.cross(&self.up).norm().atan2(w.dot(&self.up))
+        })
     }
 }
 

@@ -1,7 +1,6 @@
 use splice_hybrid::{HybridError, robot_problem};
 use splice_rrt::{
-    IterationLimit, Planner, ProblemFile, RrtConnect, RrtConnectParams, StateSpace,
-    ValidityChecker,
+    IterationLimit, Planner, ProblemFile, RrtConnect, RrtConnectParams, StateSpace, ValidityChecker,
 };
 
 const CAGE: &str = include_str!("../problems/robot_panda_sphere_cage.json");
@@ -36,8 +35,15 @@ fn panda_sphere_cage_is_solved_with_valid_paths() {
             let n = (d / fine_step).ceil().max(1.0) as usize;
             for i in 0..=n {
                 let t = i as f64 / n as f64;
-                let q: Vec<f64> = w[0].iter().zip(w[1]).map(|(a, b)| a + (b - a) * t).collect();
-                assert!(problem.checker().is_valid(&q), "seed {seed}: invalid state {q:?}");
+                let q: Vec<f64> = w[0]
+                    .iter()
+                    .zip(w[1])
+                    .map(|(a, b)| a + (b - a) * t)
+                    .collect();
+                assert!(
+                    problem.checker().is_valid(&q),
+                    "seed {seed}: invalid state {q:?}"
+                );
             }
         }
     }
@@ -52,7 +58,10 @@ fn same_seed_same_path() {
             seed: 3,
             ..Default::default()
         });
-        p.solve(&problem, IterationLimit(20_000)).unwrap().path.to_vecs()
+        p.solve(&problem, IterationLimit(20_000))
+            .unwrap()
+            .path
+            .to_vecs()
     };
     assert_eq!(solve(), solve());
 }
@@ -84,7 +93,11 @@ fn refuses_unknown_robots_wrong_dimensions_and_cspace_files() {
     file.robot.as_mut().unwrap().name = "katana".into();
     assert!(matches!(
         robot_problem(&file),
-        Err(HybridError::DimensionMismatch { expected: 5, got: 7, .. })
+        Err(HybridError::DimensionMismatch {
+            expected: 5,
+            got: 7,
+            ..
+        })
     ));
 
     let mut file = cage();

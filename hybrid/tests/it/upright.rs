@@ -1,1 +1,146 @@
+use approx::assert_relative_eq;
+use nalgebra::Isometry3;
+use proptest::prelude::*;
+use splice_hybrid::{ArmChecker, TiltFunction, upright_constraint};
+use splice_kinematics::collision::{ArmCollision, Obstacle};
+use splice_kinematics::{Kinematics, Primitive, Robot};
+use splice_rrt::{
+    Constraint, EqualityFunction, IterationLimit, Planner, Problem, RrtConnect, RrtConnectParams,
+};
 
+const UP: [f64; 3] = [0.0, 0.0, 1.0];
+const PANDA_START: [f64; 7] = [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785];
+
+fn config(robot: &Robot, u: &[f64]) -> Vec<f64> {
+    robot
+        .chain
+        .limits()
+        .iter()
+        .zip(u)
+        .map(|(l, t)| l.lo + (l.hi - l.lo) * (0.05 + 0.9 * t))
+        .collect()
+}
+
+fn unit_vec(n: usize) -> impl Strategy<Value = Vec<f64>> {
+    proptest::collection::vec(0.0..1.0f64, n)
+}
+
+fn check_jacobian(robot: &Robot, q_ref: &[f64], q: &[f64]) {
+    let f = TiltFunction::new(&robot.chain, q_ref, UP).unwrap();
+    let d = q.len();
+    let mut jac = vec![0.0; 2 * d];
+    f.jacobian(q, &mut jac);
+    let h = 1e-6;
+    for j in 0..d {
+        let (mut qp, mut qm) = (q.to_vec(), q.to_vec());
+        qp[j] += h;
+        qm[j] -= h;
+        let (mut fp, mut fm) = ([0.0; 2], [0.0; 2]);
+        f.value(&qp, &mut fp);
+        f.value(&qm, &mut fm);
+        for k in 0..2 {
+            let fd = (fp[k] - fm[k]) / (2.0 * h);
+            assert!(
+                (jac[k * d + j] - fd).abs() < 1e-7,
+                "row {k} col {j}: analytic {} vs fd {fd}",
+                jac[k * d + j]
+            );
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    #[test]
+    fn tilt_jacobian_matches_finite_differences_panda(u in unit_vec(7), v in unit_vec(7)) {
+        let panda = Robot::panda();
+        check_jacobian(&panda, &config(&panda, &u), &config(&panda, &v));
+    }
+
+    #[test]
+    fn tilt_jacobian_matches_finite_differences_katana(u in unit_vec(5), v in unit_vec(5)) {
+        let katana = Robot::katana();
+        check_jacobian(&katana, &config(&katana, &u), &config(&katana, &v));
+    }
+
+    /// METHOD §3.1: the Katana's world-up in the tool frame depends only on q2 + q3 − q4 and q5,
+    /// so moving along the upright subspace never tilts the tool.
+    #[test]
+    fn katana_tilt_is_zero_on_its_linear_subspace(u in unit_vec(5), du in proptest::collection::vec(-1.0..1.0f64, 3)) {
+        let katana = Robot::katana();
+        let q_ref = config(&katana, &u);
+        let f = TiltFunction::new(&katana.chain, &q_ref, UP).unwrap();
+        let mut q = q_ref.clone();
+        q[0] += du[0];
+        q[1] += du[1];
+        q[2] += du[2];
+        q[3] += du[1] + du[2];
+        prop_assert!(f.tilt(&q) < 1e-9, "tilt {}", f.tilt(&q));
+    }
+
+    /// Projection lands within tolerance, upright, from configurations near the manifold.
+    #[test]
+    fn projection_restores_upright(u in proptest::collection::vec(-0.3..0.3f64, 7)) {
+        let panda = Robot::panda();
+        let c = upright_constraint(&panda.chain, &PANDA_START, UP, 1e-3).unwrap();
+        let mut q: Vec<f64> = PANDA_START.iter().zip(&u).map(|(a, b)| a + b).collect();
+        if c.apply(&PANDA_START, &mut q) {
+            prop_assert!(c.is_satisfied(&q));
+            prop_assert!(c.function().tilt(&q) < 1e-3);
+        }
+    }
+}
+
+#[test]
+fn reference_configuration_has_zero_tilt_and_rejects_bad_up() {
+    let panda = Robot::panda();
+    let f = TiltFunction::new(&panda.chain, &PANDA_START, UP).unwrap();
+    assert!(f.tilt(&PANDA_START) < 1e-12);
+    assert_relative_eq!(f.tilt(&[f64::NAN; 7]), std::f64::consts::PI);
+    assert!(TiltFunction::new(&panda.chain, &PANDA_START, [0.0; 3]).is_err());
+    assert!(TiltFunction::new(&panda.chain, &PANDA_START, [f64::NAN, 0.0, 1.0]).is_err());
+    assert!(TiltFunction::new(&panda.chain, &[0.0; 3], UP).is_err());
+    assert!(upright_constraint(&panda.chain, &PANDA_START, UP, 0.0).is_err());
+}
+
+/// A Panda carries a cup around a sphere it would otherwise pass through, keeping it upright:
+/// every state of the returned path, and every state between them at the motion resolution,
+/// stays within the tilt tolerance.
+#[test]
+fn panda_plans_around_an_obstacle_keeping_the_cup_upright() {
+    let panda = Robot::panda();
+    let start = PANDA_START.to_vec();
+    let mut goal = start.clone();
+    goal[0] = 1.6; // swing the arm about the base: yaw only, still upright
+    let ball = Obstacle::new(
+        "ball",
+        Primitive::Sphere { radius: 0.12 },
+        Isometry3::translation(0.25, 0.3, 0.5),
+    );
+    let checker = ArmChecker::new(
+        ArmCollision::new(&panda, &[ball.clone()], &[]).unwrap(),
+        &[ball],
+    );
+    let space = splice_rrt::RealVectorSpace::new(
+        panda.chain.limits().iter().map(|l| l.lo).collect(),
+        panda.chain.limits().iter().map(|l| l.hi).collect(),
+    )
+    .unwrap();
+    let tol = 0.02;
+    let problem = Problem::new(space, checker, start.clone(), goal.clone())
+        .unwrap()
+        .with_constraint(upright_constraint(&panda.chain, &start, UP, tol).unwrap())
+        .unwrap();
+    let mut planner: RrtConnect = RrtConnect::new(RrtConnectParams {
+        seed: 5,
+        ..Default::default()
+    });
+    let solution = planner.solve(&problem, IterationLimit(50_000)).unwrap();
+    assert!(solution.is_exact(), "{:?}", solution.stats);
+    assert_eq!(solution.path.check(&problem), Ok(()));
+    let tilt = TiltFunction::new(&panda.chain, &start, UP).unwrap();
+    for q in solution.path.states() {
+        assert!(tilt.tilt(q) <= tol * 1.01, "tilt {}", tilt.tilt(q));
+    }
+}
