@@ -9,6 +9,7 @@ const LIMITS: [(f64, f64); 5] = [
 ];
 
 #[test]
+#[allow(clippy::float_cmp)] // q5 is copied, so it must be equal bit for bit
 fn katana_subspace_round_trips_and_keeps_pitch_and_roll() {
     let q_ref = [0.2, 0.5, 0.9, 0.4, -0.3];
     let s = AffineSubspace::katana_upright(&q_ref, &LIMITS).unwrap();

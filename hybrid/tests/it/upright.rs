@@ -119,7 +119,7 @@ fn panda_plans_around_an_obstacle_keeping_the_cup_upright() {
         Isometry3::translation(0.25, 0.3, 0.5),
     );
     let checker = ArmChecker::new(
-        ArmCollision::new(&panda, &[ball.clone()], &[]).unwrap(),
+        ArmCollision::new(&panda, std::slice::from_ref(&ball), &[]).unwrap(),
         &[ball],
     );
     let space = splice_rrt::RealVectorSpace::new(
