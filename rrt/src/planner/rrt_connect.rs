@@ -10,7 +10,7 @@ use crate::constraint::Constraint;
 use crate::defaults;
 use crate::error::{PlanError, Result};
 use crate::motion::{CheckStats, MotionValidator};
-use crate::nn::{KdTree, NearestNeighbors};
+use crate::nn::{NearestNeighbors, SoaScan};
 use crate::path::Path;
 use crate::problem::Problem;
 use crate::space::StateSpace;
@@ -36,6 +36,11 @@ pub struct RrtConnectParams {
 /// the edge that joins the trees is checked like every other, and on timeout the path to the
 /// start-tree state closest to the goal is returned as an approximate solution.
 ///
+/// The default nearest-neighbour structure is [`SoaScan`], a linear scan vectorised across
+/// states: RRT-Connect's trees on the shared problems stay small (a median of 7–70 states), and
+/// the `nearest_neighbour` bench shows the scan ahead of the kd-tree in 7-D up to 4096 states;
+/// [`KdTree`](crate::KdTree) is there for large trees in low dimensions.
+///
 /// Generic over the nearest-neighbour structure `N` and, per solve, over the problem's types,
 /// so the inner loop is monomorphised: no virtual calls, and no allocation beyond the trees'
 /// amortised growth (their buffers are kept between solves).
@@ -53,7 +58,7 @@ pub struct RrtConnectParams {
 /// assert_eq!(sol.path.check(&problem), Ok(()));
 /// ```
 #[derive(Debug, Clone)]
-pub struct RrtConnect<N = KdTree> {
+pub struct RrtConnect<N = SoaScan> {
     params: RrtConnectParams,
     rng: ChaCha8Rng,
     trees: [Tree<N>; 2],
@@ -110,7 +115,7 @@ struct Work {
     stats: CheckStats,
 }
 
-impl RrtConnect<KdTree> {
+impl RrtConnect<SoaScan> {
     /// A planner with the given settings and the default nearest-neighbour structure.
     pub fn new(params: RrtConnectParams) -> Self {
         Self::with_nn(params)
