@@ -154,23 +154,53 @@ impl SphereWorld {
     }
 }
 
+/// Whether `q` is strictly outside every sphere; `D` = dimension, so the coordinate loop unrolls.
+#[inline(always)]
+fn outside_all<const D: usize>(
+    centers: &[[f64; LANES]],
+    radii2: &[[f64; LANES]],
+    q: &[f64],
+) -> bool {
+    let mut qa = [0.0; D];
+    qa.copy_from_slice(&q[..D]);
+    for (rows, r2) in centers.chunks_exact(D).zip(radii2) {
+        let mut s = [0.0; LANES];
+        for k in 0..D {
+            let row = rows[k];
+            for lane in 0..LANES {
+                let e = qa[k] - row[lane];
+                s[lane] += e * e;
+            }
+        }
+        let mut hit = false;
+        for lane in 0..LANES {
+            hit |= s[lane] <= r2[lane];
+        }
+        if hit {
+            return false;
+        }
+    }
+    true
+}
+
 impl ValidityChecker for SphereWorld {
     #[inline]
     fn is_valid(&self, q: &[f64]) -> bool {
         if !self.in_bounds(q) {
             return false;
         }
-        for (b, r2) in self.radii2.iter().enumerate() {
-            let s = self.block_distances(b, q);
-            let mut hit = false;
-            for lane in 0..LANES {
-                hit |= s[lane] <= r2[lane];
-            }
-            if hit {
-                return false;
-            }
+        let (c, r) = (&self.centers[..], &self.radii2[..]);
+        match self.dim {
+            1 => outside_all::<1>(c, r, q),
+            2 => outside_all::<2>(c, r, q),
+            3 => outside_all::<3>(c, r, q),
+            4 => outside_all::<4>(c, r, q),
+            5 => outside_all::<5>(c, r, q),
+            6 => outside_all::<6>(c, r, q),
+            7 => outside_all::<7>(c, r, q),
+            8 => outside_all::<8>(c, r, q),
+            _ => self.colliding_obstacle(q).is_none(),
         }
-        true
     }
 
     fn contact(&self, q: &[f64]) -> Option<Contact> {

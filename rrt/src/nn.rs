@@ -58,57 +58,118 @@ const NONE: u32 = u32::MAX;
 /// Points per block of the structure-of-arrays copy: 4 × f64 is one AVX2 register.
 const LANES: usize = 4;
 
-/// A structure-of-arrays copy of the states, in blocks of 4 states (`blocks[b·d + k]`
-/// holds coordinate k of states 4b..4b+3), so that a linear scan vectorises across states.
-/// Padding lanes hold +∞ (never nearest).
+/// A structure-of-arrays copy of the states, in blocks of 4 states (`blocks[b·d + k]` holds
+/// coordinate k of states 4b..4b+3, scaled by √wₖ so the weighted metric becomes the plain
+/// one), so that a linear scan vectorises across states; the dimension is a const generic for
+/// d ≤ 8, which unrolls the coordinate loop. Padding lanes hold +∞ (never nearest).
 #[derive(Debug, Default, Clone)]
 pub struct SoaScan {
     blocks: Vec<[f64; LANES]>,
     len: usize,
+    scale: Vec<f64>,
+    query: Vec<f64>,
+}
+
+#[inline(always)]
+fn soa_kernel<const D: usize>(blocks: &[[f64; LANES]], q: &[f64]) -> usize {
+    let mut qa = [0.0; D];
+    qa.copy_from_slice(&q[..D]);
+    let mut best = [f64::INFINITY; LANES];
+    let mut best_block = [0usize; LANES];
+    for (b, rows) in blocks.chunks_exact(D).enumerate() {
+        let mut acc = [0.0; LANES];
+        for k in 0..D {
+            let row = rows[k];
+            for lane in 0..LANES {
+                let e = row[lane] - qa[k];
+                acc[lane] += e * e;
+            }
+        }
+        for lane in 0..LANES {
+            let better = acc[lane] < best[lane];
+            best[lane] = if better { acc[lane] } else { best[lane] };
+            best_block[lane] = if better { b } else { best_block[lane] };
+        }
+    }
+    reduce_lanes(&best, &best_block)
+}
+
+fn soa_kernel_dyn(blocks: &[[f64; LANES]], q: &[f64]) -> usize {
+    let d = q.len();
+    let mut best = [f64::INFINITY; LANES];
+    let mut best_block = [0usize; LANES];
+    for (b, rows) in blocks.chunks_exact(d).enumerate() {
+        let mut acc = [0.0; LANES];
+        for (row, &x) in rows.iter().zip(q) {
+            for lane in 0..LANES {
+                let e = row[lane] - x;
+                acc[lane] += e * e;
+            }
+        }
+        for lane in 0..LANES {
+            if acc[lane] < best[lane] {
+                best[lane] = acc[lane];
+                best_block[lane] = b;
+            }
+        }
+    }
+    reduce_lanes(&best, &best_block)
+}
+
+/// The lowest state index among the lanes' minima (ties resolve to the first state, as a plain
+/// scan does).
+#[inline(always)]
+fn reduce_lanes(best: &[f64; LANES], best_block: &[usize; LANES]) -> usize {
+    let mut id = best_block[0] * LANES;
+    let mut dist = best[0];
+    for lane in 1..LANES {
+        let cand = best_block[lane] * LANES + lane;
+        if best[lane] < dist || (best[lane] <= dist && cand < id) {
+            dist = best[lane];
+            id = cand;
+        }
+    }
+    id
 }
 
 impl SoaScan {
-    fn push(&mut self, s: &[f64]) {
+    fn push(&mut self, s: &[f64], w: Option<&[f64]>) {
         let d = s.len();
+        if self.len == 0 {
+            self.scale.clear();
+            match w {
+                Some(w) => self.scale.extend(w.iter().map(|x| x.sqrt())),
+                None => self.scale.resize(d, 1.0),
+            }
+            self.query.resize(d, 0.0);
+        }
         let (b, lane) = (self.len / LANES, self.len % LANES);
         if lane == 0 {
             self.blocks.resize((b + 1) * d, [f64::INFINITY; LANES]);
         }
-        for (k, &x) in s.iter().enumerate() {
-            self.blocks[b * d + k][lane] = x;
+        for (k, (&x, &sc)) in s.iter().zip(&self.scale).enumerate() {
+            self.blocks[b * d + k][lane] = x * sc;
         }
         self.len += 1;
     }
 
     #[inline]
-    fn nearest_weighted(&self, w: &[f64], q: &[f64]) -> usize {
-        let d = q.len();
-        let mut best = [f64::INFINITY; LANES];
-        let mut best_id = [0usize; LANES];
-        for (b, rows) in self.blocks.chunks_exact(d).enumerate() {
-            let mut acc = [0.0; LANES];
-            for ((row, &x), &wk) in rows.iter().zip(q).zip(w) {
-                for lane in 0..LANES {
-                    let e = row[lane] - x;
-                    acc[lane] += wk * e * e;
-                }
-            }
-            for lane in 0..LANES {
-                if acc[lane] < best[lane] {
-                    best[lane] = acc[lane];
-                    best_id[lane] = b * LANES + lane;
-                }
-            }
+    fn nearest_scaled(&mut self, q: &[f64]) -> usize {
+        for ((o, &x), &sc) in self.query.iter_mut().zip(q).zip(&self.scale) {
+            *o = x * sc;
         }
-        let mut id = best_id[0];
-        let mut dist = best[0];
-        for lane in 1..LANES {
-            if best[lane] < dist || (best[lane] <= dist && best_id[lane] < id) {
-                dist = best[lane];
-                id = best_id[lane];
-            }
+        let (blocks, q) = (&self.blocks[..], &self.query[..]);
+        match q.len() {
+            1 => soa_kernel::<1>(blocks, q),
+            2 => soa_kernel::<2>(blocks, q),
+            3 => soa_kernel::<3>(blocks, q),
+            4 => soa_kernel::<4>(blocks, q),
+            5 => soa_kernel::<5>(blocks, q),
+            6 => soa_kernel::<6>(blocks, q),
+            7 => soa_kernel::<7>(blocks, q),
+            8 => soa_kernel::<8>(blocks, q),
+            _ => soa_kernel_dyn(blocks, q),
         }
-        id
     }
 }
 
@@ -119,16 +180,17 @@ impl NearestNeighbors for SoaScan {
     }
 
     #[inline]
-    fn insert<S: StateSpace>(&mut self, _space: &S, data: &[f64], id: usize) {
-        let d = data.len() / (id + 1);
-        self.push(&data[id * d..(id + 1) * d]);
+    fn insert<S: StateSpace>(&mut self, space: &S, data: &[f64], id: usize) {
+        let d = space.dimension();
+        self.push(&data[id * d..(id + 1) * d], space.axis_weights());
     }
 
     #[inline]
     fn nearest<S: StateSpace>(&mut self, space: &S, data: &[f64], q: &[f64]) -> usize {
-        match space.axis_weights() {
-            Some(w) if self.len * q.len() == data.len() => self.nearest_weighted(w, q),
-            _ => scan(space, data, q),
+        if space.axis_weights().is_some() && self.len * q.len() == data.len() && self.len > 0 {
+            self.nearest_scaled(q)
+        } else {
+            scan(space, data, q)
         }
     }
 }
@@ -160,7 +222,8 @@ impl NearestNeighbors for KdTree {
         let d = _space.dimension();
         debug_assert_eq!(id, self.left.len());
         if id < defaults::KD_LEAF_SCAN {
-            self.soa.push(&data[id * d..(id + 1) * d]);
+            self.soa
+                .push(&data[id * d..(id + 1) * d], _space.axis_weights());
         }
         self.left.push(NONE);
         self.right.push(NONE);
@@ -201,7 +264,7 @@ impl NearestNeighbors for KdTree {
             return scan(space, data, q);
         }
         if n <= defaults::KD_LEAF_SCAN {
-            return self.soa.nearest_weighted(w, q);
+            return self.soa.nearest_scaled(q);
         }
         let mut best = f64::INFINITY;
         let mut best_id = 0usize;
