@@ -20,6 +20,20 @@ pub trait NearestNeighbors: Default + std::fmt::Debug {
 
     /// The index of the state of `data` nearest to `q` (`data` must hold at least one state).
     fn nearest<S: StateSpace>(&mut self, space: &S, data: &[f64], q: &[f64]) -> usize;
+
+    /// The nearest state and its squared distance to `q` (structures that compute the distance
+    /// anyway return theirs, equal to [`StateSpace::distance_squared`] up to rounding).
+    #[inline]
+    fn nearest_with_distance<S: StateSpace>(
+        &mut self,
+        space: &S,
+        data: &[f64],
+        q: &[f64],
+    ) -> (usize, f64) {
+        let id = self.nearest(space, data, q);
+        let d = q.len();
+        (id, space.distance_squared(&data[id * d..(id + 1) * d], q))
+    }
 }
 
 /// Exact nearest neighbour by scanning every state.
@@ -67,11 +81,12 @@ pub struct SoaScan {
     blocks: Vec<[f64; LANES]>,
     len: usize,
     scale: Vec<f64>,
+    unit: bool,
     query: Vec<f64>,
 }
 
 #[inline(always)]
-fn soa_kernel<const D: usize>(blocks: &[[f64; LANES]], q: &[f64]) -> usize {
+fn soa_kernel<const D: usize>(blocks: &[[f64; LANES]], q: &[f64]) -> (usize, f64) {
     let mut qa = [0.0; D];
     qa.copy_from_slice(&q[..D]);
     let mut best = [f64::INFINITY; LANES];
@@ -94,7 +109,7 @@ fn soa_kernel<const D: usize>(blocks: &[[f64; LANES]], q: &[f64]) -> usize {
     reduce_lanes(&best, &best_block)
 }
 
-fn soa_kernel_dyn(blocks: &[[f64; LANES]], q: &[f64]) -> usize {
+fn soa_kernel_dyn(blocks: &[[f64; LANES]], q: &[f64]) -> (usize, f64) {
     let d = q.len();
     let mut best = [f64::INFINITY; LANES];
     let mut best_block = [0usize; LANES];
@@ -119,7 +134,7 @@ fn soa_kernel_dyn(blocks: &[[f64; LANES]], q: &[f64]) -> usize {
 /// The lowest state index among the lanes' minima (ties resolve to the first state, as a plain
 /// scan does).
 #[inline(always)]
-fn reduce_lanes(best: &[f64; LANES], best_block: &[usize; LANES]) -> usize {
+fn reduce_lanes(best: &[f64; LANES], best_block: &[usize; LANES]) -> (usize, f64) {
     let mut id = best_block[0] * LANES;
     let mut dist = best[0];
     for lane in 1..LANES {
@@ -129,7 +144,7 @@ fn reduce_lanes(best: &[f64; LANES], best_block: &[usize; LANES]) -> usize {
             id = cand;
         }
     }
-    id
+    (id, dist)
 }
 
 impl SoaScan {
@@ -141,6 +156,7 @@ impl SoaScan {
                 Some(w) => self.scale.extend(w.iter().map(|x| x.sqrt())),
                 None => self.scale.resize(d, 1.0),
             }
+            self.unit = self.scale.iter().all(|&x| x.to_bits() == 1f64.to_bits());
             self.query.resize(d, 0.0);
         }
         let (b, lane) = (self.len / LANES, self.len % LANES);
@@ -153,12 +169,18 @@ impl SoaScan {
         self.len += 1;
     }
 
+    /// The nearest state and its squared (weighted) distance.
     #[inline]
-    fn nearest_scaled(&mut self, q: &[f64]) -> usize {
-        for ((o, &x), &sc) in self.query.iter_mut().zip(q).zip(&self.scale) {
-            *o = x * sc;
-        }
-        let (blocks, q) = (&self.blocks[..], &self.query[..]);
+    fn nearest_scaled(&mut self, q: &[f64]) -> (usize, f64) {
+        let q = if self.unit {
+            q
+        } else {
+            for ((o, &x), &sc) in self.query.iter_mut().zip(q).zip(&self.scale) {
+                *o = x * sc;
+            }
+            &self.query[..]
+        };
+        let blocks = &self.blocks[..];
         match q.len() {
             1 => soa_kernel::<1>(blocks, q),
             2 => soa_kernel::<2>(blocks, q),
@@ -187,10 +209,22 @@ impl NearestNeighbors for SoaScan {
 
     #[inline]
     fn nearest<S: StateSpace>(&mut self, space: &S, data: &[f64], q: &[f64]) -> usize {
+        self.nearest_with_distance(space, data, q).0
+    }
+
+    #[inline]
+    fn nearest_with_distance<S: StateSpace>(
+        &mut self,
+        space: &S,
+        data: &[f64],
+        q: &[f64],
+    ) -> (usize, f64) {
         if space.axis_weights().is_some() && self.len * q.len() == data.len() && self.len > 0 {
             self.nearest_scaled(q)
         } else {
-            scan(space, data, q)
+            let id = scan(space, data, q);
+            let d = q.len();
+            (id, space.distance_squared(&data[id * d..(id + 1) * d], q))
         }
     }
 }
@@ -264,7 +298,7 @@ impl NearestNeighbors for KdTree {
             return scan(space, data, q);
         }
         if n <= defaults::KD_LEAF_SCAN {
-            return self.soa.nearest_scaled(q);
+            return self.soa.nearest_scaled(q).0;
         }
         let mut best = f64::INFINITY;
         let mut best_id = 0usize;

@@ -192,12 +192,11 @@ where
 {
     let space = problem.space();
     let d = space.dimension();
-    let near_id = tree.nn.nearest(space, &tree.data, target);
+    let (near_id, dist2) = tree.nn.nearest_with_distance(space, &tree.data, target);
     let near = &tree.data[near_id * d..(near_id + 1) * d];
-    let dist = space.distance(near, target);
     let mut reach = true;
-    if dist > range {
-        space.interpolate(near, target, range / dist, new);
+    if dist2 > range * range {
+        space.interpolate(near, target, range / dist2.sqrt(), new);
         reach = false;
     } else {
         new.copy_from_slice(target);
