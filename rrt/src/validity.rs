@@ -35,3 +35,42 @@ impl ValidityChecker for AlwaysValid {
         true
     }
 }
+
+/// A shared checker (one collision model, several planners or threads).
+impl<T: ValidityChecker + ?Sized> ValidityChecker for std::sync::Arc<T> {
+    #[inline]
+    fn is_valid(&self, q: &[f64]) -> bool {
+        (**self).is_valid(q)
+    }
+
+    fn contact(&self, q: &[f64]) -> Option<Contact> {
+        (**self).contact(q)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cspace::SphereWorld;
+    use std::sync::Arc;
+
+    #[test]
+    fn closures_and_shared_checkers() {
+        let w = Arc::new(
+            SphereWorld::new(vec![-1.0; 2], vec![1.0; 2], &[(vec![0.0, 0.0], 0.5)]).unwrap(),
+        );
+        let shared = Arc::clone(&w);
+        assert!(!shared.is_valid(&[0.0, 0.0]));
+        assert_eq!(
+            shared.contact(&[0.0, 0.0]),
+            Some(Contact {
+                body: None,
+                obstacle: Some(0)
+            })
+        );
+        let borrowed = |q: &[f64]| w.is_valid(q);
+        assert!(borrowed.is_valid(&[0.9, 0.9]));
+        assert_eq!(borrowed.contact(&[0.0, 0.0]), None);
+        assert!(AlwaysValid.is_valid(&[f64::NAN]));
+    }
+}
