@@ -186,11 +186,13 @@ fn outside_all<const D: usize>(
 impl ValidityChecker for SphereWorld {
     #[inline]
     fn is_valid(&self, q: &[f64]) -> bool {
-        if !self.in_bounds(q) {
+        if q.len() != self.dim {
             return false;
         }
+        // Spheres first: in cluttered and narrow spaces they reject most states, and the bounds
+        // test is the same AND either way.
         let (c, r) = (&self.centers[..], &self.radii2[..]);
-        match self.dim {
+        let outside = match self.dim {
             1 => outside_all::<1>(c, r, q),
             2 => outside_all::<2>(c, r, q),
             3 => outside_all::<3>(c, r, q),
@@ -200,7 +202,8 @@ impl ValidityChecker for SphereWorld {
             7 => outside_all::<7>(c, r, q),
             8 => outside_all::<8>(c, r, q),
             _ => self.colliding_obstacle(q).is_none(),
-        }
+        };
+        outside && self.in_bounds(q)
     }
 
     fn contact(&self, q: &[f64]) -> Option<Contact> {

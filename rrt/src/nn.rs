@@ -132,19 +132,16 @@ fn soa_kernel_dyn(blocks: &[[f64; LANES]], q: &[f64]) -> (usize, f64) {
 }
 
 /// The lowest state index among the lanes' minima (ties resolve to the first state, as a plain
-/// scan does).
+/// scan does): the smallest distance, then the smallest index holding it.
 #[inline(always)]
 fn reduce_lanes(best: &[f64; LANES], best_block: &[usize; LANES]) -> (usize, f64) {
-    let mut id = best_block[0] * LANES;
-    let mut dist = best[0];
-    for lane in 1..LANES {
+    let dist = best[0].min(best[1]).min(best[2].min(best[3]));
+    let mut id = usize::MAX;
+    for lane in 0..LANES {
         let cand = best_block[lane] * LANES + lane;
-        if best[lane] < dist || (best[lane] <= dist && cand < id) {
-            dist = best[lane];
-            id = cand;
-        }
+        id = if best[lane] <= dist { id.min(cand) } else { id };
     }
-    (id, dist)
+    (if id == usize::MAX { 0 } else { id }, dist)
 }
 
 impl SoaScan {

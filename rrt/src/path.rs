@@ -79,7 +79,10 @@ impl Path {
         self.data.is_empty()
     }
 
-    /// State `i`. # Panics if `i >= len()`.
+    /// State `i`.
+    ///
+    /// # Panics
+    /// If `i >= len()`.
     pub fn state(&self, i: usize) -> &[f64] {
         &self.data[i * self.dim..(i + 1) * self.dim]
     }

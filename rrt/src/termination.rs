@@ -18,12 +18,14 @@ pub trait Termination {
 ///
 /// The clock is read on the first call and then every [`TimeLimit::CLOCK_STRIDE`]th call:
 /// reading it costs about as much as a cheap planner iteration, and the overshoot is a few
-/// iterations (microseconds). Not `Sync` (a `Cell` counts the calls): one per solve.
+/// iterations (microseconds). The call counter is a `Cell`, so a `TimeLimit` is not `Sync`; it
+/// may be reused for several solves (one at a time).
 #[derive(Debug, Clone)]
 pub struct TimeLimit {
     limit: Duration,
     calls: Cell<u32>,
-    expired: Cell<bool>,
+    /// The start of the solve this limit expired for.
+    expired_for: Cell<Option<Instant>>,
 }
 
 impl TimeLimit {
@@ -35,7 +37,7 @@ impl TimeLimit {
         Self {
             limit,
             calls: Cell::new(0),
-            expired: Cell::new(false),
+            expired_for: Cell::new(None),
         }
     }
 
@@ -52,16 +54,17 @@ impl TimeLimit {
 
 impl Termination for TimeLimit {
     #[inline]
-    fn should_stop(&self, started: Instant, _iterations: u64) -> bool {
-        if self.expired.get() {
+    fn should_stop(&self, started: Instant, iterations: u64) -> bool {
+        if self.expired_for.get() == Some(started) {
             return true;
         }
-        let c = self.calls.get();
+        let c = if iterations == 0 { 0 } else { self.calls.get() };
         self.calls.set(c.wrapping_add(1));
         if c.is_multiple_of(Self::CLOCK_STRIDE) && started.elapsed() >= self.limit {
-            self.expired.set(true);
+            self.expired_for.set(Some(started));
+            return true;
         }
-        self.expired.get()
+        false
     }
 }
 
@@ -166,6 +169,11 @@ mod tests {
         assert!(!both.should_stop(now, 2));
         assert!(both.should_stop(now, 3));
         assert!(TimeLimit::seconds(f64::NAN).should_stop(now, 0));
+        // Reusable: an expired limit does not stop a later solve.
+        let t = TimeLimit::new(Duration::from_millis(20));
+        let old = Instant::now() - Duration::from_secs(1);
+        assert!(t.should_stop(old, 0));
+        assert!(!t.should_stop(Instant::now(), 0));
         assert!(!TimeLimit::seconds(1e300).should_stop(now, 0));
     }
 }

@@ -252,8 +252,6 @@ impl<N: NearestNeighbors> Planner for RrtConnect<N> {
         tg.reset();
         ts.add(space, problem.start(), ROOT);
         tg.add(space, problem.goal(), ROOT);
-        let goal = problem.goal();
-        let mut best = (0usize, space.distance(problem.start(), goal));
         let mut iterations = 0u64;
         let mut start_turn = true;
         let mut joined: Option<(usize, usize)> = None;
@@ -280,12 +278,6 @@ impl<N: NearestNeighbors> Planner for RrtConnect<N> {
             if gs != Grow::Trapped {
                 let added = tree.len() - 1;
                 w.target.copy_from_slice(tree.state(added, d));
-                if start_turn {
-                    let dg = space.distance(&w.target, goal);
-                    if dg < best.1 {
-                        best = (added, dg);
-                    }
-                }
                 let mut gc = Grow::Advanced;
                 while gc == Grow::Advanced {
                     gc = grow(
@@ -314,6 +306,7 @@ impl<N: NearestNeighbors> Planner for RrtConnect<N> {
         }
 
         let mut path = Path::new(d);
+        let mut best = (0usize, 0.0);
         let status = match joined {
             Some((s_id, g_id)) => {
                 chain(ts, s_id, d, &mut path);
@@ -327,12 +320,22 @@ impl<N: NearestNeighbors> Planner for RrtConnect<N> {
                 Status::Exact
             }
             None => {
+                // The start-tree state closest to the goal (one scan, after the search).
+                best = ts
+                    .data
+                    .chunks_exact(d)
+                    .map(|s| space.distance(s, problem.goal()))
+                    .enumerate()
+                    .fold(
+                        (0, f64::INFINITY),
+                        |b, (i, x)| if x < b.1 { (i, x) } else { b },
+                    );
                 chain(ts, best.0, d, &mut path);
                 path.reverse();
                 Status::Approximate
             }
         };
-        let goal_distance = if status == Status::Exact { 0.0 } else { best.1 };
+        let goal_distance = best.1;
         let stats = PlanStats {
             iterations,
             start_tree_size: ts.len(),
