@@ -2,14 +2,15 @@
 //! measures time): success rate within a time limit, median / p90 solve time, median validity
 //! checks, tree sizes and path length, per shared C-space problem.
 //!
-//! `cargo run --release -p splice-rrt --example plan_stats -- [SEEDS] [TIME_LIMIT_S] [--simplify]`
+//! `cargo run --release -p splice-rrt --example plan_stats -- [SEEDS] [TIME_LIMIT_S] [--simplify] [--exact]`
+//! (`--exact`: plan with the exact segment-vs-sphere motion validator instead of the discrete rule)
 //! (`PROBLEM=6d_narrow` runs only the problems whose name contains it).
 
 use std::time::Duration;
 
 use splice_rrt::{
-    Planner, ProblemFile, ProblemKind, RrtConnect, RrtConnectParams, Simplifier, SimplifyParams,
-    TimeLimit,
+    MotionValidator, Planner, Problem, ProblemFile, ProblemKind, RealVectorSpace, RrtConnect,
+    RrtConnectParams, Simplifier, SimplifyParams, SphereWorld, TimeLimit, Unconstrained,
 };
 
 fn quantile(v: &mut [f64], q: f64) -> f64 {
@@ -25,6 +26,7 @@ fn quantile(v: &mut [f64], q: f64) -> f64 {
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let simplify = args.iter().any(|a| a == "--simplify");
+    let exact = args.iter().any(|a| a == "--exact");
     let nums: Vec<&String> = args.iter().filter(|a| !a.starts_with("--")).collect();
     let seeds: u64 = nums.first().map(|s| s.parse()).transpose()?.unwrap_or(100);
     let limit: f64 = nums.get(1).map(|s| s.parse()).transpose()?.unwrap_or(1.0);
@@ -43,49 +45,64 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         if file.kind != ProblemKind::Cspace || !file.name.contains(&only) {
             continue;
         }
-        let problem = file.cspace_problem()?;
-        let (mut t, mut checks, mut iters, mut nodes, mut len, mut slen, mut st) =
-            (vec![], vec![], vec![], vec![], vec![], vec![], vec![]);
-        let mut solved = 0;
-        for seed in 1..=seeds {
-            let mut rrt: RrtConnect = RrtConnect::new(RrtConnectParams {
+        if exact {
+            run(&file, &file.cspace_problem_exact()?, seeds, limit, simplify);
+        } else {
+            run(&file, &file.cspace_problem()?, seeds, limit, simplify);
+        }
+    }
+    Ok(())
+}
+
+fn run<M: MotionValidator<RealVectorSpace>>(
+    file: &ProblemFile,
+    problem: &Problem<RealVectorSpace, SphereWorld, Unconstrained, M>,
+    seeds: u64,
+    limit: f64,
+    simplify: bool,
+) {
+    let (mut t, mut checks, mut iters, mut nodes, mut len, mut slen, mut st) =
+        (vec![], vec![], vec![], vec![], vec![], vec![], vec![]);
+    let mut solved = 0;
+    for seed in 1..=seeds {
+        let mut rrt: RrtConnect = RrtConnect::new(RrtConnectParams {
+            seed,
+            ..Default::default()
+        });
+        let Ok(sol) = rrt.solve(problem, TimeLimit::new(Duration::from_secs_f64(limit))) else {
+            continue;
+        };
+        if !sol.is_exact() {
+            continue;
+        }
+        solved += 1;
+        t.push(sol.stats.time.as_secs_f64() * 1e3);
+        checks.push(sol.stats.checks.state_checks as f64);
+        iters.push(sol.stats.iterations as f64);
+        nodes.push((sol.stats.start_tree_size + sol.stats.goal_tree_size) as f64);
+        len.push(sol.path.length(problem.space()));
+        if simplify {
+            let mut path = sol.path.clone();
+            let mut s = Simplifier::new(SimplifyParams {
                 seed,
                 ..Default::default()
             });
-            let sol = rrt.solve(&problem, TimeLimit::new(Duration::from_secs_f64(limit)))?;
-            if !sol.is_exact() {
-                continue;
-            }
-            solved += 1;
-            t.push(sol.stats.time.as_secs_f64() * 1e3);
-            checks.push(sol.stats.checks.state_checks as f64);
-            iters.push(sol.stats.iterations as f64);
-            nodes.push((sol.stats.start_tree_size + sol.stats.goal_tree_size) as f64);
-            len.push(sol.path.length(problem.space()));
-            if simplify {
-                let mut path = sol.path.clone();
-                let mut s = Simplifier::new(SimplifyParams {
-                    seed,
-                    ..Default::default()
-                });
-                let rep = s.simplify(&problem, &mut path);
-                st.push(rep.time.as_secs_f64() * 1e3);
-                slen.push(path.length(problem.space()));
-            }
+            let rep = s.simplify(problem, &mut path);
+            st.push(rep.time.as_secs_f64() * 1e3);
+            slen.push(path.length(problem.space()));
         }
-        println!(
-            "{},{seeds},{solved},{:.4},{:.4},{:.4},{:.0},{:.0},{:.0},{:.3},{:.3},{:.4}",
-            file.name,
-            quantile(&mut t, 0.5),
-            quantile(&mut t, 0.9),
-            quantile(&mut t, 1.0),
-            quantile(&mut checks, 0.5),
-            quantile(&mut iters, 0.5),
-            quantile(&mut nodes, 0.5),
-            quantile(&mut len, 0.5),
-            quantile(&mut slen, 0.5),
-            quantile(&mut st, 0.5),
-        );
     }
-    Ok(())
+    println!(
+        "{},{seeds},{solved},{:.4},{:.4},{:.4},{:.0},{:.0},{:.0},{:.3},{:.3},{:.4}",
+        file.name,
+        quantile(&mut t, 0.5),
+        quantile(&mut t, 0.9),
+        quantile(&mut t, 1.0),
+        quantile(&mut checks, 0.5),
+        quantile(&mut iters, 0.5),
+        quantile(&mut nodes, 0.5),
+        quantile(&mut len, 0.5),
+        quantile(&mut slen, 0.5),
+        quantile(&mut st, 0.5),
+    );
 }
