@@ -6,4 +6,5 @@ mod constrained;
 mod files;
 mod laws;
 mod planning;
+mod regressions;
 mod simplify;
