@@ -10,7 +10,7 @@ use crate::constraint::Constraint;
 use crate::defaults;
 use crate::error::{PlanError, Result};
 use crate::motion::{CheckStats, MotionValidator};
-use crate::nn::{KdTree, NearestNeighbors};
+use crate::nn::{NearestNeighbors, SoaScan};
 use crate::path::Path;
 use crate::problem::Problem;
 use crate::space::StateSpace;
@@ -36,6 +36,11 @@ pub struct RrtConnectParams {
 /// the edge that joins the trees is checked like every other, and on timeout the path to the
 /// start-tree state closest to the goal is returned as an approximate solution.
 ///
+/// The default nearest-neighbour structure is [`SoaScan`], a linear scan vectorised across
+/// states: RRT-Connect's trees on the shared problems stay small (a median of 7–70 states), and
+/// the `nearest_neighbour` bench shows the scan ahead of the kd-tree in 7-D up to 4096 states;
+/// [`KdTree`](crate::KdTree) is there for large trees in low dimensions.
+///
 /// Generic over the nearest-neighbour structure `N` and, per solve, over the problem's types,
 /// so the inner loop is monomorphised: no virtual calls, and no allocation beyond the trees'
 /// amortised growth (their buffers are kept between solves).
@@ -53,7 +58,7 @@ pub struct RrtConnectParams {
 /// assert_eq!(sol.path.check(&problem), Ok(()));
 /// ```
 #[derive(Debug, Clone)]
-pub struct RrtConnect<N = KdTree> {
+pub struct RrtConnect<N = SoaScan> {
     params: RrtConnectParams,
     rng: ChaCha8Rng,
     trees: [Tree<N>; 2],
@@ -110,7 +115,7 @@ struct Work {
     stats: CheckStats,
 }
 
-impl RrtConnect<KdTree> {
+impl RrtConnect<SoaScan> {
     /// A planner with the given settings and the default nearest-neighbour structure.
     pub fn new(params: RrtConnectParams) -> Self {
         Self::with_nn(params)
@@ -187,12 +192,11 @@ where
 {
     let space = problem.space();
     let d = space.dimension();
-    let near_id = tree.nn.nearest(space, &tree.data, target);
+    let (near_id, dist2) = tree.nn.nearest_with_distance(space, &tree.data, target);
     let near = &tree.data[near_id * d..(near_id + 1) * d];
-    let dist = space.distance(near, target);
     let mut reach = true;
-    if dist > range {
-        space.interpolate(near, target, range / dist, new);
+    if dist2 > range * range {
+        space.interpolate(near, target, range / dist2.sqrt(), new);
         reach = false;
     } else {
         new.copy_from_slice(target);
@@ -248,8 +252,6 @@ impl<N: NearestNeighbors> Planner for RrtConnect<N> {
         tg.reset();
         ts.add(space, problem.start(), ROOT);
         tg.add(space, problem.goal(), ROOT);
-        let goal = problem.goal();
-        let mut best = (0usize, space.distance(problem.start(), goal));
         let mut iterations = 0u64;
         let mut start_turn = true;
         let mut joined: Option<(usize, usize)> = None;
@@ -276,12 +278,6 @@ impl<N: NearestNeighbors> Planner for RrtConnect<N> {
             if gs != Grow::Trapped {
                 let added = tree.len() - 1;
                 w.target.copy_from_slice(tree.state(added, d));
-                if start_turn {
-                    let dg = space.distance(&w.target, goal);
-                    if dg < best.1 {
-                        best = (added, dg);
-                    }
-                }
                 let mut gc = Grow::Advanced;
                 while gc == Grow::Advanced {
                     gc = grow(
@@ -310,6 +306,7 @@ impl<N: NearestNeighbors> Planner for RrtConnect<N> {
         }
 
         let mut path = Path::new(d);
+        let mut best = (0usize, 0.0);
         let status = match joined {
             Some((s_id, g_id)) => {
                 chain(ts, s_id, d, &mut path);
@@ -323,12 +320,22 @@ impl<N: NearestNeighbors> Planner for RrtConnect<N> {
                 Status::Exact
             }
             None => {
+                // The start-tree state closest to the goal (one scan, after the search).
+                best = ts
+                    .data
+                    .chunks_exact(d)
+                    .map(|s| space.distance(s, problem.goal()))
+                    .enumerate()
+                    .fold(
+                        (0, f64::INFINITY),
+                        |b, (i, x)| if x < b.1 { (i, x) } else { b },
+                    );
                 chain(ts, best.0, d, &mut path);
                 path.reverse();
                 Status::Approximate
             }
         };
-        let goal_distance = if status == Status::Exact { 0.0 } else { best.1 };
+        let goal_distance = best.1;
         let stats = PlanStats {
             iterations,
             start_tree_size: ts.len(),
