@@ -2,6 +2,8 @@
 
 use clap::{Parser, Subcommand};
 
+mod fk_cmd;
+
 /// Teach a robot arm a skill from demonstrations and reproduce it in new scenes.
 #[derive(Debug, Parser)]
 #[command(name = "splice", version, about)]
@@ -11,11 +13,16 @@ struct Cli {
 }
 
 #[derive(Debug, Subcommand)]
-enum Command {}
+enum Command {
+    /// Forward kinematics: tool pose (and with --frames every link frame) at a configuration.
+    Fk(fk_cmd::FkArgs),
+}
 
 fn main() -> std::process::ExitCode {
     let cli = Cli::parse();
-    let result: anyhow::Result<()> = match cli.command {};
+    let result: anyhow::Result<()> = match cli.command {
+        Command::Fk(args) => fk_cmd::run(&args),
+    };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(err) => {
