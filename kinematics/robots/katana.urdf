@@ -7,7 +7,7 @@
   <link name="katana_base_link">
     <collision>
       <origin xyz="0.0 0.0 0.08" rpy="0 0 0"/>
-      <geometry><capsule radius="0.075" length="0.04"/></geometry>
+      <geometry><cylinder radius="0.075" length="0.14"/></geometry>
     </collision>
   </link>
   <link name="katana_motor1_pan_link">

@@ -31,7 +31,7 @@ use crate::chain::{SerialChain, pose_from_xyz_rpy};
 use crate::error::{KinError, Result};
 use crate::joint::{DhConvention, DhRow, Joint, JointLimit};
 use crate::kinematics::Kinematics;
-use crate::shape::LinkShape;
+use crate::shape::{LinkShape, Primitive};
 
 /// A serial chain with collision shapes per body and the body pairs excluded from self-collision.
 #[derive(Debug, Clone, PartialEq)]
@@ -244,15 +244,23 @@ fn katana_model() -> Result<Robot> {
         katana_tool(),
         "katana_gripper_tool_frame",
     )?;
-    // The upper arm starts right above the base column at the shoulder: they touch in the model.
+    // At joint 2's lower limit the upper arm dips onto the base column: they touch in the model.
     Robot::new("katana", chain, katana_shapes(), vec![(0, 2)])
 }
 
 /// Enclosing capsules of the Katana, per body (link frames of the URDF).
 pub(crate) fn katana_shapes() -> Vec<LinkShape> {
     vec![
-        // Base column up to the pan housing.
-        LinkShape::capsule_between(0, [0.0, 0.0, 0.06], [0.0, 0.0, 0.10], 0.075),
+        // Base column up to the pan housing: a flat-bottomed cylinder, z in [0.01, 0.15], so a
+        // table at z = 0 does not touch it.
+        LinkShape {
+            body: 0,
+            shape: Primitive::Cylinder {
+                radius: 0.075,
+                half_length: 0.07,
+            },
+            pose: Isometry3::translation(0.0, 0.0, 0.08),
+        },
         // Pan housing around the shoulder (joint 2 axis at the link-1 origin).
         LinkShape::capsule_between(1, [0.0, 0.0, -0.07], [0.0, 0.0, 0.0], 0.06),
         // Upper arm, shoulder to elbow along local x.

@@ -131,7 +131,10 @@ fn builtins_are_free_at_home_and_urdf_allowed_pairs_match() {
     assert!(p.is_free(&splice_kinematics::robot::PANDA_READY));
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("robots/katana.urdf");
     let urdf = load_urdf(&path, &UrdfOptions::default()).unwrap().robot;
-    let urdf = urdf.allow_pairs_touching_at(&[0.0; 5]).unwrap();
+    // At the lower limit of joint 2 the upper arm dips onto the base column.
+    let urdf = urdf
+        .allow_pairs_touching_at(&[0.0, -0.135228, 0.0, 0.0, 0.0])
+        .unwrap();
     assert_eq!(urdf.allowed_pairs, Robot::katana().allowed_pairs);
 }
 

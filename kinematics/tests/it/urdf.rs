@@ -21,14 +21,18 @@ fn shipped(name: &str) -> Robot {
     m.robot
 }
 
-/// End points of a capsule's segment in its body frame (orientation about the axis is free).
+/// End points of a capsule's (or cylinder's) axis segment in its body frame (orientation about the axis is free).
 fn segment(s: &splice_kinematics::LinkShape) -> (usize, Point3<f64>, Point3<f64>, f64) {
-    let Primitive::Capsule {
+    let (Primitive::Capsule {
         radius,
         half_length,
-    } = s.shape
+    }
+    | Primitive::Cylinder {
+        radius,
+        half_length,
+    }) = s.shape
     else {
-        panic!("capsules only")
+        panic!("capsules and cylinders only")
     };
     let a = s.pose * Point3::from(Vector3::z() * half_length);
     let b = s.pose * Point3::from(-Vector3::z() * half_length);
