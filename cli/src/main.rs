@@ -3,6 +3,7 @@
 use clap::{Parser, Subcommand};
 
 mod plan_cmd;
+mod fk_cmd;
 
 /// Teach a robot arm a skill from demonstrations and reproduce it in new scenes.
 #[derive(Debug, Parser)]
@@ -16,12 +17,15 @@ struct Cli {
 enum Command {
     /// Solve a planning problem (JSON) with RRT-Connect.
     Plan(plan_cmd::PlanArgs),
+    /// Forward kinematics: tool pose (and with --frames every link frame) at a configuration.
+    Fk(fk_cmd::FkArgs),
 }
 
 fn main() -> std::process::ExitCode {
     let cli = Cli::parse();
     let result: anyhow::Result<()> = match cli.command {
         Command::Plan(args) => plan_cmd::run(&args),
+        Command::Fk(args) => fk_cmd::run(&args),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

@@ -4,8 +4,9 @@ use std::path::PathBuf;
 
 use anyhow::{Context, bail};
 use splice_rrt::{
-    PlanStats, Planner, ProblemFile, ProblemKind, RrtConnect, RrtConnectParams, Simplifier,
-    SimplifyParams, SimplifyReport, TimeLimit,
+    DiscreteMotionValidator, PlanStats, Planner, Problem, ProblemFile, ProblemKind,
+    RealVectorSpace, RrtConnect, RrtConnectParams, Simplifier, SimplifyParams, SimplifyReport,
+    TimeLimit, Unconstrained, ValidityChecker,
 };
 
 /// Arguments of `splice plan`.
@@ -51,21 +52,32 @@ pub(crate) fn run(args: &PlanArgs) -> anyhow::Result<()> {
         .with_context(|| format!("cannot read {}", args.file.display()))?;
     let file =
         ProblemFile::from_json_str(&text).with_context(|| format!("{}", args.file.display()))?;
-    if file.kind == ProblemKind::Robot {
-        bail!(
-            "{}: `{}` is a robot problem; robot problems need the hybrid crate (not wired into `splice plan` yet)",
-            args.file.display(),
-            file.name
-        );
+    match file.kind {
+        ProblemKind::Cspace => {
+            let problem = file
+                .cspace_problem()
+                .with_context(|| format!("{}", args.file.display()))?;
+            solve_and_report(args, &file.name, &problem)
+        }
+        ProblemKind::Robot => {
+            let problem = splice_hybrid::robot_problem(&file)
+                .with_context(|| format!("{}", args.file.display()))?;
+            solve_and_report(args, &file.name, &problem)
+        }
     }
-    let problem = file
-        .cspace_problem()
-        .with_context(|| format!("{}", args.file.display()))?;
+}
+
+/// Solves, optionally simplifies, and prints; the same for C-space and robot problems.
+fn solve_and_report<V: ValidityChecker>(
+    args: &PlanArgs,
+    name: &str,
+    problem: &Problem<RealVectorSpace, V, Unconstrained, DiscreteMotionValidator>,
+) -> anyhow::Result<()> {
     let mut planner = RrtConnect::new(RrtConnectParams {
         seed: args.seed,
         ..Default::default()
     });
-    let solution = planner.solve(&problem, TimeLimit::seconds(args.time_limit))?;
+    let solution = planner.solve(problem, TimeLimit::seconds(args.time_limit))?;
     let mut path = solution.path.clone();
     let mut time_s = solution.stats.time.as_secs_f64();
     let simplify = (args.simplify && solution.is_exact()).then(|| {
@@ -73,12 +85,12 @@ pub(crate) fn run(args: &PlanArgs) -> anyhow::Result<()> {
             seed: args.seed,
             ..Default::default()
         })
-        .simplify(&problem, &mut path);
+        .simplify(problem, &mut path);
         time_s += rep.time.as_secs_f64();
         rep
     });
     let out = Output {
-        problem: &file.name,
+        problem: name,
         solved: solution.is_exact(),
         time_s,
         length: path.length(problem.space()),

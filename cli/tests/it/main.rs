@@ -1,3 +1,6 @@
 //! Integration tests of the `splice` binary.
 
 mod plan;
+//! Integration tests of the `splice` binary (one test binary).
+
+mod fk;

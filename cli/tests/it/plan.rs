@@ -70,15 +70,36 @@ fn human_output_says_solved() {
 }
 
 #[test]
-fn robot_problems_are_refused_with_a_clear_message() {
-    let out = splice(&["plan", &problem("robot_panda_sphere_cage")]);
+fn robot_problems_are_planned_with_the_builtin_robot() {
+    let out = splice(&["plan", &problem("robot_panda_sphere_cage"), "--seed", "2", "--json"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["solved"], true);
+    let path = v["path"].as_array().unwrap();
+    assert_eq!(path[0].as_array().unwrap().len(), 7);
+    assert_eq!(path[0][3].as_f64().unwrap(), -2.356);
+}
+
+#[test]
+fn robot_start_in_collision_names_link_and_obstacle() {
+    let text = std::fs::read_to_string(problem("robot_panda_sphere_cage")).unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    v["start"] = serde_json::json!([0.0, 1.0, 0.0, -1.2, 0.0, 2.0, 0.785]);
+    let dir = std::env::temp_dir().join(format!("splice-plan-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("bad_start.json");
+    std::fs::write(&file, v.to_string()).unwrap();
+    let out = splice(&["plan", file.to_str().unwrap()]);
     assert!(!out.status.success());
     let err = String::from_utf8(out.stderr).unwrap();
-    assert!(
-        err.contains("robot problems need the hybrid crate"),
-        "{err}"
-    );
+    assert!(err.contains("start configuration is in collision"), "{err}");
+    assert!(err.contains("touches obstacle `sphere"), "{err}");
     assert!(out.stdout.is_empty());
+    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
