@@ -1,6 +1,4 @@
-//! Integration tests of the `splice` binary.
-
-mod plan;
 //! Integration tests of the `splice` binary (one test binary).
 
 mod fk;
+mod plan;
