@@ -15,8 +15,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use splice_hybrid::{robot_problem, upright_constraint};
 use splice_kinematics::Robot;
 use splice_rrt::{
-    Constraint, IterationLimit, Planner, ProblemFile, RrtConnect, RrtConnectParams,
-    ValidityChecker,
+    Constraint, IterationLimit, Planner, ProblemFile, RrtConnect, RrtConnectParams, ValidityChecker,
 };
 
 const CAGE: &str = include_str!("../../hybrid/tests/problems/robot_panda_sphere_cage.json");

@@ -2,8 +2,8 @@
 
 use clap::{Parser, Subcommand};
 
-mod plan_cmd;
 mod fk_cmd;
+mod plan_cmd;
 
 /// Teach a robot arm a skill from demonstrations and reproduce it in new scenes.
 #[derive(Debug, Parser)]

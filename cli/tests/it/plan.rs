@@ -71,7 +71,13 @@ fn human_output_says_solved() {
 
 #[test]
 fn robot_problems_are_planned_with_the_builtin_robot() {
-    let out = splice(&["plan", &problem("robot_panda_sphere_cage"), "--seed", "2", "--json"]);
+    let out = splice(&[
+        "plan",
+        &problem("robot_panda_sphere_cage"),
+        "--seed",
+        "2",
+        "--json",
+    ]);
     assert!(
         out.status.success(),
         "{}",

@@ -1,0 +1,51 @@
+//! Planning statistics on the shared robot problems: success within a time limit, median and p90
+//! solve time, checks, path length, over many seeds (criterion only measures time).
+//!
+//! ```sh
+//! cargo run --release -p splice-hybrid --example robot_plan_stats -- [SEEDS=100] [LIMIT_S=1]
+//! ```
+
+use splice_hybrid::robot_problem;
+use splice_rrt::{Planner, ProblemFile, RrtConnect, RrtConnectParams, TimeLimit};
+
+const CAGE: &str = include_str!("../tests/problems/robot_panda_sphere_cage.json");
+
+fn quantile(mut v: Vec<f64>, q: f64) -> f64 {
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    v.sort_by(f64::total_cmp);
+    v[((v.len() - 1) as f64 * q).round() as usize]
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let seeds: u64 = args.first().map(|s| s.parse()).transpose()?.unwrap_or(100);
+    let limit: f64 = args.get(1).map(|s| s.parse()).transpose()?.unwrap_or(1.0);
+    let file = ProblemFile::from_json_str(CAGE)?;
+    let problem = robot_problem(&file)?;
+    let (mut times, mut checks, mut lengths, mut solved) = (vec![], vec![], vec![], 0);
+    for seed in 0..seeds {
+        let mut planner: RrtConnect = RrtConnect::new(RrtConnectParams {
+            seed,
+            ..Default::default()
+        });
+        let s = planner.solve(&problem, TimeLimit::seconds(limit))?;
+        if s.is_exact() {
+            solved += 1;
+            times.push(s.stats.time.as_secs_f64() * 1e3);
+            checks.push(s.stats.checks.state_checks as f64);
+            lengths.push(s.path.length(problem.space()));
+        }
+    }
+    println!("problem,seeds,solved,median_ms,p90_ms,median_state_checks,median_length");
+    println!(
+        "{},{seeds},{solved},{:.4},{:.4},{:.0},{:.3}",
+        file.name,
+        quantile(times.clone(), 0.5),
+        quantile(times, 0.9),
+        quantile(checks, 0.5),
+        quantile(lengths, 0.5)
+    );
+    Ok(())
+}
