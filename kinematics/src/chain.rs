@@ -15,6 +15,9 @@ use crate::frame::{Frame, rotation_z_to};
 use crate::joint::{DhConvention, DhRow, Joint, JointKind, JointLimit};
 use crate::kinematics::Kinematics;
 
+/// Entries within this of 0 or ±1 make a rotation a signed permutation (cos(π/2) ≈ 6e-17).
+const PERM_TOL: f64 = 1e-15;
+
 /// Motion of an actuated joint about/along the internal z axis.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum Motion {
@@ -30,6 +33,9 @@ pub(crate) struct JointData {
     /// From this internal frame to the reported link frame.
     pub(crate) link: Frame,
     pub(crate) link_identity: bool,
+    /// `pre`'s rotation as a signed permutation, when it is one (the usual case for URDF rpy in
+    /// multiples of π/2 and DH twists of 0, ±π/2, π): composition then needs no multiplications.
+    pub(crate) pre_perm: Option<[(usize, f64); 3]>,
 }
 
 /// An immutable serial chain of revolute and prismatic joints.
@@ -114,6 +120,7 @@ impl SerialChain {
             let pre = acc.mul(&align);
             let link = align.inverse();
             out.push(JointData {
+                pre_perm: pre.as_signed_permutation(PERM_TOL),
                 pre,
                 motion: if j.kind == JointKind::Revolute {
                     Motion::Revolute
@@ -213,6 +220,7 @@ impl SerialChain {
             acc = acc.mul(&pre);
             let Some(motion) = motion else { continue };
             joints.push(JointData {
+                pre_perm: acc.as_signed_permutation(PERM_TOL),
                 pre: acc,
                 motion,
                 link_identity: post.is_identity(0.0),
@@ -331,10 +339,13 @@ impl SerialChain {
     pub(crate) fn walk<F: FnMut(usize, &Frame)>(&self, q: &[f64], mut f: F) -> Frame {
         let mut cur = Frame::IDENTITY;
         for (i, (j, &qi)) in self.joints.iter().zip(q).enumerate() {
-            let base = cur.mul(&j.pre);
+            let base = match &j.pre_perm {
+                Some(perm) => cur.mul_perm(perm, &j.pre.p),
+                None => cur.mul(&j.pre),
+            };
             cur = match j.motion {
                 Motion::Revolute => {
-                    let (s, c) = qi.sin_cos();
+                    let (s, c) = crate::trig::sin_cos(qi);
                     base.rot_z(c, s)
                 }
                 Motion::Prismatic => base.trans_z(qi),

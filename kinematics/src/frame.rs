@@ -25,6 +25,36 @@ impl Frame {
         }
     }
 
+    /// `self * P` for a rotation `P` that is a signed permutation (column j of `P` is
+    /// `sign_j · e_{idx_j}`), plus the translation `t`: no multiplications for the rotation.
+    #[inline(always)]
+    pub(crate) fn mul_perm(&self, perm: &[(usize, f64); 3], t: &Vector3<f64>) -> Frame {
+        let col = |j: usize| self.r.column(perm[j].0) * perm[j].1;
+        Frame {
+            r: Matrix3::from_columns(&[col(0), col(1), col(2)]),
+            p: self.r * t + self.p,
+        }
+    }
+
+    /// If the rotation is a signed permutation (up to `tol`), its columns as (index, sign).
+    pub(crate) fn as_signed_permutation(&self, tol: f64) -> Option<[(usize, f64); 3]> {
+        let mut out = [(0usize, 1.0f64); 3];
+        for (j, o) in out.iter_mut().enumerate() {
+            let c = self.r.column(j);
+            let (i, v) = c
+                .iter()
+                .enumerate()
+                .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))?;
+            if (v.abs() - 1.0).abs() > tol
+                || c.iter().enumerate().any(|(k, x)| k != i && x.abs() > tol)
+            {
+                return None;
+            }
+            *o = (i, v.signum());
+        }
+        Some(out)
+    }
+
     /// `self * Rz(angle)` given cos and sin.
     #[inline(always)]
     pub(crate) fn rot_z(&self, c: f64, s: f64) -> Frame {

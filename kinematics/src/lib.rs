@@ -17,6 +17,7 @@ pub mod kinematics;
 pub mod pinv;
 pub mod robot;
 pub mod shape;
+pub(crate) mod trig;
 pub mod urdf;
 
 pub use chain::SerialChain;
