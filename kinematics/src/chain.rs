@@ -6,7 +6,7 @@
 //! joint costs one 3×3 product plus a cheap z rotation, and the Jacobian columns are read off the
 //! internal frames' z axes.
 
-use nalgebra::{Isometry3, Matrix3, Matrix6xX, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Matrix3, Matrix3xX, Matrix6xX, Translation3, UnitQuaternion, Vector3};
 
 use crate::Pose;
 use crate::defaults::MAX_DOF;
@@ -443,6 +443,32 @@ impl Kinematics for SerialChain {
             col[3] = ang.x;
             col[4] = ang.y;
             col[5] = ang.z;
+        }
+        Ok(tool.to_iso())
+    }
+
+    fn position_jacobian_into(&self, q: &[f64], out: &mut Matrix3xX<f64>) -> Result<Pose> {
+        self.validate(q)?;
+        let n = self.joints.len();
+        if out.ncols() != n {
+            return Err(KinError::BufferSize {
+                what: "position jacobian columns",
+                expected: n,
+                got: out.ncols(),
+            });
+        }
+        let mut z = [Vector3::zeros(); MAX_DOF];
+        let mut o = [Vector3::zeros(); MAX_DOF];
+        let tool = self.walk(q, |i, f| {
+            z[i] = f.r.column(2).into_owned();
+            o[i] = f.p;
+        });
+        for (i, j) in self.joints.iter().enumerate() {
+            let lin = match j.motion {
+                Motion::Revolute => z[i].cross(&(tool.p - o[i])),
+                Motion::Prismatic => z[i],
+            };
+            out.set_column(i, &lin);
         }
         Ok(tool.to_iso())
     }

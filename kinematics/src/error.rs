@@ -22,6 +22,16 @@ pub enum KinError {
         /// The value itself.
         value: f64,
     },
+    /// An entry of a matrix or vector operand is NaN or infinite.
+    #[error("{what}: entry {index} is not finite ({value})")]
+    NonFiniteInput {
+        /// Which operand.
+        what: &'static str,
+        /// Index of the entry (column-major for matrices).
+        index: usize,
+        /// The value itself.
+        value: f64,
+    },
     /// A joint value lies outside the joint's limits (only reported when limits are enforced).
     #[error("joint {joint} value {value} is outside its limits [{lo}, {hi}]")]
     OutOfLimits {

@@ -36,10 +36,10 @@ pub struct GaussianStep {
     pub cov: DMatrix<f64>,
 }
 
-fn check_finite(it: impl Iterator<Item = f64>) -> Result<()> {
+fn check_finite(what: &'static str, it: impl Iterator<Item = f64>) -> Result<()> {
     for (index, value) in it.enumerate() {
         if !value.is_finite() {
-            return Err(KinError::NonFinite { index, value });
+            return Err(KinError::NonFiniteInput { what, index, value });
         }
     }
     Ok(())
@@ -61,7 +61,7 @@ fn spd_inverse(a: &DMatrix<f64>, what: &'static str) -> Result<DMatrix<f64>> {
 ///
 /// # Errors
 /// [`KinError::ShapeMismatch`] naming the operand whose size does not fit,
-/// [`KinError::NonFinite`], and [`KinError::NotPositiveDefinite`] naming the covariance (or the
+/// [`KinError::NonFiniteInput`] naming the operand, and [`KinError::NotPositiveDefinite`] naming the covariance (or the
 /// information matrix Λ) that is not SPD.
 ///
 /// # Examples
@@ -99,11 +99,11 @@ pub fn fuse_joint_task(input: &FusionInput<'_>) -> Result<GaussianStep> {
     shape("task covariance columns", m, input.task_cov.ncols())?;
     shape("jacobian rows", m, input.jacobian.nrows())?;
     shape("jacobian columns", n, input.jacobian.ncols())?;
-    check_finite(input.joint_mean.iter().copied())?;
-    check_finite(input.joint_cov.iter().copied())?;
-    check_finite(input.task_mean.iter().copied())?;
-    check_finite(input.task_cov.iter().copied())?;
-    check_finite(input.jacobian.iter().copied())?;
+    check_finite("joint mean", input.joint_mean.iter().copied())?;
+    check_finite("joint covariance", input.joint_cov.iter().copied())?;
+    check_finite("task mean", input.task_mean.iter().copied())?;
+    check_finite("task covariance", input.task_cov.iter().copied())?;
+    check_finite("jacobian", input.jacobian.iter().copied())?;
     let pq = spd_inverse(input.joint_cov, "joint covariance")?;
     let px = spd_inverse(input.task_cov, "task covariance")?;
     let jt_px = input.jacobian.transpose() * &px;

@@ -60,6 +60,25 @@ pub trait Kinematics: Send + Sync {
         Ok(j.fixed_rows::<3>(0).into_owned())
     }
 
+    /// Position Jacobian (3 × dof) into `out`; returns the tool pose. The default allocates a
+    /// 6 × dof temporary; [`crate::SerialChain`] overrides it allocation-free.
+    ///
+    /// # Errors
+    /// As [`Kinematics::forward`], plus [`KinError::BufferSize`].
+    fn position_jacobian_into(&self, q: &[f64], out: &mut Matrix3xX<f64>) -> Result<Pose> {
+        if out.ncols() != self.dof() {
+            return Err(KinError::BufferSize {
+                what: "position jacobian columns",
+                expected: self.dof(),
+                got: out.ncols(),
+            });
+        }
+        let mut j = Matrix6xX::zeros(self.dof());
+        let pose = self.jacobian_into(q, &mut j)?;
+        out.copy_from(&j.fixed_rows::<3>(0));
+        Ok(pose)
+    }
+
     /// All link frames, allocating the result (see [`Kinematics::frames_into`]).
     ///
     /// # Errors

@@ -51,8 +51,8 @@ pub struct DampedPinv {
 /// Jacobian), via the SVD.
 ///
 /// # Errors
-/// [`KinError::ShapeMismatch`] for an empty matrix, [`KinError::NonFinite`] (index in
-/// column-major order) for NaN/∞ entries, [`KinError::InvalidModel`] for invalid parameters.
+/// [`KinError::ShapeMismatch`] for an empty matrix,
+/// [`KinError::NonFiniteInput`] (index in column-major order) for NaN/∞ entries, [`KinError::InvalidModel`] for invalid parameters.
 ///
 /// # Examples
 /// ```
@@ -77,7 +77,11 @@ pub fn damped_pinv<R: Dim, C: Dim, S: Storage<f64, R, C>>(
         });
     }
     if let Some((index, &value)) = j.iter().enumerate().find(|(_, x)| !x.is_finite()) {
-        return Err(KinError::NonFinite { index, value });
+        return Err(KinError::NonFiniteInput {
+            what: "matrix to invert",
+            index,
+            value,
+        });
     }
     let valid = |x: f64| x.is_finite() && x >= 0.0;
     if !valid(params.singular_region) || !valid(params.max_damping) || !valid(params.rank_tol) {

@@ -1,5 +1,6 @@
 //! Integration tests of splice-kinematics (one binary).
 
+mod alloc;
 mod chain;
 mod collision;
 mod fusion;

@@ -77,7 +77,7 @@ fn pinv_rejects_bad_input() {
     let j = DMatrix::from_row_slice(1, 2, &[1.0, f64::NAN]);
     assert!(matches!(
         damped_pinv(&j, &PinvParams::default()),
-        Err(KinError::NonFinite { index: 1, .. })
+        Err(KinError::NonFiniteInput { index: 1, .. })
     ));
     let empty = DMatrix::<f64>::zeros(0, 3);
     assert!(matches!(
