@@ -339,16 +339,17 @@ impl SerialChain {
     pub(crate) fn walk<F: FnMut(usize, &Frame)>(&self, q: &[f64], mut f: F) -> Frame {
         let mut cur = Frame::IDENTITY;
         for (i, (j, &qi)) in self.joints.iter().zip(q).enumerate() {
-            let base = match &j.pre_perm {
-                Some(perm) => cur.mul_perm(perm, &j.pre.p),
-                None => cur.mul(&j.pre),
-            };
-            cur = match j.motion {
-                Motion::Revolute => {
+            cur = match (j.motion, &j.pre_perm) {
+                (Motion::Revolute, Some(perm)) => {
                     let (s, c) = crate::trig::sin_cos(qi);
-                    base.rot_z(c, s)
+                    cur.mul_perm_rot_z(perm, &j.pre.p, c, s)
                 }
-                Motion::Prismatic => base.trans_z(qi),
+                (Motion::Revolute, None) => {
+                    let (s, c) = crate::trig::sin_cos(qi);
+                    cur.mul(&j.pre).rot_z(c, s)
+                }
+                (Motion::Prismatic, Some(perm)) => cur.mul_perm(perm, &j.pre.p).trans_z(qi),
+                (Motion::Prismatic, None) => cur.mul(&j.pre).trans_z(qi),
             };
             f(i, &cur);
         }

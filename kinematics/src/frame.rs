@@ -17,22 +17,85 @@ impl Frame {
         p: Vector3::new(0.0, 0.0, 0.0),
     };
 
+    /// `self * o`, written out element by element (nalgebra's generic product does not fully
+    /// unroll for 3 × 3 and dominated the FK time).
     #[inline(always)]
     pub(crate) fn mul(&self, o: &Frame) -> Frame {
-        Frame {
-            r: self.r * o.r,
-            p: self.r * o.p + self.p,
+        let a = &self.r.data.0; // column-major: a[col][row]
+        let b = &o.r.data.0;
+        let mut c = [[0.0; 3]; 3];
+        for j in 0..3 {
+            for i in 0..3 {
+                c[j][i] = a[0][i] * b[j][0] + a[1][i] * b[j][1] + a[2][i] * b[j][2];
+            }
         }
+        Frame {
+            r: Matrix3::from_data(nalgebra::ArrayStorage(c)),
+            p: self.apply(&o.p),
+        }
+    }
+
+    /// `r * v + p`.
+    #[inline(always)]
+    pub(crate) fn apply(&self, v: &Vector3<f64>) -> Vector3<f64> {
+        let a = &self.r.data.0;
+        let (x, y, z) = (v.x, v.y, v.z);
+        Vector3::new(
+            a[0][0] * x + a[1][0] * y + a[2][0] * z + self.p.x,
+            a[0][1] * x + a[1][1] * y + a[2][1] * z + self.p.y,
+            a[0][2] * x + a[1][2] * y + a[2][2] * z + self.p.z,
+        )
     }
 
     /// `self * P` for a rotation `P` that is a signed permutation (column j of `P` is
     /// `sign_j · e_{idx_j}`), plus the translation `t`: no multiplications for the rotation.
     #[inline(always)]
     pub(crate) fn mul_perm(&self, perm: &[(usize, f64); 3], t: &Vector3<f64>) -> Frame {
-        let col = |j: usize| self.r.column(perm[j].0) * perm[j].1;
+        let a = &self.r.data.0;
+        let col = |j: usize| {
+            let (k, s) = perm[j];
+            [a[k][0] * s, a[k][1] * s, a[k][2] * s]
+        };
         Frame {
-            r: Matrix3::from_columns(&[col(0), col(1), col(2)]),
-            p: self.r * t + self.p,
+            r: Matrix3::from_data(nalgebra::ArrayStorage([col(0), col(1), col(2)])),
+            p: self.apply(t),
+        }
+    }
+
+    /// `self * P * Rz(θ)` for a signed permutation `P` (see [`Frame::mul_perm`]) and translation
+    /// `t` applied before the rotation, with the signs folded into the cos/sin coefficients so
+    /// the rotation's dependency chain is one multiply and one add per element.
+    #[inline(always)]
+    pub(crate) fn mul_perm_rot_z(
+        &self,
+        perm: &[(usize, f64); 3],
+        t: &Vector3<f64>,
+        c: f64,
+        s: f64,
+    ) -> Frame {
+        let a = &self.r.data.0;
+        let ((k0, s0), (k1, s1), (k2, s2)) = (perm[0], perm[1], perm[2]);
+        let (x0, x1, x2) = (&a[k0], &a[k1], &a[k2]);
+        let (u0, v0) = (s0 * c, s1 * s);
+        let (u1, v1) = (s1 * c, s0 * s);
+        let n0 = [
+            x0[0] * u0 + x1[0] * v0,
+            x0[1] * u0 + x1[1] * v0,
+            x0[2] * u0 + x1[2] * v0,
+        ];
+        let n1 = [
+            x1[0] * u1 - x0[0] * v1,
+            x1[1] * u1 - x0[1] * v1,
+            x1[2] * u1 - x0[2] * v1,
+        ];
+        let n2 = if s2 < 0.0 {
+            [-x2[0], -x2[1], -x2[2]]
+        } else {
+            *x2
+        };
+        Frame {
+            r: Matrix3::from_data(nalgebra::ArrayStorage([n0, n1, n2])),
+            p: self.apply(t),
         }
     }
 
@@ -58,12 +121,19 @@ impl Frame {
     /// `self * Rz(angle)` given cos and sin.
     #[inline(always)]
     pub(crate) fn rot_z(&self, c: f64, s: f64) -> Frame {
-        let c0 = self.r.column(0).into_owned();
-        let c1 = self.r.column(1).into_owned();
-        let n0 = c0 * c + c1 * s;
-        let n1 = c1 * c - c0 * s;
+        let a = &self.r.data.0;
+        let n0 = [
+            a[0][0] * c + a[1][0] * s,
+            a[0][1] * c + a[1][1] * s,
+            a[0][2] * c + a[1][2] * s,
+        ];
+        let n1 = [
+            a[1][0] * c - a[0][0] * s,
+            a[1][1] * c - a[0][1] * s,
+            a[1][2] * c - a[0][2] * s,
+        ];
         Frame {
-            r: Matrix3::from_columns(&[n0, n1, self.r.column(2).into_owned()]),
+            r: Matrix3::from_data(nalgebra::ArrayStorage([n0, n1, a[2]])),
             p: self.p,
         }
     }

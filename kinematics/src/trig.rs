@@ -12,6 +12,7 @@
 )]
 
 const FRAC_2_PI: f64 = std::f64::consts::FRAC_2_PI;
+const ROUND_MAGIC: f64 = 6_755_399_441_055_744.0;
 // π/2 split into three parts of 33 significant bits each (fdlibm `pio2_1`, `pio2_2`, `pio2_3`).
 const PIO2_1: f64 = f64::from_bits(0x3FF9_21FB_5440_0000);
 const PIO2_2: f64 = f64::from_bits(0x3DD0_B461_1A60_0000);
@@ -37,7 +38,8 @@ pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
     if x.is_nan() || x.abs() >= 1e5 {
         return x.sin_cos();
     }
-    let k = (x * FRAC_2_PI).round();
+    // Round to nearest with the 1.5·2⁵² trick: `f64::round` is a libm call on baseline x86-64.
+    let k = (x * FRAC_2_PI + ROUND_MAGIC) - ROUND_MAGIC;
     let r = ((x - k * PIO2_1) - k * PIO2_2) - k * PIO2_3;
     let z = r * r;
     let s = r + r * z * (S1 + z * (S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)))));
