@@ -56,6 +56,27 @@ impl IkTarget {
     }
 }
 
+/// Tilt error of `pose` for the upright constraint: the rotation vector (axis · angle, base
+/// frame) that would turn the tool direction `tool_up` onto world +z. Zero exactly when pitch
+/// and roll match; yaw about the vertical does not change it. To first order its rate is
+/// `P ω` with `P = I − u uᵀ`, `u = R · tool_up` and ω the angular rows of the Jacobian — the
+/// pieces an orientation-constrained planner needs.
+pub fn tilt_error(pose: &Pose, tool_up: &Unit<Vector3<f64>>) -> Vector3<f64> {
+    let u = pose.rotation * tool_up.into_inner();
+    let z = Vector3::z();
+    let c = u.cross(&z);
+    let s = c.norm();
+    let angle = s.atan2(u.dot(&z));
+    if s > 1e-300 {
+        c * (angle / s)
+    } else if angle > 1.0 {
+        // u = −z: any horizontal axis works.
+        Vector3::x() * angle
+    } else {
+        Vector3::zeros()
+    }
+}
+
 /// Parameters of [`DlsIk`]; see [`crate::defaults`] for the defaults.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct IkParams {
@@ -196,18 +217,8 @@ fn residual(target: &IkTarget, t: &Pose, w: f64, jac: Option<&mut Matrix6xX<f64>
         }
         IkTarget::Upright { position, tool_up } => {
             let u = t.rotation * tool_up.into_inner();
-            let z = Vector3::z();
-            let c = u.cross(&z);
-            let s = c.norm();
-            let angle = s.atan2(u.dot(&z));
-            let w_err = if s > 1e-300 {
-                c * (angle / s)
-            } else if angle > 1.0 {
-                // u = −z: any horizontal axis works.
-                Vector3::x() * angle
-            } else {
-                Vector3::zeros()
-            };
+            let w_err = tilt_error(t, tool_up);
+            let angle = w_err.norm();
             e.fixed_rows_mut::<3>(3).copy_from(&(w_err * w));
             if let Some(j) = jac {
                 // Rotation about u does not move u: project it out (P = I − u uᵀ).

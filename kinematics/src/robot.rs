@@ -191,6 +191,16 @@ impl Robot {
     }
 }
 
+/// The Katana's tilt coordinates `(q2 + q3 − q4, q5)`: world-up seen from the tool frame depends
+/// on these two only (method notes §3.1), so keeping pitch and roll fixed is the linear
+/// constraint "both constant". `None` unless `q` has 5 entries.
+pub fn katana_tilt(q: &[f64]) -> Option<(f64, f64)> {
+    match q {
+        [_, q2, q3, q4, q5] => Some((q2 + q3 - q4, *q5)),
+        _ => None,
+    }
+}
+
 fn lim(i: usize, table: &[(f64, f64)]) -> JointLimit {
     JointLimit::new(table[i].0, table[i].1)
 }

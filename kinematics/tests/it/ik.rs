@@ -138,3 +138,21 @@ fn same_seed_same_answer() {
     );
     assert_eq!(a, b);
 }
+
+#[test]
+fn tilt_error_ignores_yaw() {
+    use nalgebra::{UnitQuaternion, Vector3};
+    use splice_kinematics::Pose;
+    use splice_kinematics::ik::tilt_error;
+    let up = Vector3::z_axis();
+    let yawed = Pose::from_parts(
+        Vector3::zeros().into(),
+        UnitQuaternion::from_euler_angles(0.0, 0.0, 1.2),
+    );
+    assert!(tilt_error(&yawed, &up).norm() < 1e-15);
+    let tilted = Pose::from_parts(
+        Vector3::zeros().into(),
+        UnitQuaternion::from_euler_angles(0.3, 0.0, 1.2),
+    );
+    assert!((tilt_error(&tilted, &up).norm() - 0.3).abs() < 1e-12);
+}

@@ -108,3 +108,21 @@ fn katana_zero_is_stretched_along_x() {
         epsilon = 1e-14
     );
 }
+
+proptest! {
+    /// Method notes §3.1: world-up in the tool frame depends only on (q2 + q3 − q4, q5).
+    #[test]
+    fn katana_up_vector_depends_on_tilt_only(
+        q in config_in(limits_of(&Robot::katana())),
+        d in prop::array::uniform3(-0.5..0.5f64),
+    ) {
+        use splice_kinematics::robot::katana_tilt;
+        let k = Robot::katana();
+        // Change q1, q2 and q3 but keep e = q2 + q3 − q4 and q5.
+        let q2 = [q[0] + d[0], q[1] + d[1], q[2] + d[2], q[3] + d[1] + d[2], q[4]];
+        let (t1, t2) = (katana_tilt(&q).unwrap(), katana_tilt(&q2).unwrap());
+        prop_assert!((t1.0 - t2.0).abs() < 1e-12 && (t1.1 - t2.1).abs() < 1e-15);
+        let up = |q: &[f64]| k.chain.forward(q).unwrap().rotation.inverse() * Vector3::z();
+        assert_relative_eq!(up(&q), up(&q2), epsilon = 1e-12);
+    }
+}
