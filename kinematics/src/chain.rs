@@ -6,7 +6,7 @@
 //! joint costs one 3×3 product plus a cheap z rotation, and the Jacobian columns are read off the
 //! internal frames' z axes.
 
-use nalgebra::{Isometry3, Matrix3, Matrix6xX, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Matrix3, Matrix3xX, Matrix6xX, Translation3, UnitQuaternion, Vector3};
 
 use crate::Pose;
 use crate::defaults::MAX_DOF;
@@ -14,6 +14,9 @@ use crate::error::{KinError, Result};
 use crate::frame::{Frame, rotation_z_to};
 use crate::joint::{DhConvention, DhRow, Joint, JointKind, JointLimit};
 use crate::kinematics::Kinematics;
+
+/// Entries within this of 0 or ±1 make a rotation a signed permutation (cos(π/2) ≈ 6e-17).
+const PERM_TOL: f64 = 1e-15;
 
 /// Motion of an actuated joint about/along the internal z axis.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -30,6 +33,9 @@ pub(crate) struct JointData {
     /// From this internal frame to the reported link frame.
     pub(crate) link: Frame,
     pub(crate) link_identity: bool,
+    /// `pre`'s rotation as a signed permutation, when it is one (the usual case for URDF rpy in
+    /// multiples of π/2 and DH twists of 0, ±π/2, π): composition then needs no multiplications.
+    pub(crate) pre_perm: Option<[(usize, f64); 3]>,
 }
 
 /// An immutable serial chain of revolute and prismatic joints.
@@ -114,6 +120,7 @@ impl SerialChain {
             let pre = acc.mul(&align);
             let link = align.inverse();
             out.push(JointData {
+                pre_perm: pre.as_signed_permutation(PERM_TOL),
                 pre,
                 motion: if j.kind == JointKind::Revolute {
                     Motion::Revolute
@@ -213,6 +220,7 @@ impl SerialChain {
             acc = acc.mul(&pre);
             let Some(motion) = motion else { continue };
             joints.push(JointData {
+                pre_perm: acc.as_signed_permutation(PERM_TOL),
                 pre: acc,
                 motion,
                 link_identity: post.is_identity(0.0),
@@ -331,13 +339,17 @@ impl SerialChain {
     pub(crate) fn walk<F: FnMut(usize, &Frame)>(&self, q: &[f64], mut f: F) -> Frame {
         let mut cur = Frame::IDENTITY;
         for (i, (j, &qi)) in self.joints.iter().zip(q).enumerate() {
-            let base = cur.mul(&j.pre);
-            cur = match j.motion {
-                Motion::Revolute => {
-                    let (s, c) = qi.sin_cos();
-                    base.rot_z(c, s)
+            cur = match (j.motion, &j.pre_perm) {
+                (Motion::Revolute, Some(perm)) => {
+                    let (s, c) = crate::trig::sin_cos(qi);
+                    cur.mul_perm_rot_z(perm, &j.pre.p, c, s)
                 }
-                Motion::Prismatic => base.trans_z(qi),
+                (Motion::Revolute, None) => {
+                    let (s, c) = crate::trig::sin_cos(qi);
+                    cur.mul(&j.pre).rot_z(c, s)
+                }
+                (Motion::Prismatic, Some(perm)) => cur.mul_perm(perm, &j.pre.p).trans_z(qi),
+                (Motion::Prismatic, None) => cur.mul(&j.pre).trans_z(qi),
             };
             f(i, &cur);
         }
@@ -432,6 +444,32 @@ impl Kinematics for SerialChain {
             col[3] = ang.x;
             col[4] = ang.y;
             col[5] = ang.z;
+        }
+        Ok(tool.to_iso())
+    }
+
+    fn position_jacobian_into(&self, q: &[f64], out: &mut Matrix3xX<f64>) -> Result<Pose> {
+        self.validate(q)?;
+        let n = self.joints.len();
+        if out.ncols() != n {
+            return Err(KinError::BufferSize {
+                what: "position jacobian columns",
+                expected: n,
+                got: out.ncols(),
+            });
+        }
+        let mut z = [Vector3::zeros(); MAX_DOF];
+        let mut o = [Vector3::zeros(); MAX_DOF];
+        let tool = self.walk(q, |i, f| {
+            z[i] = f.r.column(2).into_owned();
+            o[i] = f.p;
+        });
+        for (i, j) in self.joints.iter().enumerate() {
+            let lin = match j.motion {
+                Motion::Revolute => z[i].cross(&(tool.p - o[i])),
+                Motion::Prismatic => z[i],
+            };
+            out.set_column(i, &lin);
         }
         Ok(tool.to_iso())
     }
