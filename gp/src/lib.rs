@@ -1,2 +1,32 @@
 #![doc = include_str!("../README.md")]
-#![cfg_attr(not(test), deny(clippy::unwrap_used, clippy::expect_used, clippy::panic))]
+#![cfg_attr(
+    not(test),
+    deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)
+)]
+
+pub mod check;
+mod data;
+pub mod defaults;
+pub mod error;
+mod gpr;
+pub mod grouped;
+pub mod hyperparameter;
+pub mod kernel;
+mod linalg;
+mod lml;
+mod multi;
+pub mod optimize;
+pub use linalg::Jitter;
+
+pub use error::{GpError, Result};
+pub use gpr::{
+    ExactGp, FitReport, GpParams, Noise, PaperKernel, Prediction, PriorMean, Reduction, Regressor,
+};
+pub use grouped::GroupedData;
+pub use hyperparameter::{Bounds, Hyperparameter};
+pub use kernel::{
+    Constant, Kernel, LengthScaleKernel, LengthScales, Matern32, Matern52, Points, Product,
+    SquaredExponential, Sum, White,
+};
+pub use multi::fit_channels;
+pub use optimize::{OptimizationReport, Optimizer, RestartResult, StopParams};

@@ -1,0 +1,49 @@
+//! Named, documented constants (OMPL's `magic`): every default lives here.
+
+/// First jitter tried (relative to the mean of the diagonal) when Cholesky fails.
+pub const JITTER_INITIAL: f64 = 1e-10;
+/// Largest relative jitter before giving up with `NotPositiveDefinite`.
+pub const JITTER_MAX: f64 = 1e-4;
+/// Growth factor between jitter attempts.
+pub const JITTER_FACTOR: f64 = 10.0;
+
+/// Lower bound factor of the default model (scikit-learn's 1e-5).
+///
+/// For variances it multiplies the data variance, which is what scikit-learn's
+/// `normalize_y=True` amounts to; for length scales it multiplies the span of the inputs.
+pub const BOUND_LO: f64 = 1e-5;
+/// Upper bound factor of the default model (scikit-learn's 1e5).
+pub const BOUND_HI: f64 = 1e5;
+/// Start of the signal variance, as a fraction of the data variance (scikit-learn's 1.0).
+pub const SIGNAL_VARIANCE_START: f64 = 1.0;
+/// Start of the length scale as a fraction of the input span (scikit-learn's 0.1 on [0, 1]).
+pub const LENGTH_SCALE_START: f64 = 0.1;
+/// Start of the noise variance as a fraction of the data variance (scikit-learn's 0.1).
+pub const NOISE_VARIANCE_START: f64 = 0.1;
+/// Random restarts of the default model, in addition to the documented start.
+pub const RESTARTS: usize = 3;
+/// Seed of the restart sampler.
+pub const SEED: u64 = 0;
+
+/// Optimiser: stop when the projected gradient's infinity norm falls below this.
+pub const GTOL: f64 = 1e-5;
+/// Optimiser: stop when the relative decrease of the objective falls below this
+/// (scikit-learn's L-BFGS-B `factr = 1e7` times machine epsilon).
+pub const FTOL: f64 = 1e7 * f64::EPSILON;
+/// Optimiser: iteration cap per start.
+pub const MAX_ITER: usize = 200;
+/// Optimiser: evaluation cap per start.
+pub const MAX_EVAL: usize = 400;
+/// L-BFGS memory.
+pub const LBFGS_MEMORY: usize = 10;
+/// Line search sufficient-decrease constant (Armijo).
+pub const WOLFE_C1: f64 = 1e-4;
+/// Line search curvature constant for L-BFGS.
+pub const WOLFE_C2_LBFGS: f64 = 0.9;
+/// Line search curvature constant for conjugate gradient (needs a more exact search).
+pub const WOLFE_C2_CG: f64 = 0.1;
+/// Line search evaluation cap.
+pub const LINE_SEARCH_MAX_EVAL: usize = 20;
+
+/// Central finite-difference step (log space) of the conformance checks.
+pub const FD_STEP: f64 = 1e-5;

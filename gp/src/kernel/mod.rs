@@ -1,0 +1,181 @@
+//! Covariance functions with named log-space hyperparameters and analytic Gram gradients.
+//!
+//! Conventions (scikit-learn's): `theta` holds `ln` of the *free* hyperparameters only, in the
+//! order of [`Kernel::hyperparameters`]; vector-valued ones (ARD length scales) contribute one
+//! entry per element. Gradients are with respect to these log values.
+
+mod constant;
+mod matern;
+mod ops;
+mod rbf;
+mod stationary;
+mod white;
+
+pub use constant::Constant;
+pub use matern::{Matern32, Matern52};
+pub use ops::{Product, Sum};
+pub use rbf::SquaredExponential;
+pub use stationary::{LengthScaleKernel, LengthScales};
+pub use white::White;
+
+use faer::{Col, Mat, MatRef};
+
+use crate::error::Result;
+use crate::hyperparameter::Hyperparameter;
+
+/// Rows of a matrix copied into one contiguous row-major buffer, so a kernel can take `&[f64]`
+/// points without strided access.
+#[derive(Debug, Clone)]
+pub struct Points {
+    data: Vec<f64>,
+    n: usize,
+    d: usize,
+}
+
+impl Points {
+    /// Copies the rows of `x` (rows = samples).
+    pub fn new(x: MatRef<'_, f64>) -> Self {
+        let (n, d) = (x.nrows(), x.ncols());
+        let mut data = Vec::with_capacity(n * d);
+        for i in 0..n {
+            for j in 0..d {
+                data.push(x[(i, j)]);
+            }
+        }
+        Self { data, n, d }
+    }
+
+    /// Number of points.
+    pub fn len(&self) -> usize {
+        self.n
+    }
+
+    /// Whether there are no points.
+    pub fn is_empty(&self) -> bool {
+        self.n == 0
+    }
+
+    /// Input dimension.
+    pub fn dim(&self) -> usize {
+        self.d
+    }
+
+    /// The `i`-th point.
+    ///
+    /// # Panics
+    /// If `i >= len()` (internal misuse).
+    pub fn row(&self, i: usize) -> &[f64] {
+        &self.data[i * self.d..(i + 1) * self.d]
+    }
+}
+
+/// A covariance function k(a, b) with hyperparameters living in log space.
+///
+/// Implementations must be cheap to clone (the optimiser clones one per restart and thread) and
+/// thread-safe. Every kernel gives the analytic gradient of its Gram matrix with respect to each
+/// free log-hyperparameter; [`crate::check::kernel`] verifies it against central differences.
+pub trait Kernel: Send + Sync + Clone + std::fmt::Debug {
+    /// All hyperparameters (free and fixed), with names, bounds and current values.
+    fn hyperparameters(&self) -> Vec<Hyperparameter>;
+
+    /// `ln` of the free hyperparameters.
+    fn theta(&self) -> Vec<f64> {
+        self.hyperparameters()
+            .iter()
+            .filter(|h| h.bounds.is_free())
+            .flat_map(|h| h.values.iter().map(|v| v.ln()))
+            .collect()
+    }
+
+    /// Sets the free hyperparameters from their logs.
+    ///
+    /// # Errors
+    /// [`crate::GpError::ThetaLength`] or [`crate::GpError::NonFinite`]; the kernel is unchanged then.
+    fn set_theta(&mut self, theta: &[f64]) -> Result<()>;
+
+    /// Number of free log-hyperparameters.
+    fn n_free(&self) -> usize {
+        self.theta().len()
+    }
+
+    /// Log-space bounds of the free hyperparameters, in theta order.
+    fn bounds_log(&self) -> Vec<(f64, f64)> {
+        self.hyperparameters()
+            .iter()
+            .filter_map(|h| h.bounds.log().map(|b| vec![b; h.len]))
+            .flatten()
+            .collect()
+    }
+
+    /// Checks the kernel can take inputs of dimension `d` (ARD kernels have a fixed dimension).
+    ///
+    /// # Errors
+    /// [`crate::GpError::DimensionMismatch`].
+    fn check_input_dim(&self, _d: usize) -> Result<()> {
+        Ok(())
+    }
+
+    /// k(a, b) for two points taken from *different* sets (white noise contributes nothing).
+    fn eval(&self, a: &[f64], b: &[f64]) -> f64;
+
+    /// The Gram matrix k(X, X) of one set of points (white noise on its diagonal).
+    fn gram_points(&self, x: &Points) -> Mat<f64> {
+        let n = x.len();
+        let mut k = Mat::zeros(n, n);
+        for j in 0..n {
+            for i in j..n {
+                let v = self.eval(x.row(i), x.row(j));
+                k[(i, j)] = v;
+                k[(j, i)] = v;
+            }
+        }
+        k
+    }
+
+    /// The cross-covariance k(X, Y).
+    fn cross_points(&self, x: &Points, y: &Points) -> Mat<f64> {
+        Mat::from_fn(x.len(), y.len(), |i, j| self.eval(x.row(i), y.row(j)))
+    }
+
+    /// The prior variances k(x, x) of each point (including white noise).
+    fn diag_points(&self, x: &Points) -> Vec<f64> {
+        (0..x.len())
+            .map(|i| self.eval(x.row(i), x.row(i)))
+            .collect()
+    }
+
+    /// The Gram matrix and its derivatives with respect to each free log-hyperparameter.
+    fn gram_with_grad_points(&self, x: &Points) -> (Mat<f64>, Vec<Mat<f64>>);
+
+    /// Whether k(a, b) depends only on a - b.
+    fn is_stationary(&self) -> bool {
+        false
+    }
+
+    /// Whether the kernel contains a white-noise term (noise tied to sample identity rather than
+    /// input value), which makes the repeated-input reduction inexact.
+    fn has_white_noise(&self) -> bool {
+        false
+    }
+
+    /// The Gram matrix k(X, X) (rows of `x` are samples).
+    fn gram(&self, x: MatRef<'_, f64>) -> Mat<f64> {
+        self.gram_points(&Points::new(x))
+    }
+
+    /// The cross-covariance k(X, Y).
+    fn cross(&self, x: MatRef<'_, f64>, y: MatRef<'_, f64>) -> Mat<f64> {
+        self.cross_points(&Points::new(x), &Points::new(y))
+    }
+
+    /// The prior variances k(x_i, x_i).
+    fn diag(&self, x: MatRef<'_, f64>) -> Col<f64> {
+        let d = self.diag_points(&Points::new(x));
+        Col::from_fn(d.len(), |i| d[i])
+    }
+
+    /// The Gram matrix and ∂K/∂θ_k for each free log-hyperparameter θ_k.
+    fn gram_with_grad(&self, x: MatRef<'_, f64>) -> (Mat<f64>, Vec<Mat<f64>>) {
+        self.gram_with_grad_points(&Points::new(x))
+    }
+}

@@ -1,0 +1,10 @@
+//! Integration tests of splice-gp (one binary).
+
+mod common;
+mod errors;
+mod gpr;
+mod kernels;
+mod multi;
+mod optimize;
+mod reduction;
+mod sklearn;

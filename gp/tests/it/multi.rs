@@ -1,0 +1,76 @@
+//! Multi-output fits.
+
+use faer::Mat;
+use splice_gp::{GpError, GpParams, PaperKernel, fit_channels};
+
+use crate::common::{column, lfd};
+
+#[test]
+fn parallel_channels_equal_one_by_one_fits() {
+    let (t, ys) = lfd();
+    let x = column(&t);
+    let y = Mat::from_fn(t.len(), 4, |i, c| ys[c][i]);
+    let many = fit_channels(x.as_ref(), y.as_ref(), |_, y| {
+        GpParams::<PaperKernel>::paper(x.as_ref(), y)
+    })
+    .unwrap();
+    assert_eq!(many.len(), 4);
+    for (c, gp) in many.iter().enumerate() {
+        let single = GpParams::<PaperKernel>::paper(x.as_ref(), &ys[c])
+            .unwrap()
+            .fit(x.as_ref(), &ys[c])
+            .unwrap();
+        assert_eq!(gp.theta(), single.theta(), "channel {c}");
+        assert_eq!(
+            gp.log_marginal_likelihood().to_bits(),
+            single.log_marginal_likelihood().to_bits()
+        );
+    }
+}
+
+#[test]
+fn fit_many_matches_sequential() {
+    let (t, ys) = lfd();
+    let x = column(&t);
+    let y = Mat::from_fn(t.len(), 3, |i, c| ys[c][i]);
+    let p = GpParams::<PaperKernel>::paper(x.as_ref(), &ys[0]).unwrap();
+    let a = p.fit_many(x.as_ref(), y.as_ref()).unwrap();
+    let b = p.fit_many_sequential(x.as_ref(), y.as_ref()).unwrap();
+    for (ga, gb) in a.iter().zip(&b) {
+        assert_eq!(ga.theta(), gb.theta());
+    }
+}
+
+#[test]
+fn a_bad_channel_is_named() {
+    let (t, ys) = lfd();
+    let x = column(&t);
+    let y = Mat::from_fn(t.len(), 3, |i, c| {
+        if c == 2 && i == 17 {
+            f64::NAN
+        } else {
+            ys[c][i]
+        }
+    });
+    let p = GpParams::<PaperKernel>::paper(x.as_ref(), &ys[0]).unwrap();
+    match p.fit_many(x.as_ref(), y.as_ref()) {
+        Err(GpError::Channel { channel: 2, source }) => assert_eq!(
+            *source,
+            GpError::NonFinite {
+                what: "y",
+                index: 17
+            }
+        ),
+        other => panic!("{other:?}"),
+    }
+    let wrong = Mat::<f64>::zeros(5, 2);
+    assert!(matches!(
+        p.fit_many(x.as_ref(), wrong.as_ref()),
+        Err(GpError::DimensionMismatch { .. })
+    ));
+    let none = Mat::<f64>::zeros(t.len(), 0);
+    assert!(matches!(
+        p.fit_many(x.as_ref(), none.as_ref()),
+        Err(GpError::EmptyData { .. })
+    ));
+}
