@@ -38,8 +38,8 @@ impl GroupedData {
     /// per-point noise variance is given.
     ///
     /// # Errors
-    /// [`GpError::EmptyData`], [`GpError::DimensionMismatch`] (lengths of `y` or `noise`),
-    /// [`GpError::NonFinite`] (in `x`, with the row, or `y`), [`GpError::InvalidNoise`].
+    /// [`crate::GpError::EmptyData`], [`crate::GpError::DimensionMismatch`] (lengths of `y` or `noise`),
+    /// [`crate::GpError::NonFinite`] (in `x`, with the row, or `y`), [`crate::GpError::InvalidNoise`].
     pub fn from_inputs(x: MatRef<'_, f64>, y: &[f64], noise: Option<&[f64]>) -> Result<Self> {
         crate::data::validate_xy(x, y)?;
         if let Some(s) = noise {

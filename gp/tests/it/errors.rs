@@ -1,1 +1,253 @@
-//! errors tests.
+//! Every bad input gets a typed error naming what was wrong (issue 2, item 7).
+
+use faer::Mat;
+use splice_gp::{
+    Bounds, Constant, GpError, GpParams, GroupedData, Kernel, Noise, SquaredExponential,
+};
+
+fn params() -> GpParams<splice_gp::PaperKernel> {
+    GpParams::new(Constant::new(1.0).unwrap() * SquaredExponential::new(0.3).unwrap())
+}
+
+fn data() -> (Mat<f64>, Vec<f64>) {
+    let x = Mat::from_fn(8, 1, |i, _| i as f64 / 7.0);
+    (x, (0..8).map(|i| (i as f64).cos()).collect())
+}
+
+#[test]
+fn empty_data() {
+    let x = Mat::<f64>::zeros(0, 1);
+    assert!(matches!(
+        params().fit(x.as_ref(), &[]),
+        Err(GpError::EmptyData { .. })
+    ));
+    let x0 = Mat::<f64>::zeros(3, 0);
+    assert!(matches!(
+        params().fit(x0.as_ref(), &[1.0, 2.0, 3.0]),
+        Err(GpError::EmptyData { .. })
+    ));
+}
+
+#[test]
+fn non_finite_values_name_the_index() {
+    let (mut x, mut y) = data();
+    y[5] = f64::NAN;
+    assert_eq!(
+        params().fit(x.as_ref(), &y).unwrap_err(),
+        GpError::NonFinite {
+            what: "y",
+            index: 5
+        }
+    );
+    y[5] = 0.0;
+    x[(3, 0)] = f64::INFINITY;
+    assert_eq!(
+        params().fit(x.as_ref(), &y).unwrap_err(),
+        GpError::NonFinite {
+            what: "x",
+            index: 3
+        }
+    );
+    x[(3, 0)] = 0.5;
+    let gp = params().fit(x.as_ref(), &y).unwrap();
+    let xs = Mat::from_fn(3, 1, |i, _| if i == 2 { f64::NAN } else { 0.0 });
+    assert_eq!(
+        gp.predict(xs.as_ref()).unwrap_err(),
+        GpError::NonFinite {
+            what: "test inputs",
+            index: 2
+        }
+    );
+    assert!(matches!(
+        GpParams::new(SquaredExponential::new(1.0).unwrap())
+            .prior_mean(splice_gp::PriorMean::Constant(f64::NAN))
+            .fit(x.as_ref(), &y),
+        Err(GpError::NonFinite { .. })
+    ));
+}
+
+#[test]
+fn mismatched_lengths() {
+    let (x, y) = data();
+    assert_eq!(
+        params().fit(x.as_ref(), &y[..7]).unwrap_err(),
+        GpError::DimensionMismatch {
+            expected: 8,
+            got: 7,
+            what: "y length vs rows of x"
+        }
+    );
+    let noisy = params().noise(Noise::Fixed(vec![0.1; 5]));
+    assert!(matches!(
+        noisy.fit(x.as_ref(), &y),
+        Err(GpError::DimensionMismatch {
+            expected: 8,
+            got: 5,
+            ..
+        })
+    ));
+    let gp = params().fit(x.as_ref(), &y).unwrap();
+    let xs = Mat::<f64>::zeros(2, 2);
+    assert!(matches!(
+        gp.predict(xs.as_ref()),
+        Err(GpError::DimensionMismatch {
+            expected: 1,
+            got: 2,
+            ..
+        })
+    ));
+    assert!(matches!(
+        gp.predict_cov(xs.as_ref()),
+        Err(GpError::DimensionMismatch { .. })
+    ));
+    let ard = GpParams::new(SquaredExponential::ard(vec![1.0, 1.0]).unwrap());
+    assert!(matches!(
+        ard.fit(x.as_ref(), &y),
+        Err(GpError::DimensionMismatch {
+            expected: 2,
+            got: 1,
+            ..
+        })
+    ));
+}
+
+#[test]
+fn non_positive_or_non_finite_noise() {
+    let (x, y) = data();
+    for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+        let mut v = vec![0.1; 8];
+        v[6] = bad;
+        match params().noise(Noise::Fixed(v)).fit(x.as_ref(), &y) {
+            Err(GpError::InvalidNoise { index: 6, value }) => {
+                assert!(value.to_bits() == bad.to_bits())
+            }
+            other => panic!("{bad}: {other:?}"),
+        }
+        assert!(matches!(
+            params()
+                .noise(Noise::homoscedastic(bad))
+                .fit(x.as_ref(), &y),
+            Err(GpError::InvalidNoise { index: 0, .. })
+        ));
+    }
+    assert!(matches!(
+        GroupedData::from_inputs(x.as_ref(), &y, Some(&[-1.0; 8])),
+        Err(GpError::InvalidNoise { index: 0, .. })
+    ));
+}
+
+#[test]
+fn invalid_hyperparameter_values_and_bounds() {
+    for bad in [0.0, -2.0, f64::NAN, f64::INFINITY] {
+        assert!(matches!(
+            SquaredExponential::new(bad),
+            Err(GpError::InvalidHyperparameter {
+                name: "length_scale",
+                ..
+            })
+        ));
+        assert!(matches!(
+            Constant::new(bad),
+            Err(GpError::InvalidHyperparameter {
+                name: "constant_value",
+                ..
+            })
+        ));
+    }
+    // empty or NaN intervals
+    for b in [
+        Bounds::interval(1.0, 1.0),
+        Bounds::interval(2.0, 1.0),
+        Bounds::interval(f64::NAN, 1.0),
+        Bounds::interval(-1.0, 1.0),
+        Bounds::interval(1.0, f64::NAN),
+    ] {
+        assert!(
+            matches!(
+                SquaredExponential::new(1.0).unwrap().with_bounds(b),
+                Err(GpError::InvalidHyperparameter { .. })
+            ),
+            "{b:?}"
+        );
+        let (x, y) = data();
+        let r = params()
+            .noise(Noise::Homoscedastic {
+                variance: 0.1,
+                bounds: b,
+            })
+            .fit(x.as_ref(), &y);
+        assert!(
+            matches!(
+                r,
+                Err(GpError::InvalidHyperparameter {
+                    name: "noise_variance",
+                    ..
+                })
+            ),
+            "{b:?}: {r:?}"
+        );
+    }
+}
+
+#[test]
+fn wrong_number_of_hyperparameters() {
+    let mut k = Constant::new(1.0).unwrap() * SquaredExponential::new(0.3).unwrap();
+    assert_eq!(
+        k.set_theta(&[0.0]).unwrap_err(),
+        GpError::ThetaLength {
+            expected: 2,
+            got: 1
+        }
+    );
+    let (x, y) = data();
+    let gp = params().fit(x.as_ref(), &y).unwrap();
+    assert_eq!(
+        gp.log_marginal_likelihood_at(&[0.0, 0.0]).unwrap_err(),
+        GpError::ThetaLength {
+            expected: 3,
+            got: 2
+        }
+    );
+    assert_eq!(
+        gp.log_marginal_likelihood_at(&[0.0, f64::NAN, 0.0])
+            .unwrap_err(),
+        GpError::NonFinite {
+            what: "theta",
+            index: 1
+        }
+    );
+}
+
+#[test]
+fn infinite_bounds_with_restarts() {
+    let (x, y) = data();
+    let k = Constant::new(1.0).unwrap()
+        * SquaredExponential::new(0.3)
+            .unwrap()
+            .with_bounds(Bounds::interval(0.0, f64::INFINITY))
+            .unwrap();
+    let p = GpParams::new(k);
+    // fine without restarts (unbounded optimisation)...
+    assert!(p.clone().fit(x.as_ref(), &y).is_ok());
+    // ...but restarts need somewhere to draw from
+    match p.restarts(2).fit(x.as_ref(), &y) {
+        Err(GpError::InfiniteBoundsWithRestarts { index: 1, lo, hi }) => {
+            assert!(lo == f64::NEG_INFINITY && hi == f64::INFINITY)
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn errors_display_what_was_wrong() {
+    let e = GpError::NonFinite {
+        what: "y",
+        index: 5,
+    };
+    assert_eq!(e.to_string(), "non-finite value in y at index 5");
+    let c = GpError::Channel {
+        channel: 3,
+        source: Box::new(e),
+    };
+    assert!(c.to_string().contains("channel 3"));
+}
