@@ -30,12 +30,11 @@ fn interpolates_training_points_with_tiny_noise() {
     let (x, y) = toy(12);
     let gp = fixed(1.0, 0.4, 1e-10).fit(x.as_ref(), &y).unwrap();
     let p = gp.predict(x.as_ref()).unwrap();
-    for i in 0..12 {
+    for (i, yi) in y.iter().enumerate() {
         assert!(
-            (p.mean[i] - y[i]).abs() < 1e-5,
-            "point {i}: {} vs {}",
-            p.mean[i],
-            y[i]
+            (p.mean[i] - yi).abs() < 1e-5,
+            "point {i}: {} vs {yi}",
+            p.mean[i]
         );
         assert!(p.latent_var[i] < 1e-6);
     }
