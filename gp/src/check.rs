@@ -152,6 +152,29 @@ pub fn kernel<K: Kernel>(k: &K, x: MatRef<'_, f64>, tol: f64) -> Result<(), Chec
             err,
         });
     }
+    let (gl, grads_lower) = k.gram_with_grad_lower_points(&crate::kernel::Points::new(x));
+    if grads_lower.len() != grads.len() {
+        return Err(CheckFailure::Count {
+            what: "lower-triangle gradient count",
+            expected: grads.len(),
+            got: grads_lower.len(),
+        });
+    }
+    for (full, lower) in std::iter::once((&g2, &gl)).chain(grads.iter().zip(&grads_lower)) {
+        for j in 0..n {
+            for i in j..n {
+                let err = (full[(i, j)] - lower[(i, j)]).abs();
+                if err > 1e-12 * scale {
+                    return Err(CheckFailure::Inconsistent {
+                        what: "gram_with_grad vs its lower-triangle variant",
+                        i,
+                        j,
+                        err,
+                    });
+                }
+            }
+        }
+    }
     linalg::cholesky(
         &g,
         Some(&linalg::Jitter {

@@ -60,7 +60,7 @@ impl System {
         jitter: Option<&Jitter>,
     ) -> Result<Evaluation> {
         let (mut a, dks) = if grad {
-            kernel.gram_with_grad_points(&self.points)
+            kernel.gram_with_grad_lower_points(&self.points)
         } else {
             (kernel.gram_points(&self.points), Vec::new())
         };
@@ -85,21 +85,27 @@ impl System {
         let lml = -0.5 * fit - logdet - 0.5 * m as f64 * ln2pi + extra;
         let mut g = Vec::new();
         if grad {
-            let ainv = linalg::inverse(&llt);
-            // W = ααᵀ − A⁻¹ (symmetric): ½ Σ_ij W_ij dK_ij, summing the lower half twice
-            let w = |i: usize, j: usize| alpha[i] * alpha[j] - ainv[(i, j)];
-            for dk in &dks {
-                let mut s = 0.0;
-                for j in 0..m {
-                    s += 0.5 * w(j, j) * dk[(j, j)];
-                    for i in j + 1..m {
-                        s += w(i, j) * dk[(i, j)];
-                    }
+            // W = ααᵀ − A⁻¹ (symmetric); ½ tr(W dK) = Σ_{i>=j} c_ij W_ij dK_ij with c = ½ on the
+            // diagonal and 1 below it, so only lower triangles are read
+            let mut w = linalg::inverse(&llt);
+            for j in 0..m {
+                let col = &mut w.col_as_slice_mut(j)[j..];
+                for (wi, ai) in col.iter_mut().zip(&alpha[j..]) {
+                    *wi = ai * alpha[j] - *wi;
                 }
+                col[0] *= 0.5;
+            }
+            for dk in &dks {
+                let s: f64 = (0..m)
+                    .map(|j| {
+                        let (wc, dc) = (&w.col_as_slice(j)[j..], &dk.col_as_slice(j)[j..]);
+                        wc.iter().zip(dc).map(|(p, q)| p * q).sum::<f64>()
+                    })
+                    .sum();
                 g.push(s);
             }
             if noise_grad && self.homoscedastic {
-                let s: f64 = (0..m).map(|i| 0.5 * w(i, i) * d[i]).sum();
+                let s: f64 = (0..m).map(|i| w[(i, i)] * d[i]).sum();
                 g.push(s + dextra);
             }
         }

@@ -147,6 +147,13 @@ pub trait Kernel: Send + Sync + Clone + std::fmt::Debug {
     /// The Gram matrix and its derivatives with respect to each free log-hyperparameter.
     fn gram_with_grad_points(&self, x: &Points) -> (Mat<f64>, Vec<Mat<f64>>);
 
+    /// As [`Kernel::gram_with_grad_points`], but only the lower triangles (i >= j) of the
+    /// returned matrices need to be filled: the LML reads nothing else, and radial kernels halve
+    /// their work with it.
+    fn gram_with_grad_lower_points(&self, x: &Points) -> (Mat<f64>, Vec<Mat<f64>>) {
+        self.gram_with_grad_points(x)
+    }
+
     /// Whether k(a, b) depends only on a - b.
     fn is_stationary(&self) -> bool {
         false

@@ -83,10 +83,16 @@ impl<A: Kernel, B: Kernel> Kernel for Sum<A, B> {
             .collect()
     }
     fn gram_with_grad_points(&self, x: &Points) -> (Mat<f64>, Vec<Mat<f64>>) {
-        let (ka, mut ga) = self.k1.gram_with_grad_points(x);
-        let (kb, gb) = self.k2.gram_with_grad_points(x);
-        ga.extend(gb);
-        (ka + kb, ga)
+        sum_grads(
+            self.k1.gram_with_grad_points(x),
+            self.k2.gram_with_grad_points(x),
+        )
+    }
+    fn gram_with_grad_lower_points(&self, x: &Points) -> (Mat<f64>, Vec<Mat<f64>>) {
+        sum_grads(
+            self.k1.gram_with_grad_lower_points(x),
+            self.k2.gram_with_grad_lower_points(x),
+        )
     }
     fn is_stationary(&self) -> bool {
         self.k1.is_stationary() && self.k2.is_stationary()
@@ -96,8 +102,49 @@ impl<A: Kernel, B: Kernel> Kernel for Sum<A, B> {
     }
 }
 
-fn hadamard(a: &Mat<f64>, b: &Mat<f64>) -> Mat<f64> {
-    Mat::from_fn(a.nrows(), a.ncols(), |i, j| a[(i, j)] * b[(i, j)])
+/// a ∘= b, column by column.
+fn hadamard_in_place(a: &mut Mat<f64>, b: &Mat<f64>) {
+    for j in 0..a.ncols() {
+        a.col_as_slice_mut(j)
+            .iter_mut()
+            .zip(b.col_as_slice(j))
+            .for_each(|(p, q)| *p *= q);
+    }
+}
+
+/// a += b, column by column.
+fn add_in_place(a: &mut Mat<f64>, b: &Mat<f64>) {
+    for j in 0..a.ncols() {
+        a.col_as_slice_mut(j)
+            .iter_mut()
+            .zip(b.col_as_slice(j))
+            .for_each(|(p, q)| *p += q);
+    }
+}
+
+fn hadamard(mut a: Mat<f64>, b: &Mat<f64>) -> Mat<f64> {
+    hadamard_in_place(&mut a, b);
+    a
+}
+
+fn sum_grads(
+    (mut ka, mut ga): (Mat<f64>, Vec<Mat<f64>>),
+    (kb, gb): (Mat<f64>, Vec<Mat<f64>>),
+) -> (Mat<f64>, Vec<Mat<f64>>) {
+    add_in_place(&mut ka, &kb);
+    ga.extend(gb);
+    (ka, ga)
+}
+
+fn product_grads(
+    (mut ka, mut ga): (Mat<f64>, Vec<Mat<f64>>),
+    (kb, mut gb): (Mat<f64>, Vec<Mat<f64>>),
+) -> (Mat<f64>, Vec<Mat<f64>>) {
+    ga.iter_mut().for_each(|g| hadamard_in_place(g, &kb));
+    gb.iter_mut().for_each(|g| hadamard_in_place(g, &ka));
+    hadamard_in_place(&mut ka, &kb);
+    ga.extend(gb);
+    (ka, ga)
 }
 
 impl<A: Kernel, B: Kernel> Kernel for Product<A, B> {
@@ -115,10 +162,10 @@ impl<A: Kernel, B: Kernel> Kernel for Product<A, B> {
         self.k1.eval(a, b) * self.k2.eval(a, b)
     }
     fn gram_points(&self, x: &Points) -> Mat<f64> {
-        hadamard(&self.k1.gram_points(x), &self.k2.gram_points(x))
+        hadamard(self.k1.gram_points(x), &self.k2.gram_points(x))
     }
     fn cross_points(&self, x: &Points, y: &Points) -> Mat<f64> {
-        hadamard(&self.k1.cross_points(x, y), &self.k2.cross_points(x, y))
+        hadamard(self.k1.cross_points(x, y), &self.k2.cross_points(x, y))
     }
     fn diag_points(&self, x: &Points) -> Vec<f64> {
         let b = self.k2.diag_points(x);
@@ -130,11 +177,16 @@ impl<A: Kernel, B: Kernel> Kernel for Product<A, B> {
             .collect()
     }
     fn gram_with_grad_points(&self, x: &Points) -> (Mat<f64>, Vec<Mat<f64>>) {
-        let (ka, ga) = self.k1.gram_with_grad_points(x);
-        let (kb, gb) = self.k2.gram_with_grad_points(x);
-        let mut grads: Vec<Mat<f64>> = ga.iter().map(|g| hadamard(g, &kb)).collect();
-        grads.extend(gb.iter().map(|g| hadamard(&ka, g)));
-        (hadamard(&ka, &kb), grads)
+        product_grads(
+            self.k1.gram_with_grad_points(x),
+            self.k2.gram_with_grad_points(x),
+        )
+    }
+    fn gram_with_grad_lower_points(&self, x: &Points) -> (Mat<f64>, Vec<Mat<f64>>) {
+        product_grads(
+            self.k1.gram_with_grad_lower_points(x),
+            self.k2.gram_with_grad_lower_points(x),
+        )
     }
     fn is_stationary(&self) -> bool {
         self.k1.is_stationary() && self.k2.is_stationary()

@@ -123,11 +123,12 @@ impl LengthScales {
     }
 
     /// Gram matrix and log-ℓ gradients for a profile returning (k(r²), g(r²)) with
-    /// ∂k/∂ln ℓ_k = g(r²)·((a_k - b_k)/ℓ_k)².
+    /// ∂k/∂ln ℓ_k = g(r²)·((a_k - b_k)/ℓ_k)²; only the lower triangles unless `full`.
     pub(crate) fn gram_with_grad(
         &self,
         x: &Points,
         profile: impl Fn(f64) -> (f64, f64),
+        full: bool,
     ) -> (Mat<f64>, Vec<Mat<f64>>) {
         let n = x.len();
         let mut k = Mat::zeros(n, n);
@@ -139,33 +140,43 @@ impl LengthScales {
             self.values.len()
         };
         let mut grads = vec![Mat::zeros(n, n); n_grad];
+        let inv: Vec<f64> = (0..x.dim()).map(|kk| 1.0 / self.ell(kk)).collect();
         let mut scaled = vec![0.0; x.dim()];
         for j in 0..n {
+            let b = x.row(j);
             for i in j..n {
-                let (a, b) = (x.row(i), x.row(j));
+                let a = x.row(i);
                 let mut r2 = 0.0;
                 for (kk, s) in scaled.iter_mut().enumerate() {
-                    let d = (a[kk] - b[kk]) / self.ell(kk);
+                    let d = (a[kk] - b[kk]) * inv[kk];
                     *s = d * d;
                     r2 += *s;
                 }
                 let (kv, g) = profile(r2);
-                k[(i, j)] = kv;
-                k[(j, i)] = kv;
+                k.col_as_slice_mut(j)[i] = kv;
                 if n_grad == 1 {
-                    let v = g * r2;
-                    grads[0][(i, j)] = v;
-                    grads[0][(j, i)] = v;
+                    grads[0].col_as_slice_mut(j)[i] = g * r2;
                 } else {
                     for (gm, s) in grads.iter_mut().zip(&scaled) {
-                        let v = g * s;
-                        gm[(i, j)] = v;
-                        gm[(j, i)] = v;
+                        gm.col_as_slice_mut(j)[i] = g * s;
                     }
                 }
             }
         }
+        if full {
+            mirror(&mut k);
+            grads.iter_mut().for_each(mirror);
+        }
         (k, grads)
+    }
+}
+
+/// Copies the lower triangle into the upper one.
+fn mirror(m: &mut Mat<f64>) {
+    for j in 0..m.ncols() {
+        for i in j + 1..m.nrows() {
+            m[(j, i)] = m[(i, j)];
+        }
     }
 }
 
@@ -245,7 +256,13 @@ macro_rules! radial_kernel {
                 &self,
                 x: &$crate::kernel::Points,
             ) -> (faer::Mat<f64>, Vec<faer::Mat<f64>>) {
-                self.ls.gram_with_grad(x, $profile)
+                self.ls.gram_with_grad(x, $profile, true)
+            }
+            fn gram_with_grad_lower_points(
+                &self,
+                x: &$crate::kernel::Points,
+            ) -> (faer::Mat<f64>, Vec<faer::Mat<f64>>) {
+                self.ls.gram_with_grad(x, $profile, false)
             }
             fn is_stationary(&self) -> bool {
                 true
