@@ -1,0 +1,333 @@
+//! `splice gp fit`: fit the paper's GP model to two columns of a CSV file, print the fitted
+//! hyperparameters, the LML and the optimiser report, and optionally write predictions.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result, bail};
+use clap::{Args, Subcommand, ValueEnum};
+use faer::Mat;
+use serde_json::{Value, json};
+use splice_gp::{
+    ExactGp, GpParams, LengthScaleKernel, Matern32, Matern52, PaperKernel, Prediction, Regressor,
+    SquaredExponential, defaults,
+};
+
+/// `splice gp ...`
+#[derive(Debug, Subcommand)]
+pub(crate) enum GpCommand {
+    /// Fit signal variance × kernel + homoscedastic noise by maximising the log marginal
+    /// likelihood (data-scaled start and bounds, seeded restarts).
+    Fit(FitArgs),
+}
+
+/// Arguments of `splice gp fit`.
+#[derive(Debug, Args)]
+pub(crate) struct FitArgs {
+    /// CSV file with a header row.
+    file: PathBuf,
+    /// Name of the input column.
+    #[arg(long)]
+    x: String,
+    /// Name of the output column.
+    #[arg(long)]
+    y: String,
+    /// Covariance function.
+    #[arg(long, value_enum, default_value_t = KernelChoice::Se)]
+    kernel: KernelChoice,
+    /// Random restarts of the optimiser besides the documented start.
+    #[arg(long, default_value_t = defaults::RESTARTS)]
+    restarts: usize,
+    /// Seed of the restart sampler.
+    #[arg(long, default_value_t = defaults::SEED)]
+    seed: u64,
+    /// Print one JSON object instead of text.
+    #[arg(long)]
+    json: bool,
+    /// CSV file whose `--x` column holds the inputs to predict at (needs `--out`).
+    #[arg(long, requires = "out")]
+    predict: Option<PathBuf>,
+    /// Where to write the predictions: columns x,mean,sd,noise_sd,total_sd.
+    #[arg(long, requires = "predict")]
+    out: Option<PathBuf>,
+}
+
+/// The radial kernel multiplied by the signal variance.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum KernelChoice {
+    /// Squared exponential (the paper's).
+    Se,
+    /// Matérn ν = 3/2.
+    Matern32,
+    /// Matérn ν = 5/2.
+    Matern52,
+}
+
+/// Which noise model is fitted. Only the homoscedastic exact GP exists here; the
+/// heteroscedastic GP of `splice-hetero-gp` adds a variant (and a `--hetero` flag) and a branch
+/// in [`fit_model`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum ModelKind {
+    /// One noise variance, fitted with the kernel hyperparameters.
+    Homoscedastic,
+}
+
+impl ModelKind {
+    fn name(self) -> &'static str {
+        match self {
+            Self::Homoscedastic => "homoscedastic",
+        }
+    }
+}
+
+/// A fitted model, whatever its kind: what the command prints and predicts with.
+pub(crate) struct Fitted {
+    kind: ModelKind,
+    kernel: &'static str,
+    /// Hyperparameters in natural units, in print order.
+    hyperparameters: Vec<(&'static str, f64)>,
+    lml: f64,
+    report: Value,
+    model: Box<dyn Regressor>,
+}
+
+/// Runs `splice gp ...`.
+pub(crate) fn run(cmd: &GpCommand) -> Result<()> {
+    match cmd {
+        GpCommand::Fit(args) => fit(args, ModelKind::Homoscedastic),
+    }
+}
+
+fn fit(args: &FitArgs, kind: ModelKind) -> Result<()> {
+    let table = read_columns(&args.file, &[&args.x, &args.y])?;
+    let (t, y) = (&table[0], &table[1]);
+    // read the grid before fitting, so that a bad grid fails fast and nothing is written
+    let grid = match &args.predict {
+        Some(p) => Some(read_columns(p, &[&args.x])?.remove(0)),
+        None => None,
+    };
+    let fitted =
+        fit_model(kind, args, t, y).with_context(|| format!("fitting {}", args.file.display()))?;
+    if let (Some(g), Some(out)) = (&grid, &args.out) {
+        let xs = Mat::from_fn(g.len(), 1, |i, _| g[i]);
+        let p = fitted.model.predict(xs.as_ref()).context("predicting")?;
+        write_predictions(out, g, &p)?;
+    }
+    if args.json {
+        println!("{}", to_json(&fitted));
+    } else {
+        print_text(&fitted);
+    }
+    Ok(())
+}
+
+/// Fits the requested model kind with the requested kernel.
+pub(crate) fn fit_model(kind: ModelKind, args: &FitArgs, t: &[f64], y: &[f64]) -> Result<Fitted> {
+    match (kind, args.kernel) {
+        (ModelKind::Homoscedastic, KernelChoice::Se) => fit_exact::<SquaredExponential>(args, t, y),
+        (ModelKind::Homoscedastic, KernelChoice::Matern32) => fit_exact::<Matern32>(args, t, y),
+        (ModelKind::Homoscedastic, KernelChoice::Matern52) => fit_exact::<Matern52>(args, t, y),
+    }
+}
+
+fn fit_exact<B: LengthScaleKernel + 'static>(
+    args: &FitArgs,
+    t: &[f64],
+    y: &[f64],
+) -> Result<Fitted> {
+    let x = Mat::from_fn(t.len(), 1, |i, _| t[i]);
+    let gp: ExactGp<PaperKernel<B>> = GpParams::<PaperKernel<B>>::paper(x.as_ref(), y)?
+        .restarts(args.restarts)
+        .seed(args.seed)
+        .fit(x.as_ref(), y)?;
+    let k = gp.kernel();
+    let hyperparameters = vec![
+        ("signal_variance", k.k1.value()),
+        ("length_scale", k.k2.length_scales().values()[0]),
+        ("noise_variance", gp.noise_variance().unwrap_or(f64::NAN)),
+    ];
+    Ok(Fitted {
+        kind: ModelKind::Homoscedastic,
+        kernel: B::short_name(),
+        hyperparameters,
+        lml: gp.log_marginal_likelihood(),
+        report: report_json(&gp),
+        model: Box::new(gp),
+    })
+}
+
+fn report_json<K: splice_gp::Kernel>(gp: &ExactGp<K>) -> Value {
+    let r = gp.report();
+    let mut v = json!({
+        "optimizer": "lbfgs",
+        "jitter": r.jitter,
+        "reduced": r.reduced,
+        "n_points": r.n_points,
+        "n_distinct": r.n_distinct,
+        "prior_mean": gp.prior_mean(),
+    });
+    if let Some(o) = &r.optimization {
+        let best = o.best();
+        v["iterations"] = json!(best.iterations);
+        v["evaluations"] = json!(o.total_evaluations());
+        v["grad_norm"] = json!(best.grad_norm);
+        v["converged"] = json!(best.converged);
+        v["best_restart"] = json!(o.best);
+        v["restarts"] = json!(o.restarts.len() - 1);
+        v["per_restart"] = o
+            .restarts
+            .iter()
+            .map(|s| {
+                json!({
+                    "log_marginal_likelihood": if s.lml.is_finite() { json!(s.lml) } else { Value::Null },
+                    "iterations": s.iterations,
+                    "evaluations": s.evaluations,
+                    "grad_norm": s.grad_norm,
+                    "converged": s.converged,
+                })
+            })
+            .collect();
+    }
+    v
+}
+
+fn to_json(f: &Fitted) -> Value {
+    let hyper: serde_json::Map<String, Value> = f
+        .hyperparameters
+        .iter()
+        .map(|(k, v)| ((*k).to_owned(), json!(v)))
+        .collect();
+    json!({
+        "kernel": f.kernel,
+        "model": f.kind.name(),
+        "hyperparameters": hyper,
+        "log_marginal_likelihood": f.lml,
+        "n_points": f.model.n_points(),
+        "report": f.report,
+    })
+}
+
+fn print_text(f: &Fitted) {
+    let r = &f.report;
+    println!(
+        "exact GP, {} noise: signal_variance * {} (N = {}, {} distinct inputs{})",
+        f.kind.name(),
+        f.kernel,
+        f.model.n_points(),
+        r["n_distinct"],
+        if r["reduced"] == json!(true) {
+            ", reduced"
+        } else {
+            ""
+        }
+    );
+    for (name, v) in &f.hyperparameters {
+        println!("  {name:<16} {v:.6e}");
+    }
+    println!("log marginal likelihood: {:.6}", f.lml);
+    if r.get("evaluations").is_some() {
+        println!(
+            "optimiser: L-BFGS, {} restarts (best: start {}), {} iterations, {} evaluations, |grad| {:.2e}, {}",
+            r["restarts"],
+            r["best_restart"],
+            r["iterations"],
+            r["evaluations"],
+            r["grad_norm"].as_f64().unwrap_or(f64::NAN),
+            if r["converged"] == json!(true) {
+                "converged"
+            } else {
+                "NOT converged"
+            }
+        );
+    }
+    if r["jitter"].as_f64().is_some_and(|j| j > 0.0) {
+        println!(
+            "jitter added to the diagonal: {:e}",
+            r["jitter"].as_f64().unwrap_or(0.0)
+        );
+    }
+}
+
+/// Reads the named columns of a CSV file as finite numbers.
+fn read_columns(path: &Path, names: &[&str]) -> Result<Vec<Vec<f64>>> {
+    let mut rdr =
+        csv::Reader::from_path(path).with_context(|| format!("opening {}", path.display()))?;
+    let headers = rdr
+        .headers()
+        .with_context(|| format!("reading the header of {}", path.display()))?
+        .clone();
+    let mut idx = Vec::with_capacity(names.len());
+    for name in names {
+        match headers.iter().position(|h| h.trim() == *name) {
+            Some(i) => idx.push(i),
+            None => bail!(
+                "column '{name}' not in {} (columns: {})",
+                path.display(),
+                headers.iter().collect::<Vec<_>>().join(", ")
+            ),
+        }
+    }
+    let mut cols = vec![Vec::new(); names.len()];
+    for (row, rec) in rdr.records().enumerate() {
+        let line = row + 2;
+        let rec = rec.with_context(|| format!("{} line {line}", path.display()))?;
+        for ((col, &i), name) in cols.iter_mut().zip(&idx).zip(names) {
+            let field = rec.get(i).unwrap_or("").trim();
+            let v: f64 = field.parse().with_context(|| {
+                format!(
+                    "{} line {line}, column '{name}': '{field}' is not a number",
+                    path.display()
+                )
+            })?;
+            if !v.is_finite() {
+                bail!(
+                    "{} line {line}, column '{name}': value {v} is not finite",
+                    path.display()
+                );
+            }
+            col.push(v);
+        }
+    }
+    if cols[0].is_empty() {
+        bail!("{} has no data rows", path.display());
+    }
+    Ok(cols)
+}
+
+/// Writes the predictions through a temporary file in the same folder and a rename, so that a
+/// failure never leaves a partial file.
+fn write_predictions(out: &Path, x: &[f64], p: &Prediction) -> Result<()> {
+    let dir = out
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let name = out
+        .file_name()
+        .with_context(|| format!("{} is not a file path", out.display()))?;
+    let tmp = dir.join(format!(
+        ".{}.tmp-{}",
+        name.to_string_lossy(),
+        std::process::id()
+    ));
+    let result = (|| -> Result<()> {
+        let mut w = csv::Writer::from_path(&tmp)?;
+        w.write_record(["x", "mean", "sd", "noise_sd", "total_sd"])?;
+        let total = p.total_var();
+        for i in 0..x.len() {
+            w.write_record([
+                x[i].to_string(),
+                p.mean[i].to_string(),
+                p.latent_var[i].sqrt().to_string(),
+                p.noise_var[i].sqrt().to_string(),
+                total[i].sqrt().to_string(),
+            ])?;
+        }
+        w.flush()?;
+        drop(w);
+        std::fs::rename(&tmp, out)?;
+        Ok(())
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result.with_context(|| format!("writing {}", out.display()))
+}

@@ -1,0 +1,3 @@
+//! Integration tests of the `splice` binary.
+
+mod gp;
