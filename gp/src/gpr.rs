@@ -324,7 +324,7 @@ impl<K: Kernel> GpParams<K> {
             kernel,
             noise,
             prior_mean,
-            l: eval.l,
+            l: eval.llt.L().to_owned(),
             alpha: eval.alpha,
             lml: eval.lml,
             grad: eval.grad,

@@ -34,7 +34,7 @@ pub(crate) struct System {
 pub(crate) struct Evaluation {
     pub(crate) lml: f64,
     pub(crate) grad: Vec<f64>,
-    pub(crate) l: Mat<f64>,
+    pub(crate) llt: faer::linalg::solvers::Llt<f64>,
     pub(crate) alpha: Vec<f64>,
     pub(crate) jitter: f64,
 }
@@ -70,9 +70,9 @@ impl System {
             a[(i, i)] += di;
         }
         let (llt, jit) = linalg::cholesky(&a, jitter)?;
-        let l = llt.L().to_owned();
+        let l = llt.L();
         let mut alpha = Mat::from_fn(m, 1, |i, _| self.r[i]);
-        linalg::solve_llt(l.as_ref(), &mut alpha);
+        linalg::solve_llt(l, &mut alpha);
         let alpha: Vec<f64> = (0..m).map(|i| alpha[(i, 0)]).collect();
         let fit: f64 = self.r.iter().zip(&alpha).map(|(r, a)| r * a).sum();
         let logdet: f64 = (0..m).map(|i| l[(i, i)].ln()).sum();
@@ -112,7 +112,7 @@ impl System {
         Ok(Evaluation {
             lml,
             grad: g,
-            l,
+            llt,
             alpha,
             jitter: jit,
         })

@@ -76,6 +76,10 @@ impl Kernel for Constant {
         (k, grads)
     }
 
+    fn constant_value(&self) -> Option<f64> {
+        Some(self.value)
+    }
+
     fn is_stationary(&self) -> bool {
         true
     }

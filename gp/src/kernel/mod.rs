@@ -154,6 +154,12 @@ pub trait Kernel: Send + Sync + Clone + std::fmt::Debug {
         self.gram_with_grad_points(x)
     }
 
+    /// `Some(c)` if the kernel is the constant c everywhere: products use it to scale instead
+    /// of multiplying Gram matrices elementwise.
+    fn constant_value(&self) -> Option<f64> {
+        None
+    }
+
     /// Whether k(a, b) depends only on a - b.
     fn is_stationary(&self) -> bool {
         false

@@ -136,6 +136,31 @@ fn sum_grads(
     (ka, ga)
 }
 
+/// Gram matrix and gradients of c · k from k's: d/d ln c = c·K (if c is free), c·dK for the rest;
+/// the constant's entry comes first when it is the first factor.
+fn scaled_grads(
+    c: f64,
+    c_free: bool,
+    (mut k, mut g): (Mat<f64>, Vec<Mat<f64>>),
+    constant_first: bool,
+) -> (Mat<f64>, Vec<Mat<f64>>) {
+    let scale = |m: &mut Mat<f64>| {
+        for j in 0..m.ncols() {
+            m.col_as_slice_mut(j).iter_mut().for_each(|v| *v *= c);
+        }
+    };
+    scale(&mut k);
+    g.iter_mut().for_each(scale);
+    if c_free {
+        if constant_first {
+            g.insert(0, k.clone());
+        } else {
+            g.push(k.clone());
+        }
+    }
+    (k, g)
+}
+
 fn product_grads(
     (mut ka, mut ga): (Mat<f64>, Vec<Mat<f64>>),
     (kb, mut gb): (Mat<f64>, Vec<Mat<f64>>),
@@ -183,6 +208,23 @@ impl<A: Kernel, B: Kernel> Kernel for Product<A, B> {
         )
     }
     fn gram_with_grad_lower_points(&self, x: &Points) -> (Mat<f64>, Vec<Mat<f64>>) {
+        // c · k: scale instead of two elementwise products (the paper's σ_f² · SE)
+        if let Some(c) = self.k1.constant_value() {
+            return scaled_grads(
+                c,
+                self.k1.n_free() == 1,
+                self.k2.gram_with_grad_lower_points(x),
+                true,
+            );
+        }
+        if let Some(c) = self.k2.constant_value() {
+            return scaled_grads(
+                c,
+                self.k2.n_free() == 1,
+                self.k1.gram_with_grad_lower_points(x),
+                false,
+            );
+        }
         product_grads(
             self.k1.gram_with_grad_lower_points(x),
             self.k2.gram_with_grad_lower_points(x),

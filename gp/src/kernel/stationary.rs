@@ -140,25 +140,50 @@ impl LengthScales {
             self.values.len()
         };
         let mut grads = vec![Mat::zeros(n, n); n_grad];
-        let inv: Vec<f64> = (0..x.dim()).map(|kk| 1.0 / self.ell(kk)).collect();
-        let mut scaled = vec![0.0; x.dim()];
+        let d = x.dim();
+        let inv: Vec<f64> = (0..d).map(|kk| 1.0 / self.ell(kk)).collect();
+        // inputs pre-scaled by 1/ℓ, so that s_k = (a_k - b_k)/ℓ_k is one subtraction
+        let z: Vec<f64> = (0..n)
+            .flat_map(|i| {
+                x.row(i)
+                    .iter()
+                    .zip(&inv)
+                    .map(|(v, w)| v * w)
+                    .collect::<Vec<_>>()
+            })
+            .collect();
+        let mut scaled = vec![0.0; d];
         for j in 0..n {
-            let b = x.row(j);
-            for i in j..n {
-                let a = x.row(i);
-                let mut r2 = 0.0;
-                for (kk, s) in scaled.iter_mut().enumerate() {
-                    let d = (a[kk] - b[kk]) * inv[kk];
-                    *s = d * d;
-                    r2 += *s;
-                }
-                let (kv, g) = profile(r2);
-                k.col_as_slice_mut(j)[i] = kv;
-                if n_grad == 1 {
-                    grads[0].col_as_slice_mut(j)[i] = g * r2;
+            let b = &z[j * d..(j + 1) * d];
+            let kcol = &mut k.col_as_slice_mut(j)[j..];
+            let mut gcols: Vec<&mut [f64]> = grads
+                .iter_mut()
+                .map(|g| &mut g.col_as_slice_mut(j)[j..])
+                .collect();
+            for (off, kv) in kcol.iter_mut().enumerate() {
+                let i = j + off;
+                let a = &z[i * d..(i + 1) * d];
+                let r2 = if d == 1 {
+                    let s = a[0] - b[0];
+                    scaled[0] = s * s;
+                    scaled[0]
                 } else {
-                    for (gm, s) in grads.iter_mut().zip(&scaled) {
-                        gm.col_as_slice_mut(j)[i] = g * s;
+                    let mut r2 = 0.0;
+                    for ((s, p), q) in scaled.iter_mut().zip(a).zip(b) {
+                        *s = (p - q) * (p - q);
+                        r2 += *s;
+                    }
+                    r2
+                };
+                let (value, g) = profile(r2);
+                *kv = value;
+                match gcols.as_mut_slice() {
+                    [] => {}
+                    [only] if n_grad == 1 => only[off] = g * r2,
+                    cols => {
+                        for (col, s) in cols.iter_mut().zip(&scaled) {
+                            col[off] = g * s;
+                        }
                     }
                 }
             }

@@ -58,6 +58,20 @@ fn kernel_zoo_conforms() {
             * se.clone()),
         1,
     );
+    run(
+        "se * c (constant second)",
+        &(se.clone() * Constant::new(0.7).unwrap()),
+        2,
+    );
+    run(
+        "c fixed * m32",
+        &(Constant::new(0.7)
+            .unwrap()
+            .with_bounds(Bounds::Fixed)
+            .unwrap()
+            * Matern32::new(0.3).unwrap()),
+        1,
+    );
     run("m32 + se", &(Matern32::new(0.2).unwrap() + se.clone()), 2);
     run(
         "se ard * m52",
