@@ -251,3 +251,26 @@ fn errors_display_what_was_wrong() {
     };
     assert!(c.to_string().contains("channel 3"));
 }
+
+#[test]
+fn failed_choleskys_inside_the_objective_are_bad_values_not_aborts() {
+    // duplicated inputs, a vanishing fixed noise and no reduction: every Gram matrix is
+    // singular, so every evaluation fails; the optimiser must return, and the fit must say so
+    let x = Mat::from_fn(6, 1, |i, _| (i / 2) as f64);
+    let y = [0.0, 0.1, 1.0, 1.1, 2.0, 2.1];
+    let p = params()
+        .noise(Noise::Fixed(vec![1e-300; 6]))
+        .reduction(splice_gp::Reduction::Off)
+        .restarts(2);
+    assert!(matches!(
+        p.fit(x.as_ref(), &y),
+        Err(GpError::OptimizerFailed { .. })
+    ));
+    // the same data reduced is well posed (the group means carry the noise), and fits
+    let ok = params()
+        .noise(Noise::Fixed(vec![1e-3; 6]))
+        .restarts(2)
+        .fit(x.as_ref(), &y)
+        .unwrap();
+    assert!(ok.log_marginal_likelihood().is_finite());
+}
