@@ -4,6 +4,7 @@ use clap::{Parser, Subcommand};
 
 mod fk_cmd;
 mod plan_cmd;
+mod gp_cmd;
 
 /// Teach a robot arm a skill from demonstrations and reproduce it in new scenes.
 #[derive(Debug, Parser)]
@@ -19,6 +20,9 @@ enum Command {
     Plan(plan_cmd::PlanArgs),
     /// Forward kinematics: tool pose (and with --frames every link frame) at a configuration.
     Fk(fk_cmd::FkArgs),
+    /// Gaussian-process regression on a CSV file.
+    #[command(subcommand)]
+    Gp(gp_cmd::GpCommand),
 }
 
 fn main() -> std::process::ExitCode {
@@ -26,6 +30,7 @@ fn main() -> std::process::ExitCode {
     let result: anyhow::Result<()> = match cli.command {
         Command::Plan(args) => plan_cmd::run(&args),
         Command::Fk(args) => fk_cmd::run(&args),
+        Command::Gp(cmd) => gp_cmd::run(&cmd),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

@@ -1,4 +1,5 @@
 //! Integration tests of the `splice` binary (one test binary).
 
 mod fk;
+mod gp;
 mod plan;
