@@ -87,7 +87,7 @@ fn robot_problems_are_planned_with_the_builtin_robot() {
     assert_eq!(v["solved"], true);
     let path = v["path"].as_array().unwrap();
     assert_eq!(path[0].as_array().unwrap().len(), 7);
-    assert_eq!(path[0][3].as_f64().unwrap(), -2.356);
+    assert_eq!(path[0][3], serde_json::json!(-2.356)); // the start, exactly
 }
 
 #[test]
