@@ -1,0 +1,48 @@
+//! Acceptance on the LfD workload: the learned noise separates constraint from free motion.
+
+use splice_hetero_gp::{Estimator, HeteroGp, HeteroParams};
+
+use crate::common::{column, lfd, lfd_windows};
+
+const T: usize = 100;
+const CUP: [usize; 3] = [5, 6, 7];
+const TRASH: [usize; 3] = [8, 9, 10];
+
+fn noise_on_grid(params: &HeteroParams, c: usize) -> (Vec<f64>, HeteroGp) {
+    let (t, ch) = lfd();
+    let model: HeteroGp = params.fit(column(&t).as_ref(), &ch[c]).unwrap();
+    assert_eq!(model.mean_gp().report().n_distinct, T, "the T-point reduction must be used");
+    let grid: Vec<f64> = t[..T].to_vec();
+    (model.noise_variance(column(&grid).as_ref()).unwrap(), model)
+}
+
+fn mean(v: &[f64]) -> f64 {
+    v.iter().sum::<f64>() / v.len() as f64
+}
+
+fn check(params: &HeteroParams) {
+    let ((g0, g1), (e0, e1)) = lfd_windows();
+    let e1 = e1.min(T - 1);
+    for c in CUP {
+        let (r, m) = noise_on_grid(params, c);
+        let (inside, start) = (mean(&r[g0..=g1]), r[0]);
+        eprintln!("cup c{c}: r(0) {start:.3e}, r(20..40) {inside:.3e}, ratio {:.1}, em it {} conv {}", start / inside, m.em().iterations, m.em().converged);
+        assert!(start >= 10.0 * inside, "channel {c}: start {start:e}, window {inside:e}");
+    }
+    for c in TRASH {
+        let (r, m) = noise_on_grid(params, c);
+        let (inside, mid) = (mean(&r[e0..=e1]), r[50]);
+        eprintln!("trash c{c}: r(50) {mid:.3e}, r(85..) {inside:.3e}, ratio {:.1}, em it {} conv {}", mid / inside, m.em().iterations, m.em().converged);
+        assert!(mid >= 10.0 * inside, "channel {c}: step 50 {mid:e}, window {inside:e}");
+    }
+}
+
+#[test]
+fn default_noise_is_ten_times_smaller_inside_the_constraint_windows() {
+    check(&HeteroParams::default());
+}
+
+#[test]
+fn replicate_estimator_also_separates_the_windows() {
+    check(&HeteroParams::default().estimator(Estimator::Replicates));
+}

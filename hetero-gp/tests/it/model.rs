@@ -1,0 +1,90 @@
+//! Behaviour of the fitted model: predictions, the EM report, the Regressor trait.
+
+use faer::Mat;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use splice_gp::{GpParams, PaperKernel, Regressor};
+use splice_hetero_gp::{HeteroGp, HeteroParams};
+
+use crate::common::column;
+
+/// n demos on a T grid with noise sd 0.02 for t < 0.5 and 0.3 above.
+fn step_noise(n: usize, t_len: usize, seed: u64) -> (Vec<f64>, Vec<f64>) {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut t = Vec::new();
+    let mut y = Vec::new();
+    for _ in 0..n {
+        for k in 0..t_len {
+            let tk = k as f64 / (t_len - 1) as f64;
+            let sd = if tk < 0.5 { 0.02 } else { 0.3 };
+            let e: f64 = (0..12).map(|_| rng.random::<f64>()).sum::<f64>() - 6.0;
+            t.push(tk);
+            y.push((3.0 * tk).sin() + sd * e);
+        }
+    }
+    (t, y)
+}
+
+fn total_sd_at<R: Regressor>(model: &R, x: f64) -> f64 {
+    model
+        .predict(Mat::from_fn(1, 1, |_, _| x).as_ref())
+        .unwrap()
+        .total_var()[0]
+        .sqrt()
+}
+
+#[test]
+fn learns_input_dependent_noise_and_swaps_with_the_homoscedastic_gp() {
+    let (t, y) = step_noise(5, 40, 1);
+    let x = column(&t);
+    let hetero: HeteroGp = HeteroParams::default().fit(x.as_ref(), &y).unwrap();
+    let homo = GpParams::<PaperKernel>::paper(x.as_ref(), &y).unwrap().fit(x.as_ref(), &y).unwrap();
+    // one line swaps the model: both are Regressors
+    let (h_lo, h_hi) = (total_sd_at(&hetero, 0.2), total_sd_at(&hetero, 0.8));
+    let (o_lo, o_hi) = (total_sd_at(&homo, 0.2), total_sd_at(&homo, 0.8));
+    assert!(h_hi > 5.0 * h_lo, "hetero sd {h_lo} / {h_hi}");
+    assert!(o_hi < 2.0 * o_lo, "homo sd {o_lo} / {o_hi}");
+    assert!((h_lo - 0.02).abs() < 0.015 && (h_hi - 0.3).abs() < 0.1, "{h_lo} {h_hi}");
+    assert_eq!(hetero.n_points(), 200);
+    assert!(hetero.log_marginal_likelihood() > homo.log_marginal_likelihood());
+    assert_eq!(hetero.mean_gp().report().n_distinct, 40);
+}
+
+#[test]
+fn predictions_are_consistent() {
+    let (t, y) = step_noise(3, 30, 2);
+    let m: HeteroGp = HeteroParams::default().fit(column(&t).as_ref(), &y).unwrap();
+    let xs = Mat::from_fn(7, 1, |i, _| i as f64 / 6.0 + 0.01);
+    let p = m.predict(xs.as_ref()).unwrap();
+    let cov = m.predict_cov(xs.as_ref()).unwrap();
+    let nv = m.noise_variance(xs.as_ref()).unwrap();
+    for i in 0..7 {
+        assert!((cov[(i, i)] - p.latent_var[i]).abs() <= 1e-9 * p.latent_var[i].max(1e-12));
+        assert!((p.total_var()[i] - p.latent_var[i] - p.noise_var[i]).abs() < 1e-15);
+        assert_eq!(nv[i].to_bits(), p.noise_var[i].to_bits());
+        assert!((cov[(i, 6 - i)] - cov[(6 - i, i)]).abs() < 1e-12);
+    }
+}
+
+#[test]
+fn em_report_keeps_the_best_iterate_and_is_deterministic() {
+    let (t, y) = step_noise(4, 25, 3);
+    let x = column(&t);
+    let params = HeteroParams::default().max_iter(6);
+    let a: HeteroGp = params.fit(x.as_ref(), &y).unwrap();
+    let b: HeteroGp = params.fit(x.as_ref(), &y).unwrap();
+    assert_eq!(a.em(), b.em());
+    let em = a.em();
+    assert_eq!(em.history.len(), em.iterations);
+    assert!(em.iterations >= 1 && em.iterations <= 6);
+    let best = em.best().unwrap();
+    assert!(em.history.iter().all(|h| h.lml <= best.lml));
+    assert!((a.log_marginal_likelihood() - best.lml).abs() < 1e-9 * best.lml.abs());
+    assert!(em.history[0].max_log_noise_change.is_none());
+    if em.converged {
+        let last = em.history.last().unwrap();
+        assert!(last.max_log_noise_change.unwrap() < 0.05);
+    } else {
+        assert_eq!(em.iterations, 6);
+    }
+}
