@@ -83,10 +83,16 @@ impl<A: Kernel, B: Kernel> Kernel for Sum<A, B> {
             .collect()
     }
     fn gram_with_grad_points(&self, x: &Points) -> (Mat<f64>, Vec<Mat<f64>>) {
-        let (ka, mut ga) = self.k1.gram_with_grad_points(x);
-        let (kb, gb) = self.k2.gram_with_grad_points(x);
-        ga.extend(gb);
-        (ka + kb, ga)
+        sum_grads(
+            self.k1.gram_with_grad_points(x),
+            self.k2.gram_with_grad_points(x),
+        )
+    }
+    fn gram_with_grad_lower_points(&self, x: &Points) -> (Mat<f64>, Vec<Mat<f64>>) {
+        sum_grads(
+            self.k1.gram_with_grad_lower_points(x),
+            self.k2.gram_with_grad_lower_points(x),
+        )
     }
     fn is_stationary(&self) -> bool {
         self.k1.is_stationary() && self.k2.is_stationary()
@@ -96,8 +102,74 @@ impl<A: Kernel, B: Kernel> Kernel for Sum<A, B> {
     }
 }
 
-fn hadamard(a: &Mat<f64>, b: &Mat<f64>) -> Mat<f64> {
-    Mat::from_fn(a.nrows(), a.ncols(), |i, j| a[(i, j)] * b[(i, j)])
+/// a ∘= b, column by column.
+fn hadamard_in_place(a: &mut Mat<f64>, b: &Mat<f64>) {
+    for j in 0..a.ncols() {
+        a.col_as_slice_mut(j)
+            .iter_mut()
+            .zip(b.col_as_slice(j))
+            .for_each(|(p, q)| *p *= q);
+    }
+}
+
+/// a += b, column by column.
+fn add_in_place(a: &mut Mat<f64>, b: &Mat<f64>) {
+    for j in 0..a.ncols() {
+        a.col_as_slice_mut(j)
+            .iter_mut()
+            .zip(b.col_as_slice(j))
+            .for_each(|(p, q)| *p += q);
+    }
+}
+
+fn hadamard(mut a: Mat<f64>, b: &Mat<f64>) -> Mat<f64> {
+    hadamard_in_place(&mut a, b);
+    a
+}
+
+fn sum_grads(
+    (mut ka, mut ga): (Mat<f64>, Vec<Mat<f64>>),
+    (kb, gb): (Mat<f64>, Vec<Mat<f64>>),
+) -> (Mat<f64>, Vec<Mat<f64>>) {
+    add_in_place(&mut ka, &kb);
+    ga.extend(gb);
+    (ka, ga)
+}
+
+/// Gram matrix and gradients of c · k from k's: d/d ln c = c·K (if c is free), c·dK for the rest;
+/// the constant's entry comes first when it is the first factor.
+fn scaled_grads(
+    c: f64,
+    c_free: bool,
+    (mut k, mut g): (Mat<f64>, Vec<Mat<f64>>),
+    constant_first: bool,
+) -> (Mat<f64>, Vec<Mat<f64>>) {
+    let scale = |m: &mut Mat<f64>| {
+        for j in 0..m.ncols() {
+            m.col_as_slice_mut(j).iter_mut().for_each(|v| *v *= c);
+        }
+    };
+    scale(&mut k);
+    g.iter_mut().for_each(scale);
+    if c_free {
+        if constant_first {
+            g.insert(0, k.clone());
+        } else {
+            g.push(k.clone());
+        }
+    }
+    (k, g)
+}
+
+fn product_grads(
+    (mut ka, mut ga): (Mat<f64>, Vec<Mat<f64>>),
+    (kb, mut gb): (Mat<f64>, Vec<Mat<f64>>),
+) -> (Mat<f64>, Vec<Mat<f64>>) {
+    ga.iter_mut().for_each(|g| hadamard_in_place(g, &kb));
+    gb.iter_mut().for_each(|g| hadamard_in_place(g, &ka));
+    hadamard_in_place(&mut ka, &kb);
+    ga.extend(gb);
+    (ka, ga)
 }
 
 impl<A: Kernel, B: Kernel> Kernel for Product<A, B> {
@@ -115,10 +187,10 @@ impl<A: Kernel, B: Kernel> Kernel for Product<A, B> {
         self.k1.eval(a, b) * self.k2.eval(a, b)
     }
     fn gram_points(&self, x: &Points) -> Mat<f64> {
-        hadamard(&self.k1.gram_points(x), &self.k2.gram_points(x))
+        hadamard(self.k1.gram_points(x), &self.k2.gram_points(x))
     }
     fn cross_points(&self, x: &Points, y: &Points) -> Mat<f64> {
-        hadamard(&self.k1.cross_points(x, y), &self.k2.cross_points(x, y))
+        hadamard(self.k1.cross_points(x, y), &self.k2.cross_points(x, y))
     }
     fn diag_points(&self, x: &Points) -> Vec<f64> {
         let b = self.k2.diag_points(x);
@@ -130,11 +202,33 @@ impl<A: Kernel, B: Kernel> Kernel for Product<A, B> {
             .collect()
     }
     fn gram_with_grad_points(&self, x: &Points) -> (Mat<f64>, Vec<Mat<f64>>) {
-        let (ka, ga) = self.k1.gram_with_grad_points(x);
-        let (kb, gb) = self.k2.gram_with_grad_points(x);
-        let mut grads: Vec<Mat<f64>> = ga.iter().map(|g| hadamard(g, &kb)).collect();
-        grads.extend(gb.iter().map(|g| hadamard(&ka, g)));
-        (hadamard(&ka, &kb), grads)
+        product_grads(
+            self.k1.gram_with_grad_points(x),
+            self.k2.gram_with_grad_points(x),
+        )
+    }
+    fn gram_with_grad_lower_points(&self, x: &Points) -> (Mat<f64>, Vec<Mat<f64>>) {
+        // c · k: scale instead of two elementwise products (the paper's σ_f² · SE)
+        if let Some(c) = self.k1.constant_value() {
+            return scaled_grads(
+                c,
+                self.k1.n_free() == 1,
+                self.k2.gram_with_grad_lower_points(x),
+                true,
+            );
+        }
+        if let Some(c) = self.k2.constant_value() {
+            return scaled_grads(
+                c,
+                self.k2.n_free() == 1,
+                self.k1.gram_with_grad_lower_points(x),
+                false,
+            );
+        }
+        product_grads(
+            self.k1.gram_with_grad_lower_points(x),
+            self.k2.gram_with_grad_lower_points(x),
+        )
     }
     fn is_stationary(&self) -> bool {
         self.k1.is_stationary() && self.k2.is_stationary()
