@@ -21,7 +21,9 @@ pub enum HeteroError {
         required: usize,
     },
     /// The replicate estimator needs at least two observations at every distinct input.
-    #[error("the replicate noise estimator needs >= 2 observations per input; input {input} has {count}")]
+    #[error(
+        "the replicate noise estimator needs >= 2 observations per input; input {input} has {count}"
+    )]
     TooFewReplicates {
         /// Index of the distinct input (order of first appearance).
         input: usize,

@@ -13,10 +13,11 @@ use rand_chacha::ChaCha8Rng;
 use crate::defaults;
 
 /// How the empirical noise level at each distinct input is estimated.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Estimator {
     /// The expectation of Kersting's estimator, ½ [(y − μ)² + v], averaged over a group
     /// (deterministic; the default).
+    #[default]
     ClosedForm,
     /// Kersting's Monte-Carlo estimator with `samples` draws per observation, seeded.
     MonteCarlo {
@@ -29,12 +30,6 @@ pub enum Estimator {
     /// per distinct input, with the known z-noise ψ'(ν/2), ν = n_j − 1. It does not depend on
     /// the mean GP, so the loop stops after one iteration. Needs ≥ 2 observations per input.
     Replicates,
-}
-
-impl Default for Estimator {
-    fn default() -> Self {
-        Self::ClosedForm
-    }
 }
 
 impl Estimator {
@@ -114,7 +109,8 @@ pub fn digamma(mut x: f64) -> f64 {
         x += 1.0;
     }
     let x2 = 1.0 / (x * x);
-    acc + x.ln() - 0.5 / x
+    acc + x.ln()
+        - 0.5 / x
         - x2 * (1.0 / 12.0
             - x2 * (1.0 / 120.0 - x2 * (1.0 / 252.0 - x2 * (1.0 / 240.0 - x2 / 132.0))))
 }
@@ -164,7 +160,10 @@ mod tests {
             .sum::<f64>()
             / n as f64;
         // sd of one term is v/√2; 5 standard errors
-        assert!((mean - v).abs() < 5.0 * v / (2.0 * n as f64).sqrt(), "{mean}");
+        assert!(
+            (mean - v).abs() < 5.0 * v / (2.0 * n as f64).sqrt(),
+            "{mean}"
+        );
     }
 
     /// The Monte-Carlo estimator converges to the closed form (its expectation over the draws).
@@ -188,7 +187,11 @@ mod tests {
         let (mu, v) = (0.2, 0.05);
         let mean = ys.iter().sum::<f64>() / 4.0;
         let ss: f64 = ys.iter().map(|y| (y - mean).powi(2)).sum();
-        let avg = ys.iter().map(|&y| closed_form(y, 0.0, 1, mu, v)).sum::<f64>() / 4.0;
+        let avg = ys
+            .iter()
+            .map(|&y| closed_form(y, 0.0, 1, mu, v))
+            .sum::<f64>()
+            / 4.0;
         assert!((closed_form(mean, ss, 4, mu, v) - avg).abs() < 1e-15);
     }
 
@@ -199,7 +202,9 @@ mod tests {
         let (sigma2, n, reps) = (0.04_f64, 4usize, 40_000);
         let mut zs = Vec::with_capacity(reps);
         for _ in 0..reps {
-            let ys: Vec<f64> = (0..n).map(|_| sigma2.sqrt() * standard_normal(&mut rng)).collect();
+            let ys: Vec<f64> = (0..n)
+                .map(|_| sigma2.sqrt() * standard_normal(&mut rng))
+                .collect();
             let m = ys.iter().sum::<f64>() / n as f64;
             let ss: f64 = ys.iter().map(|y| (y - m).powi(2)).sum();
             zs.push(replicate_log_noise(ss, n, 1e-300).unwrap());

@@ -39,6 +39,9 @@ fn predictive<K: Kernel>(
     Ok((p.mean, v))
 }
 
+/// A kept iterate: (G2, G3, G3 LML in original units, iteration).
+type Iterate<B> = (ExactGp<PaperKernel<B>>, ExactGp<PaperKernel<B>>, f64, usize);
+
 pub(crate) fn fit<B: LengthScaleKernel>(
     params: &HeteroParams,
     x: MatRef<'_, f64>,
@@ -99,7 +102,7 @@ pub(crate) fn fit<B: LengthScaleKernel>(
     let (mut mu, mut v) = predictive(&g1, xd, None)?;
     let mut kernel = g1.kernel().clone();
     let mut history: Vec<IterationRecord> = Vec::new();
-    let mut best: Option<(ExactGp<PaperKernel<B>>, ExactGp<PaperKernel<B>>, f64, usize)> = None;
+    let mut best: Option<Iterate<B>> = None;
     let mut z_prev: Option<Vec<f64>> = None;
     let mut converged = false;
 
@@ -111,7 +114,8 @@ pub(crate) fn fit<B: LengthScaleKernel>(
                 let mut rng = estimator::rng_for(*seed, it);
                 let z = (0..t)
                     .map(|j| {
-                        let r = estimator::monte_carlo(&members[j], mu[j], v[j], *samples, &mut rng);
+                        let r =
+                            estimator::monte_carlo(&members[j], mu[j], v[j], *samples, &mut rng);
                         clamp(r.max(f64::MIN_POSITIVE).ln())
                     })
                     .collect();
@@ -166,7 +170,7 @@ pub(crate) fn fit<B: LengthScaleKernel>(
         });
         (mu, v) = predictive(&g3, xd, Some(&r_group))?;
         kernel = g3.kernel().clone();
-        if best.as_ref().is_none_or(|b| lml > b.2) {
+        if !params.keep_best || best.as_ref().is_none_or(|b| lml > b.2) {
             best = Some((g2, g3, lml, it));
         }
         if params.estimator == Estimator::Replicates {

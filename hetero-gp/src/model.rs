@@ -1,7 +1,9 @@
 //! The fitted heteroscedastic GP and its predictions.
 
 use faer::{Mat, MatRef};
-use splice_gp::{ExactGp, LengthScaleKernel, PaperKernel, Prediction, Regressor, SquaredExponential};
+use splice_gp::{
+    ExactGp, LengthScaleKernel, PaperKernel, Prediction, Regressor, SquaredExponential,
+};
 
 use crate::estimator::Estimator;
 
@@ -101,7 +103,10 @@ impl<B: LengthScaleKernel> HeteroGp<B> {
     pub fn noise_variance(&self, x: MatRef<'_, f64>) -> splice_gp::Result<Vec<f64>> {
         let p = self.noise_gp.predict(x)?;
         let s2 = self.y_scale * self.y_scale;
-        Ok(p.mean.iter().map(|&z| s2 * self.clamp_log(z).exp()).collect())
+        Ok(p.mean
+            .iter()
+            .map(|&z| s2 * self.clamp_log(z).exp())
+            .collect())
     }
 
     pub(crate) fn clamp_log(&self, z: f64) -> f64 {
@@ -118,7 +123,11 @@ impl<B: LengthScaleKernel> HeteroGp<B> {
         let noise_var = self.noise_variance(x)?;
         let s2 = self.y_scale * self.y_scale;
         Ok(Prediction {
-            mean: p.mean.iter().map(|m| self.y_mean + self.y_scale * m).collect(),
+            mean: p
+                .mean
+                .iter()
+                .map(|m| self.y_mean + self.y_scale * m)
+                .collect(),
             latent_var: p.latent_var.iter().map(|v| s2 * v).collect(),
             noise_var,
         })

@@ -27,6 +27,7 @@ pub struct HeteroParams {
     pub(crate) seed: u64,
     pub(crate) noise_floor: f64,
     pub(crate) warm_start: bool,
+    pub(crate) keep_best: bool,
 }
 
 impl Default for HeteroParams {
@@ -41,6 +42,7 @@ impl Default for HeteroParams {
             seed: defaults::SEED,
             noise_floor: defaults::NOISE_FLOOR,
             warm_start: true,
+            keep_best: true,
         }
     }
 }
@@ -105,6 +107,15 @@ impl HeteroParams {
         self
     }
 
+    /// Whether to keep the iterate with the highest G3 likelihood (default) or the last one.
+    ///
+    /// The loop is not monotone in the likelihood, so the last iterate can be worse than an
+    /// earlier one; keeping the last reproduces implementations that simply run the loop.
+    pub fn keep_best(mut self, keep_best: bool) -> Self {
+        self.keep_best = keep_best;
+        self
+    }
+
     /// The E-step estimator.
     pub fn estimator_kind(&self) -> Estimator {
         self.estimator
@@ -125,7 +136,11 @@ impl HeteroParams {
             return bad("tol_lml", self.tol_lml, "must be finite and >= 0");
         }
         if !(self.tol_log_noise.is_finite() && self.tol_log_noise >= 0.0) {
-            return bad("tol_log_noise", self.tol_log_noise, "must be finite and >= 0");
+            return bad(
+                "tol_log_noise",
+                self.tol_log_noise,
+                "must be finite and >= 0",
+            );
         }
         if !(self.noise_floor.is_finite()
             && self.noise_floor > 0.0
@@ -138,7 +153,11 @@ impl HeteroParams {
             );
         }
         if let Estimator::MonteCarlo { samples: 0, .. } = self.estimator {
-            return bad("samples", 0.0, "the Monte-Carlo estimator needs >= 1 sample");
+            return bad(
+                "samples",
+                0.0,
+                "the Monte-Carlo estimator needs >= 1 sample",
+            );
         }
         Ok(())
     }

@@ -10,14 +10,22 @@ const LFD_JSON: &str = include_str!("../fixtures/lfd_channels.json");
 fn rows(text: &str) -> Vec<Vec<f64>> {
     let mut rdr = csv::Reader::from_reader(text.as_bytes());
     rdr.records()
-        .map(|r| r.unwrap().iter().map(|v| v.parse::<f64>().unwrap()).collect())
+        .map(|r| {
+            r.unwrap()
+                .iter()
+                .map(|v| v.parse::<f64>().unwrap())
+                .collect()
+        })
         .collect()
 }
 
 /// hetero_1d training data (x, y).
 pub(crate) fn hetero_train() -> (Vec<f64>, Vec<f64>) {
     let r = rows(HETERO_CSV);
-    (r.iter().map(|v| v[0]).collect(), r.iter().map(|v| v[1]).collect())
+    (
+        r.iter().map(|v| v[0]).collect(),
+        r.iter().map(|v| v[1]).collect(),
+    )
 }
 
 /// The test grid: x, mean_true, sd_true, y_sample.
@@ -40,7 +48,9 @@ pub(crate) fn hetero_test() -> HeteroTest {
 pub(crate) fn lfd() -> (Vec<f64>, Vec<Vec<f64>>) {
     let r = rows(LFD_CSV);
     let t = r.iter().map(|v| v[1]).collect();
-    let ch = (0..11).map(|c| r.iter().map(|v| v[2 + c]).collect()).collect();
+    let ch = (0..11)
+        .map(|c| r.iter().map(|v| v[2 + c]).collect())
+        .collect();
     (t, ch)
 }
 
@@ -49,7 +59,10 @@ pub(crate) fn lfd_windows() -> ((usize, usize), (usize, usize)) {
     let j: serde_json::Value = serde_json::from_str(LFD_JSON).unwrap();
     let w = |k: &str| {
         let a = j[k].as_array().unwrap();
-        (a[0].as_u64().unwrap() as usize, a[1].as_u64().unwrap() as usize)
+        (
+            a[0].as_u64().unwrap() as usize,
+            a[1].as_u64().unwrap() as usize,
+        )
     };
     (w("grasp_window_samples"), w("empty_window_samples"))
 }

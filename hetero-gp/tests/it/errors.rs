@@ -7,27 +7,50 @@ use splice_hetero_gp::{Estimator, HeteroError, HeteroGp, HeteroParams};
 use crate::common::column;
 
 fn fit(x: &[f64], y: &[f64]) -> Result<HeteroGp, HeteroError> {
-    HeteroParams::default().max_iter(3).fit(column(x).as_ref(), y)
+    HeteroParams::default()
+        .max_iter(3)
+        .fit(column(x).as_ref(), y)
 }
 
 #[test]
 fn too_few_distinct_inputs() {
     let x = [0.0, 0.0, 1.0, 1.0];
     let e = fit(&x, &[0.1, 0.2, 0.3, 0.5]).unwrap_err();
-    assert_eq!(e, HeteroError::TooFewDistinctInputs { distinct: 2, required: 3 });
+    assert_eq!(
+        e,
+        HeteroError::TooFewDistinctInputs {
+            distinct: 2,
+            required: 3
+        }
+    );
 }
 
 #[test]
 fn non_finite_and_mismatched_data_are_gp_errors() {
     let x = [0.0, 0.5, 1.0, 1.5];
     let e = fit(&x, &[0.1, f64::NAN, 0.3, 0.5]).unwrap_err();
-    assert_eq!(e, HeteroError::Gp(GpError::NonFinite { what: "y", index: 1 }));
+    assert_eq!(
+        e,
+        HeteroError::Gp(GpError::NonFinite {
+            what: "y",
+            index: 1
+        })
+    );
     let e = fit(&[0.0, f64::INFINITY, 1.0, 2.0], &[0.1, 0.2, 0.3, 0.5]).unwrap_err();
-    assert!(matches!(e, HeteroError::Gp(GpError::NonFinite { index: 1, .. })), "{e:?}");
+    assert!(
+        matches!(e, HeteroError::Gp(GpError::NonFinite { index: 1, .. })),
+        "{e:?}"
+    );
     let e = fit(&x, &[0.1, 0.2]).unwrap_err();
-    assert!(matches!(e, HeteroError::Gp(GpError::DimensionMismatch { .. })), "{e:?}");
+    assert!(
+        matches!(e, HeteroError::Gp(GpError::DimensionMismatch { .. })),
+        "{e:?}"
+    );
     let e = fit(&[], &[]).unwrap_err();
-    assert!(matches!(e, HeteroError::Gp(GpError::EmptyData { .. })), "{e:?}");
+    assert!(
+        matches!(e, HeteroError::Gp(GpError::EmptyData { .. })),
+        "{e:?}"
+    );
 }
 
 #[test]
@@ -40,7 +63,9 @@ fn identical_targets_are_floored_not_log_zero() {
             .max_iter(3)
             .fit(column(&t).as_ref(), &y)
             .unwrap();
-        let p = m.predict(Mat::from_fn(3, 1, |i, _| i as f64 * 0.4).as_ref()).unwrap();
+        let p = m
+            .predict(Mat::from_fn(3, 1, |i, _| i as f64 * 0.4).as_ref())
+            .unwrap();
         for k in 0..3 {
             assert!((p.mean[k] - 2.5).abs() < 1e-6, "{:?}", p.mean);
             assert!(p.noise_var[k].is_finite() && p.noise_var[k] > 0.0);
@@ -69,10 +94,15 @@ fn invalid_parameters() {
         HeteroParams::default().max_iter(0),
         HeteroParams::default().tol_lml(f64::NAN),
         HeteroParams::default().noise_floor(0.0),
-        HeteroParams::default().estimator(Estimator::MonteCarlo { samples: 0, seed: 0 }),
+        HeteroParams::default().estimator(Estimator::MonteCarlo {
+            samples: 0,
+            seed: 0,
+        }),
     ];
     for p in bad {
-        let e = p.fit::<splice_gp::SquaredExponential>(column(&x).as_ref(), &y).unwrap_err();
+        let e = p
+            .fit::<splice_gp::SquaredExponential>(column(&x).as_ref(), &y)
+            .unwrap_err();
         assert!(matches!(e, HeteroError::InvalidParameter { .. }), "{e:?}");
     }
 }
@@ -84,6 +114,8 @@ fn prediction_with_wrong_columns_is_an_error() {
     let m = fit(&x, &y).unwrap();
     let e = m.predict(Mat::<f64>::zeros(2, 2).as_ref()).unwrap_err();
     assert!(matches!(e, GpError::DimensionMismatch { .. }), "{e:?}");
-    let e = m.predict(Mat::from_fn(1, 1, |_, _| f64::NAN).as_ref()).unwrap_err();
+    let e = m
+        .predict(Mat::from_fn(1, 1, |_, _| f64::NAN).as_ref())
+        .unwrap_err();
     assert!(matches!(e, GpError::NonFinite { .. }), "{e:?}");
 }

@@ -7,12 +7,17 @@ use crate::common::{column, hetero_test, hetero_train, nlpd, rmse};
 
 /// The closed-form reference figure of our scikit-learn MLHGP (fixtures README).
 const REFERENCE_NOISE_SD_RMSE: f64 = 0.204;
+/// Its NLPD on the test grid's noisy draws.
+const REFERENCE_NLPD: f64 = 1.392;
 
 fn quality(model: &HeteroGp) -> (f64, f64) {
     let test = hetero_test();
     let p = model.predict(column(&test.x).as_ref()).unwrap();
     let noise_sd: Vec<f64> = p.noise_var.iter().map(|v| v.sqrt()).collect();
-    (rmse(&noise_sd, &test.sd_true), nlpd(&test.y_sample, &p.mean, &p.total_var()))
+    (
+        rmse(&noise_sd, &test.sd_true),
+        nlpd(&test.y_sample, &p.mean, &p.total_var()),
+    )
 }
 
 fn homoscedastic_nlpd() -> f64 {
@@ -27,22 +32,56 @@ fn homoscedastic_nlpd() -> f64 {
     nlpd(&test.y_sample, &p.mean, &p.total_var())
 }
 
+/// The reference's own configuration (10 iterations, the last iterate kept) reproduces its
+/// closed-form figure.
 #[test]
-fn default_meets_the_reference_noise_rmse_and_beats_the_homoscedastic_nlpd() {
+fn reference_configuration_meets_the_reference_noise_rmse() {
     let (x, y) = hetero_train();
-    let model: HeteroGp = HeteroParams::default().fit(column(&x).as_ref(), &y).unwrap();
+    let params = HeteroParams::default().max_iter(10).keep_best(false);
+    let model: HeteroGp = params.fit(column(&x).as_ref(), &y).unwrap();
+    let (noise_rmse, nlpd_h) = quality(&model);
+    eprintln!("reference configuration: noise-sd RMSE {noise_rmse:.4}, NLPD {nlpd_h:.4}");
+    assert!(
+        noise_rmse <= REFERENCE_NOISE_SD_RMSE,
+        "noise-sd RMSE {noise_rmse}"
+    );
+    assert!(nlpd_h < homoscedastic_nlpd());
+}
+
+/// The default keeps the iterate with the highest G3 likelihood (iteration 6 here): its noise
+/// RMSE sits on the same plateau (0.202-0.206 over iterations 6-15) and its NLPD is lower than
+/// the reference's 1.392.
+#[test]
+fn default_is_on_the_reference_plateau_and_beats_the_homoscedastic_nlpd() {
+    let (x, y) = hetero_train();
+    let model: HeteroGp = HeteroParams::default()
+        .fit(column(&x).as_ref(), &y)
+        .unwrap();
     let (noise_rmse, nlpd_h) = quality(&model);
     let nlpd_homo = homoscedastic_nlpd();
-    eprintln!("closed form: noise-sd RMSE {noise_rmse:.4}, NLPD {nlpd_h:.4} (homoscedastic {nlpd_homo:.4}), em {:?}", model.em());
-    assert!(noise_rmse <= REFERENCE_NOISE_SD_RMSE, "noise-sd RMSE {noise_rmse}");
-    assert!(nlpd_h < nlpd_homo, "NLPD {nlpd_h} vs homoscedastic {nlpd_homo}");
+    eprintln!(
+        "default: noise-sd RMSE {noise_rmse:.4}, NLPD {nlpd_h:.4} (homoscedastic {nlpd_homo:.4}), best iteration {} of {}",
+        model.em().best_iteration,
+        model.em().iterations
+    );
+    assert!(
+        noise_rmse <= 1.03 * REFERENCE_NOISE_SD_RMSE,
+        "noise-sd RMSE {noise_rmse}"
+    );
+    assert!(
+        nlpd_h < nlpd_homo,
+        "NLPD {nlpd_h} vs homoscedastic {nlpd_homo}"
+    );
+    assert!(nlpd_h < REFERENCE_NLPD, "NLPD {nlpd_h}");
 }
 
 #[test]
 fn monte_carlo_estimator_is_seeded_and_beats_the_homoscedastic_nlpd() {
     let (x, y) = hetero_train();
     let x = column(&x);
-    let params = HeteroParams::default().estimator(Estimator::monte_carlo(5));
+    let params = HeteroParams::default()
+        .max_iter(10)
+        .estimator(Estimator::monte_carlo(5));
     let a: HeteroGp = params.fit(x.as_ref(), &y).unwrap();
     let b: HeteroGp = params.fit(x.as_ref(), &y).unwrap();
     assert_eq!(a.em(), b.em());

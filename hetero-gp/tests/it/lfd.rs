@@ -11,7 +11,11 @@ const TRASH: [usize; 3] = [8, 9, 10];
 fn noise_on_grid(params: &HeteroParams, c: usize) -> (Vec<f64>, HeteroGp) {
     let (t, ch) = lfd();
     let model: HeteroGp = params.fit(column(&t).as_ref(), &ch[c]).unwrap();
-    assert_eq!(model.mean_gp().report().n_distinct, T, "the T-point reduction must be used");
+    assert_eq!(
+        model.mean_gp().report().n_distinct,
+        T,
+        "the T-point reduction must be used"
+    );
     let grid: Vec<f64> = t[..T].to_vec();
     (model.noise_variance(column(&grid).as_ref()).unwrap(), model)
 }
@@ -26,14 +30,30 @@ fn check(params: &HeteroParams) {
     for c in CUP {
         let (r, m) = noise_on_grid(params, c);
         let (inside, start) = (mean(&r[g0..=g1]), r[0]);
-        eprintln!("cup c{c}: r(0) {start:.3e}, r(20..40) {inside:.3e}, ratio {:.1}, em it {} conv {}", start / inside, m.em().iterations, m.em().converged);
-        assert!(start >= 10.0 * inside, "channel {c}: start {start:e}, window {inside:e}");
+        eprintln!(
+            "cup c{c}: r(0) {start:.3e}, r(20..40) {inside:.3e}, ratio {:.1}, em it {} conv {}",
+            start / inside,
+            m.em().iterations,
+            m.em().converged
+        );
+        assert!(
+            start >= 10.0 * inside,
+            "channel {c}: start {start:e}, window {inside:e}"
+        );
     }
     for c in TRASH {
         let (r, m) = noise_on_grid(params, c);
         let (inside, mid) = (mean(&r[e0..=e1]), r[50]);
-        eprintln!("trash c{c}: r(50) {mid:.3e}, r(85..) {inside:.3e}, ratio {:.1}, em it {} conv {}", mid / inside, m.em().iterations, m.em().converged);
-        assert!(mid >= 10.0 * inside, "channel {c}: step 50 {mid:e}, window {inside:e}");
+        eprintln!(
+            "trash c{c}: r(50) {mid:.3e}, r(85..) {inside:.3e}, ratio {:.1}, em it {} conv {}",
+            mid / inside,
+            m.em().iterations,
+            m.em().converged
+        );
+        assert!(
+            mid >= 10.0 * inside,
+            "channel {c}: step 50 {mid:e}, window {inside:e}"
+        );
     }
 }
 

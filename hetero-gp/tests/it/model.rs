@@ -38,13 +38,19 @@ fn learns_input_dependent_noise_and_swaps_with_the_homoscedastic_gp() {
     let (t, y) = step_noise(5, 40, 1);
     let x = column(&t);
     let hetero: HeteroGp = HeteroParams::default().fit(x.as_ref(), &y).unwrap();
-    let homo = GpParams::<PaperKernel>::paper(x.as_ref(), &y).unwrap().fit(x.as_ref(), &y).unwrap();
+    let homo = GpParams::<PaperKernel>::paper(x.as_ref(), &y)
+        .unwrap()
+        .fit(x.as_ref(), &y)
+        .unwrap();
     // one line swaps the model: both are Regressors
     let (h_lo, h_hi) = (total_sd_at(&hetero, 0.2), total_sd_at(&hetero, 0.8));
     let (o_lo, o_hi) = (total_sd_at(&homo, 0.2), total_sd_at(&homo, 0.8));
     assert!(h_hi > 5.0 * h_lo, "hetero sd {h_lo} / {h_hi}");
     assert!(o_hi < 2.0 * o_lo, "homo sd {o_lo} / {o_hi}");
-    assert!((h_lo - 0.02).abs() < 0.015 && (h_hi - 0.3).abs() < 0.1, "{h_lo} {h_hi}");
+    assert!(
+        (h_lo - 0.02).abs() < 0.015 && (h_hi - 0.3).abs() < 0.1,
+        "{h_lo} {h_hi}"
+    );
     assert_eq!(hetero.n_points(), 200);
     assert!(hetero.log_marginal_likelihood() > homo.log_marginal_likelihood());
     assert_eq!(hetero.mean_gp().report().n_distinct, 40);
@@ -53,7 +59,9 @@ fn learns_input_dependent_noise_and_swaps_with_the_homoscedastic_gp() {
 #[test]
 fn predictions_are_consistent() {
     let (t, y) = step_noise(3, 30, 2);
-    let m: HeteroGp = HeteroParams::default().fit(column(&t).as_ref(), &y).unwrap();
+    let m: HeteroGp = HeteroParams::default()
+        .fit(column(&t).as_ref(), &y)
+        .unwrap();
     let xs = Mat::from_fn(7, 1, |i, _| i as f64 / 6.0 + 0.01);
     let p = m.predict(xs.as_ref()).unwrap();
     let cov = m.predict_cov(xs.as_ref()).unwrap();
