@@ -3,6 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
+use crate::hetero_cmd::{EstimatorChoice, fit_hetero, print_hetero};
 use anyhow::{Context, Result, bail};
 use clap::{Args, Subcommand, ValueEnum};
 use faer::Mat;
@@ -36,10 +37,10 @@ pub(crate) struct FitArgs {
     kernel: KernelChoice,
     /// Random restarts of the optimiser besides the documented start.
     #[arg(long, default_value_t = defaults::RESTARTS)]
-    restarts: usize,
+    pub(crate) restarts: usize,
     /// Seed of the restart sampler.
     #[arg(long, default_value_t = defaults::SEED)]
-    seed: u64,
+    pub(crate) seed: u64,
     /// Print one JSON object instead of text.
     #[arg(long)]
     json: bool,
@@ -49,6 +50,15 @@ pub(crate) struct FitArgs {
     /// Where to write the predictions: columns x,mean,sd,noise_sd,total_sd.
     #[arg(long, requires = "predict")]
     out: Option<PathBuf>,
+    /// Fit the most-likely heteroscedastic GP (input-dependent noise, `splice-hetero-gp`).
+    #[arg(long)]
+    hetero: bool,
+    /// E-step of `--hetero`.
+    #[arg(long, value_enum, default_value_t = EstimatorChoice::ClosedForm, requires = "hetero")]
+    pub(crate) estimator: EstimatorChoice,
+    /// Iteration cap of `--hetero`.
+    #[arg(long, default_value_t = splice_hetero_gp::defaults::MAX_ITER, requires = "hetero")]
+    pub(crate) max_iter: usize,
 }
 
 /// The radial kernel multiplied by the signal variance.
@@ -62,37 +72,42 @@ enum KernelChoice {
     Matern52,
 }
 
-/// Which noise model is fitted. Only the homoscedastic exact GP exists here; the
-/// heteroscedastic GP of `splice-hetero-gp` adds a variant (and a `--hetero` flag) and a branch
-/// in [`fit_model`].
+/// Which noise model is fitted: the homoscedastic exact GP, or with `--hetero` the
+/// heteroscedastic GP of `splice-hetero-gp` ([`crate::hetero_cmd`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum ModelKind {
     /// One noise variance, fitted with the kernel hyperparameters.
     Homoscedastic,
+    /// Input-dependent noise from a second GP (`--hetero`).
+    Heteroscedastic,
 }
 
 impl ModelKind {
     fn name(self) -> &'static str {
         match self {
             Self::Homoscedastic => "homoscedastic",
+            Self::Heteroscedastic => "heteroscedastic",
         }
     }
 }
 
 /// A fitted model, whatever its kind: what the command prints and predicts with.
 pub(crate) struct Fitted {
-    kind: ModelKind,
-    kernel: &'static str,
+    pub(crate) kind: ModelKind,
+    pub(crate) kernel: &'static str,
     /// Hyperparameters in natural units, in print order.
-    hyperparameters: Vec<(&'static str, f64)>,
-    lml: f64,
-    report: Value,
-    model: Box<dyn Regressor>,
+    pub(crate) hyperparameters: Vec<(&'static str, f64)>,
+    pub(crate) lml: f64,
+    pub(crate) report: Value,
+    /// `--hetero` only: the `"noise_gp"` and `"em"` JSON fields.
+    pub(crate) hetero: Option<(Value, Value)>,
+    pub(crate) model: Box<dyn Regressor>,
 }
 
 /// Runs `splice gp ...`.
 pub(crate) fn run(cmd: &GpCommand) -> Result<()> {
     match cmd {
+        GpCommand::Fit(args) if args.hetero => fit(args, ModelKind::Heteroscedastic),
         GpCommand::Fit(args) => fit(args, ModelKind::Homoscedastic),
     }
 }
@@ -126,6 +141,11 @@ pub(crate) fn fit_model(kind: ModelKind, args: &FitArgs, t: &[f64], y: &[f64]) -
         (ModelKind::Homoscedastic, KernelChoice::Se) => fit_exact::<SquaredExponential>(args, t, y),
         (ModelKind::Homoscedastic, KernelChoice::Matern32) => fit_exact::<Matern32>(args, t, y),
         (ModelKind::Homoscedastic, KernelChoice::Matern52) => fit_exact::<Matern52>(args, t, y),
+        (ModelKind::Heteroscedastic, KernelChoice::Se) => {
+            fit_hetero::<SquaredExponential>(args, t, y)
+        }
+        (ModelKind::Heteroscedastic, KernelChoice::Matern32) => fit_hetero::<Matern32>(args, t, y),
+        (ModelKind::Heteroscedastic, KernelChoice::Matern52) => fit_hetero::<Matern52>(args, t, y),
     }
 }
 
@@ -151,11 +171,12 @@ fn fit_exact<B: LengthScaleKernel + 'static>(
         hyperparameters,
         lml: gp.log_marginal_likelihood(),
         report: report_json(&gp),
+        hetero: None,
         model: Box::new(gp),
     })
 }
 
-fn report_json<K: splice_gp::Kernel>(gp: &ExactGp<K>) -> Value {
+pub(crate) fn report_json<K: splice_gp::Kernel>(gp: &ExactGp<K>) -> Value {
     let r = gp.report();
     let mut v = json!({
         "optimizer": "lbfgs",
@@ -196,14 +217,19 @@ fn to_json(f: &Fitted) -> Value {
         .iter()
         .map(|(k, v)| ((*k).to_owned(), json!(v)))
         .collect();
-    json!({
+    let mut v = json!({
         "kernel": f.kernel,
         "model": f.kind.name(),
         "hyperparameters": hyper,
         "log_marginal_likelihood": f.lml,
         "n_points": f.model.n_points(),
         "report": f.report,
-    })
+    });
+    if let Some((noise_gp, em)) = &f.hetero {
+        v["noise_gp"] = noise_gp.clone();
+        v["em"] = em.clone();
+    }
+    v
 }
 
 fn print_text(f: &Fitted) {
@@ -224,6 +250,9 @@ fn print_text(f: &Fitted) {
         println!("  {name:<16} {v:.6e}");
     }
     println!("log marginal likelihood: {:.6}", f.lml);
+    if let Some((noise_gp, em)) = &f.hetero {
+        print_hetero(noise_gp, em);
+    }
     if r.get("evaluations").is_some() {
         println!(
             "optimiser: L-BFGS, {} restarts (best: start {}), {} iterations, {} evaluations, |grad| {:.2e}, {}",

@@ -3,6 +3,7 @@
 use clap::{Parser, Subcommand};
 
 mod gp_cmd;
+mod hetero_cmd;
 
 /// Teach a robot arm a skill from demonstrations and reproduce it in new scenes.
 #[derive(Debug, Parser)]

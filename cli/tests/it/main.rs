@@ -1,3 +1,4 @@
 //! Integration tests of the `splice` binary.
 
 mod gp;
+mod hetero;

@@ -1,0 +1,137 @@
+//! `splice gp fit … --hetero` on the shipped example.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn splice() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_splice"))
+}
+
+fn example() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../data/lfd_grasp_empty.csv")
+}
+
+#[test]
+fn hetero_json_adds_noise_gp_and_em() {
+    let out = splice()
+        .args(["gp", "fit"])
+        .arg(example())
+        .args(["--x", "t", "--y", "c5", "--hetero", "--json"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["model"], "heteroscedastic");
+    for k in ["signal_variance", "length_scale"] {
+        assert!(v["hyperparameters"][k].as_f64().unwrap() > 0.0, "{k}");
+    }
+    for k in [
+        "signal_variance",
+        "length_scale",
+        "noise_variance",
+        "prior_mean",
+    ] {
+        assert!(v["noise_gp"][k].as_f64().unwrap().is_finite(), "{k}");
+    }
+    let em = &v["em"];
+    let n = em["iterations"].as_u64().unwrap() as usize;
+    assert!(n >= 1);
+    assert_eq!(em["estimator"], "closed-form");
+    assert_eq!(
+        em["log_marginal_likelihood_history"]
+            .as_array()
+            .unwrap()
+            .len(),
+        n
+    );
+    // the heteroscedastic model explains the data far better than one noise level
+    let lml = v["log_marginal_likelihood"].as_f64().unwrap();
+    assert!(
+        lml > em["homoscedastic_log_marginal_likelihood"]
+            .as_f64()
+            .unwrap()
+            + 10.0
+    );
+    assert_eq!(v["report"]["n_distinct"], 100);
+}
+
+#[test]
+fn hetero_predictions_have_input_dependent_noise() {
+    let dir = std::env::temp_dir().join(format!("splice-hetero-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let grid = dir.join("grid.csv");
+    // step 30 of 100 is inside the grasp window, step 0 and 70 outside
+    std::fs::write(&grid, "t\n0.0\n0.303030303030303\n0.707070707070707\n").unwrap();
+    let pred = dir.join("pred.csv");
+    let out = splice()
+        .args(["gp", "fit"])
+        .arg(example())
+        .args(["--x", "t", "--y", "c6", "--hetero", "--predict"])
+        .arg(&grid)
+        .arg("--out")
+        .arg(&pred)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    for k in [
+        "noise GP",
+        "EM (closed-form",
+        "log marginal likelihood",
+        "LML per iteration",
+    ] {
+        assert!(text.contains(k), "missing {k} in {text}");
+    }
+    let csv = std::fs::read_to_string(&pred).unwrap();
+    let rows: Vec<Vec<f64>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|f| f.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(csv.lines().next().unwrap(), "x,mean,sd,noise_sd,total_sd");
+    assert_eq!(rows.len(), 3);
+    for r in &rows {
+        assert!(
+            (r[4] * r[4] - r[2] * r[2] - r[3] * r[3]).abs() < 1e-12,
+            "{r:?}"
+        );
+    }
+    assert!(
+        rows[0][3] > 3.0 * rows[1][3] && rows[2][3] > 3.0 * rows[1][3],
+        "{rows:?}"
+    );
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn hetero_only_options_need_hetero_and_bad_data_fails() {
+    let out = splice()
+        .args(["gp", "fit"])
+        .arg(example())
+        .args(["--x", "t", "--y", "c5", "--estimator", "replicates"])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let dir = std::env::temp_dir().join(format!("splice-hetero-cli-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let data = dir.join("two.csv");
+    std::fs::write(&data, "t,y\n0,1\n0,2\n1,3\n1,5\n").unwrap();
+    let out = splice()
+        .args(["gp", "fit"])
+        .arg(&data)
+        .args(["--x", "t", "--y", "y", "--hetero"])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("too few distinct inputs"), "{err}");
+    std::fs::remove_dir_all(dir).unwrap();
+}
