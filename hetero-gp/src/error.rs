@@ -30,6 +30,14 @@ pub enum HeteroError {
         /// Its number of observations.
         count: usize,
     },
+    /// A multi-output fit failed on one channel.
+    #[error("channel {channel}: {source}")]
+    Channel {
+        /// Channel index (column of the outputs).
+        channel: usize,
+        /// What went wrong there.
+        source: Box<HeteroError>,
+    },
     /// A parameter of [`crate::HeteroParams`] that makes no sense.
     #[error("invalid parameter {name} = {value}: {reason}")]
     InvalidParameter {

@@ -1,6 +1,7 @@
 //! Parameters of the EM-like loop.
 
 use faer::MatRef;
+use rayon::prelude::*;
 use splice_gp::LengthScaleKernel;
 
 use crate::defaults;
@@ -171,5 +172,49 @@ impl HeteroParams {
     /// (NaN/inf, empty or mismatched data, not positive definite) as [`HeteroError::Gp`].
     pub fn fit<B: LengthScaleKernel>(&self, x: MatRef<'_, f64>, y: &[f64]) -> Result<HeteroGp<B>> {
         crate::fit::fit(self, x, y)
+    }
+
+    /// Fits one heteroscedastic GP per column of `ys` (N × C) on the shared inputs `x`, the
+    /// channels in parallel (rayon), each with these parameters.
+    ///
+    /// # Errors
+    /// [`splice_gp::GpError::EmptyData`] for no channels, [`splice_gp::GpError::DimensionMismatch`]
+    /// for row counts that differ (as [`HeteroError::Gp`]), and the first failing channel's error
+    /// wrapped in [`HeteroError::Channel`].
+    pub fn fit_many<B: LengthScaleKernel>(
+        &self,
+        x: MatRef<'_, f64>,
+        ys: MatRef<'_, f64>,
+    ) -> Result<Vec<HeteroGp<B>>> {
+        if ys.ncols() == 0 {
+            return Err(splice_gp::GpError::EmptyData {
+                what: "output channels",
+            }
+            .into());
+        }
+        if ys.nrows() != x.nrows() {
+            return Err(splice_gp::GpError::DimensionMismatch {
+                expected: x.nrows(),
+                got: ys.nrows(),
+                what: "rows of outputs vs rows of x",
+            }
+            .into());
+        }
+        let fits: Vec<Result<HeteroGp<B>>> = (0..ys.ncols())
+            .into_par_iter()
+            .map(|c| {
+                let y: Vec<f64> = (0..ys.nrows()).map(|i| ys[(i, c)]).collect();
+                self.fit(x, &y)
+            })
+            .collect();
+        fits.into_iter()
+            .enumerate()
+            .map(|(channel, r)| {
+                r.map_err(|e| HeteroError::Channel {
+                    channel,
+                    source: Box::new(e),
+                })
+            })
+            .collect()
     }
 }

@@ -96,3 +96,24 @@ fn em_report_keeps_the_best_iterate_and_is_deterministic() {
         assert_eq!(em.iterations, 6);
     }
 }
+
+#[test]
+fn fit_many_equals_per_channel_fits_and_names_the_failing_channel() {
+    let (t, y) = step_noise(3, 20, 4);
+    let (_, y2) = step_noise(3, 20, 5);
+    let x = column(&t);
+    let ys = Mat::from_fn(t.len(), 2, |i, c| if c == 0 { y[i] } else { y2[i] });
+    let params = HeteroParams::default().max_iter(4);
+    let many: Vec<HeteroGp> = params.fit_many(x.as_ref(), ys.as_ref()).unwrap();
+    let one: HeteroGp = params.fit(x.as_ref(), &y2).unwrap();
+    assert_eq!(many[1].em(), one.em());
+    let mut bad = ys.clone();
+    bad[(3, 1)] = f64::NAN;
+    let e = params
+        .fit_many::<splice_gp::SquaredExponential>(x.as_ref(), bad.as_ref())
+        .unwrap_err();
+    assert!(
+        matches!(e, splice_hetero_gp::HeteroError::Channel { channel: 1, .. }),
+        "{e:?}"
+    );
+}

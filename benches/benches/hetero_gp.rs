@@ -1,0 +1,77 @@
+//! Benchmarks of splice-hetero-gp (issue 3), shaped like the scikit-learn MLHGP peer
+//! (`../shared/peers/gp/mlhgp_sklearn.py --estimator analytic`): the heteroscedastic fit of
+//! hetero_1d (N = 200, no repeated inputs) and of all 11 LfD channels (4 demos × T = 100, reduced
+//! to T points), sequential (like the peer) and in parallel; plus the replicate estimator on LfD.
+//! Data are compiled in (no file I/O in the timed loops).
+
+use std::hint::black_box;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use faer::Mat;
+use splice_hetero_gp::{Estimator, HeteroGp, HeteroParams};
+
+const LFD: &str = include_str!("../../hetero-gp/tests/fixtures/lfd_grasp_empty.csv");
+const HETERO: &str = include_str!("../../hetero-gp/tests/fixtures/hetero_1d.csv");
+
+/// Column `x_col` as the input and the columns after it as outputs.
+fn parse(text: &str, x_col: usize) -> (Mat<f64>, Vec<Vec<f64>>) {
+    let mut rdr = csv::Reader::from_reader(text.as_bytes());
+    let mut x = Vec::new();
+    let mut cols: Vec<Vec<f64>> = Vec::new();
+    for rec in rdr.records() {
+        let rec = rec.expect("fixture csv");
+        x.push(rec[x_col].parse::<f64>().expect("number"));
+        if cols.is_empty() {
+            cols = vec![Vec::new(); rec.len() - x_col - 1];
+        }
+        for (c, col) in cols.iter_mut().enumerate() {
+            col.push(rec[x_col + 1 + c].parse::<f64>().expect("number"));
+        }
+    }
+    (Mat::from_fn(x.len(), 1, |i, _| x[i]), cols)
+}
+
+fn benches(c: &mut Criterion) {
+    let params = HeteroParams::default();
+    let (hx, hy) = parse(HETERO, 0);
+    c.bench_function("hetero_gp/fit_hetero_1d", |b| {
+        b.iter(|| {
+            let m: HeteroGp = params.fit(hx.as_ref(), &hy[0]).expect("fit");
+            black_box(m)
+        })
+    });
+    let (t, chans) = parse(LFD, 1);
+    let ys = Mat::from_fn(t.nrows(), chans.len(), |i, c| chans[c][i]);
+    c.bench_function("hetero_gp/fit_lfd_11_channels_sequential", |b| {
+        b.iter(|| {
+            let ms: Vec<HeteroGp> = chans
+                .iter()
+                .map(|y| params.fit(t.as_ref(), y).expect("fit"))
+                .collect();
+            black_box(ms)
+        })
+    });
+    c.bench_function("hetero_gp/fit_lfd_11_channels_parallel", |b| {
+        b.iter(|| {
+            let ms: Vec<HeteroGp> = params.fit_many(t.as_ref(), ys.as_ref()).expect("fit");
+            black_box(ms)
+        })
+    });
+    let replicates = HeteroParams::default().estimator(Estimator::Replicates);
+    c.bench_function("hetero_gp/fit_lfd_11_channels_replicates_sequential", |b| {
+        b.iter(|| {
+            let ms: Vec<HeteroGp> = chans
+                .iter()
+                .map(|y| replicates.fit(t.as_ref(), y).expect("fit"))
+                .collect();
+            black_box(ms)
+        })
+    });
+}
+
+criterion_group! {
+    name = hetero;
+    config = Criterion::default().sample_size(10);
+    targets = benches
+}
+criterion_main!(hetero);
