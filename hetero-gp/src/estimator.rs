@@ -218,3 +218,27 @@ mod tests {
         assert!(replicate_log_noise(0.0, 3, 1e-12).unwrap().0.is_finite());
     }
 }
+
+#[cfg(test)]
+mod laws {
+    use super::closed_form;
+    use proptest::prelude::*;
+
+    proptest! {
+        /// For any group, the grouped closed form equals the mean of the per-point ones.
+        #[test]
+        fn grouped_equals_mean_of_points(
+            ys in proptest::collection::vec(-10.0f64..10.0, 1..12),
+            mu in -5.0f64..5.0,
+            v in 1e-6f64..4.0,
+        ) {
+            let n = ys.len();
+            let mean = ys.iter().sum::<f64>() / n as f64;
+            let ss: f64 = ys.iter().map(|y| (y - mean).powi(2)).sum();
+            let avg = ys.iter().map(|&y| closed_form(y, 0.0, 1, mu, v)).sum::<f64>() / n as f64;
+            let g = closed_form(mean, ss, n, mu, v);
+            prop_assert!((g - avg).abs() <= 1e-10 * avg.max(1.0));
+            prop_assert!(g >= 0.5 * v);
+        }
+    }
+}

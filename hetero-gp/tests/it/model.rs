@@ -117,3 +117,29 @@ fn fit_many_equals_per_channel_fits_and_names_the_failing_channel() {
         "{e:?}"
     );
 }
+
+/// Standardisation makes the fit equivariant: y → a·y + b maps the mean by the same affine map
+/// and the noise variance by a².
+#[test]
+fn affine_change_of_units_is_equivariant() {
+    let (t, y) = step_noise(3, 25, 6);
+    let x = column(&t);
+    let y2: Vec<f64> = y.iter().map(|v| 1000.0 * v - 40.0).collect();
+    let params = HeteroParams::default().max_iter(5);
+    let a: HeteroGp = params.fit(x.as_ref(), &y).unwrap();
+    let b: HeteroGp = params.fit(x.as_ref(), &y2).unwrap();
+    let xs = Mat::from_fn(4, 1, |i, _| 0.1 + 0.25 * i as f64);
+    let (pa, pb) = (
+        a.predict(xs.as_ref()).unwrap(),
+        b.predict(xs.as_ref()).unwrap(),
+    );
+    for i in 0..4 {
+        assert!(
+            (pb.mean[i] - (1000.0 * pa.mean[i] - 40.0)).abs() < 1e-4 * 1000.0,
+            "{i}"
+        );
+        let ratio = pb.noise_var[i] / (1e6 * pa.noise_var[i]);
+        assert!((ratio - 1.0).abs() < 1e-3, "{i}: {ratio}");
+    }
+    assert_eq!(a.em().iterations, b.em().iterations);
+}
