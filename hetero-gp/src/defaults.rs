@@ -14,8 +14,10 @@ pub const MC_SAMPLES: usize = 100;
 pub const SEED: u64 = 0;
 /// Random restarts of the homoscedastic start G1 (the LML has several optima).
 pub const MEAN_RESTARTS: usize = 3;
-/// Random restarts of the noise GP G2 (fitted fresh every iteration from the data-scaled start).
-pub const NOISE_RESTARTS: usize = 1;
+/// Random restarts of the noise GP G2, fitted fresh every iteration from the data-scaled start
+/// (the reference uses none; on hetero_1d and the LfD workload one restart changed nothing but
+/// doubled the cost of G2).
+pub const NOISE_RESTARTS: usize = 0;
 /// Floor of every noise variance, relative to the variance of the targets (ddof 0): keeps
 /// log r finite when the demonstrations agree exactly (zero spread) and bounds the condition
 /// number of K + R.
