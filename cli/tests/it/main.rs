@@ -2,4 +2,5 @@
 
 mod fk;
 mod gp;
+mod hetero;
 mod plan;
