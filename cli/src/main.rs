@@ -3,9 +3,9 @@
 use clap::{Parser, Subcommand};
 
 mod fk_cmd;
-mod plan_cmd;
 mod gp_cmd;
 mod hetero_cmd;
+mod plan_cmd;
 
 /// Teach a robot arm a skill from demonstrations and reproduce it in new scenes.
 #[derive(Debug, Parser)]

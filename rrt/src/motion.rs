@@ -144,6 +144,30 @@ impl DiscreteMotionValidator {
     }
 }
 
+impl DiscreteMotionValidator {
+    /// Checks `endpoint` (one of `a`, `b`: the state not assumed valid), then the interior.
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    fn check_with_endpoint<S: StateSpace, V: ValidityChecker + ?Sized>(
+        &self,
+        space: &S,
+        checker: &V,
+        a: &[f64],
+        b: &[f64],
+        endpoint: &[f64],
+        scratch: &mut [f64],
+        stats: &mut CheckStats,
+    ) -> bool {
+        stats.motion_checks += 1;
+        stats.state_checks += 1;
+        if !checker.is_valid(endpoint) {
+            return false;
+        }
+        let n = self.segment_count(space.distance(a, b));
+        Self::check_interior(space, checker, a, b, n, scratch, stats)
+    }
+}
+
 impl<S: StateSpace> MotionValidator<S> for DiscreteMotionValidator {
     #[inline]
     fn check_motion<V: ValidityChecker + ?Sized>(
@@ -155,13 +179,7 @@ impl<S: StateSpace> MotionValidator<S> for DiscreteMotionValidator {
         scratch: &mut [f64],
         stats: &mut CheckStats,
     ) -> bool {
-        stats.motion_checks += 1;
-        stats.state_checks += 1;
-        if !checker.is_valid(b) {
-            return false;
-        }
-        let n = self.segment_count(space.distance(a, b));
-        Self::check_interior(space, checker, a, b, n, scratch, stats)
+        self.check_with_endpoint(space, checker, a, b, b, scratch, stats)
     }
 
     #[inline]
@@ -174,13 +192,7 @@ impl<S: StateSpace> MotionValidator<S> for DiscreteMotionValidator {
         scratch: &mut [f64],
         stats: &mut CheckStats,
     ) -> bool {
-        stats.motion_checks += 1;
-        stats.state_checks += 1;
-        if !checker.is_valid(a) {
-            return false;
-        }
-        let n = self.segment_count(space.distance(a, b));
-        Self::check_interior(space, checker, a, b, n, scratch, stats)
+        self.check_with_endpoint(space, checker, a, b, a, scratch, stats)
     }
 }
 
