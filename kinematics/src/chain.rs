@@ -416,27 +416,7 @@ impl Kinematics for SerialChain {
     }
 
     fn jacobian_into(&self, q: &[f64], out: &mut Matrix6xX<f64>) -> Result<Pose> {
-        self.validate(q)?;
-        let n = self.joints.len();
-        if out.ncols() != n {
-            return Err(KinError::BufferSize {
-                what: "jacobian columns",
-                expected: n,
-                got: out.ncols(),
-            });
-        }
-        let mut z = [Vector3::zeros(); MAX_DOF];
-        let mut o = [Vector3::zeros(); MAX_DOF];
-        let tool = self.walk(q, |i, f| {
-            z[i] = f.r.column(2).into_owned();
-            o[i] = f.p;
-        });
-        let pe = tool.p;
-        for (i, j) in self.joints.iter().enumerate() {
-            let (lin, ang) = match j.motion {
-                Motion::Revolute => (z[i].cross(&(pe - o[i])), z[i]),
-                Motion::Prismatic => (z[i], Vector3::zeros()),
-            };
+        let tool = self.linear_columns(q, out.ncols(), "jacobian columns", |i, lin, ang| {
             let mut col = out.column_mut(i);
             col[0] = lin.x;
             col[1] = lin.y;
@@ -444,18 +424,38 @@ impl Kinematics for SerialChain {
             col[3] = ang.x;
             col[4] = ang.y;
             col[5] = ang.z;
-        }
+        })?;
         Ok(tool.to_iso())
     }
 
     fn position_jacobian_into(&self, q: &[f64], out: &mut Matrix3xX<f64>) -> Result<Pose> {
+        let tool =
+            self.linear_columns(q, out.ncols(), "position jacobian columns", |i, lin, _| {
+                out.set_column(i, &lin);
+            })?;
+        Ok(tool.to_iso())
+    }
+}
+
+impl SerialChain {
+    /// The geometric Jacobian's columns: for each joint its linear part (`z × (p_tool − o)` for
+    /// a revolute joint, `z` for a prismatic one) and angular part (`z`, or zero), handed to
+    /// `write` with the joint index; returns the tool frame. Checks `q` and the buffer width.
+    #[inline]
+    fn linear_columns(
+        &self,
+        q: &[f64],
+        columns: usize,
+        what: &'static str,
+        mut write: impl FnMut(usize, Vector3<f64>, Vector3<f64>),
+    ) -> Result<Frame> {
         self.validate(q)?;
         let n = self.joints.len();
-        if out.ncols() != n {
+        if columns != n {
             return Err(KinError::BufferSize {
-                what: "position jacobian columns",
+                what,
                 expected: n,
-                got: out.ncols(),
+                got: columns,
             });
         }
         let mut z = [Vector3::zeros(); MAX_DOF];
@@ -465,13 +465,12 @@ impl Kinematics for SerialChain {
             o[i] = f.p;
         });
         for (i, j) in self.joints.iter().enumerate() {
-            let lin = match j.motion {
-                Motion::Revolute => z[i].cross(&(tool.p - o[i])),
-                Motion::Prismatic => z[i],
-            };
-            out.set_column(i, &lin);
+            match j.motion {
+                Motion::Revolute => write(i, z[i].cross(&(tool.p - o[i])), z[i]),
+                Motion::Prismatic => write(i, z[i], Vector3::zeros()),
+            }
         }
-        Ok(tool.to_iso())
+        Ok(tool)
     }
 }
 
