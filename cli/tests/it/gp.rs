@@ -1,21 +1,6 @@
 //! `splice gp fit` on the shipped example (data/lfd_grasp_empty.csv).
 
-use std::path::PathBuf;
-use std::process::Command;
-
-fn splice() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_splice"))
-}
-
-fn example() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../data/lfd_grasp_empty.csv")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("splice-gp-cli-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
+use crate::common::{example, scratch, splice};
 
 #[test]
 fn fit_json_has_the_documented_fields() {

@@ -1,15 +1,6 @@
 //! `splice gp fit … --hetero` on the shipped example.
 
-use std::path::PathBuf;
-use std::process::Command;
-
-fn splice() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_splice"))
-}
-
-fn example() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../data/lfd_grasp_empty.csv")
-}
+use crate::common::{example, scratch, splice};
 
 #[test]
 fn hetero_json_adds_noise_gp_and_em() {
@@ -61,8 +52,7 @@ fn hetero_json_adds_noise_gp_and_em() {
 
 #[test]
 fn hetero_predictions_have_input_dependent_noise() {
-    let dir = std::env::temp_dir().join(format!("splice-hetero-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = scratch("hetero-predict");
     let grid = dir.join("grid.csv");
     // step 30 of 100 is inside the grasp window, step 0 and 70 outside
     std::fs::write(&grid, "t\n0.0\n0.303030303030303\n0.707070707070707\n").unwrap();
@@ -120,8 +110,7 @@ fn hetero_only_options_need_hetero_and_bad_data_fails() {
         .output()
         .unwrap();
     assert!(!out.status.success());
-    let dir = std::env::temp_dir().join(format!("splice-hetero-cli-bad-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = scratch("hetero-bad");
     let data = dir.join("two.csv");
     std::fs::write(&data, "t,y\n0,1\n0,2\n1,3\n1,5\n").unwrap();
     let out = splice()

@@ -1,5 +1,6 @@
 //! Integration tests of the `splice` binary (one test binary).
 
+mod common;
 mod fk;
 mod gp;
 mod hetero;

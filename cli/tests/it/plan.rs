@@ -95,8 +95,7 @@ fn robot_start_in_collision_names_link_and_obstacle() {
     let text = std::fs::read_to_string(problem("robot_panda_sphere_cage")).unwrap();
     let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
     v["start"] = serde_json::json!([0.0, 1.0, 0.0, -1.2, 0.0, 2.0, 0.785]);
-    let dir = std::env::temp_dir().join(format!("splice-plan-test-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = crate::common::scratch("plan-bad-start");
     let file = dir.join("bad_start.json");
     std::fs::write(&file, v.to_string()).unwrap();
     let out = splice(&["plan", file.to_str().unwrap()]);
