@@ -3,7 +3,9 @@
 //!
 //! `rrt_connect/{problem}` cycles through seeds 1..=100, one solve per criterion iteration, so
 //! a sample averages consecutive seeds; `examples/plan_stats.rs` gives the per-seed median
-//! that is compared with OMPL's (`../shared/peers/plan/run_ompl.sh`).
+//! that is compared with OMPL's (`../shared/peers/plan/run_ompl.sh`). Three planners per
+//! problem: the file's discrete rule (OMPL's work), the exact segment test, and the exact test
+//! with two racing workers (`splice plan`'s default).
 
 use std::cell::Cell;
 use std::hint::black_box;
@@ -13,8 +15,8 @@ use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use rand::SeedableRng;
 use splice_rrt::{
     CheckStats, DiscreteMotionValidator, IterationLimit, KdTree, LinearScan, MotionValidator,
-    NearestNeighbors, Planner, ProblemFile, RealVectorSpace, RrtConnect, RrtConnectParams, SoaScan,
-    SphereWorld, StateSpace,
+    NearestNeighbors, ParallelParams, ParallelRrtConnect, Planner, ProblemFile, RealVectorSpace,
+    RrtConnect, RrtConnectParams, SoaScan, SphereWorld, StateSpace,
 };
 
 const PROBLEMS: &[(&str, &str)] = &[
@@ -87,6 +89,15 @@ fn rrt_connect(c: &mut Criterion) {
                 seed.set(seed.get() % SEEDS + 1);
                 rrt.set_seed(seed.get());
                 black_box(rrt.solve(p, BUDGET).unwrap().stats.iterations)
+            })
+        });
+        // What `splice plan` runs by default: exact segments, two racing workers.
+        let mut race = ParallelRrtConnect::new(ParallelParams::default());
+        g.bench_with_input(BenchmarkId::new("parallel2_exact", name), &exact, |b, p| {
+            b.iter(|| {
+                seed.set(seed.get() % SEEDS + 1);
+                race.set_seed(seed.get());
+                black_box(race.solve(p, BUDGET).unwrap().stats.iterations)
             })
         });
     }

@@ -4,10 +4,24 @@ use std::path::PathBuf;
 
 use anyhow::{Context, bail};
 use splice_rrt::{
-    DiscreteMotionValidator, PlanStats, Planner, Problem, ProblemFile, ProblemKind,
-    RealVectorSpace, RrtConnect, RrtConnectParams, Simplifier, SimplifyParams, SimplifyReport,
-    TimeLimit, Unconstrained, ValidityChecker,
+    MotionValidator, ParallelParams, ParallelRrtConnect, PlanStats, Problem, ProblemFile,
+    ProblemKind, RealVectorSpace, RrtConnectParams, Simplifier, SimplifyParams, SimplifyReport,
+    TimeLimit, Unconstrained, ValidityChecker, defaults,
 };
+
+/// How motions between states are checked.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub(crate) enum Motion {
+    /// C-space spheres: the exact segment-vs-sphere test, so every state on every edge is valid
+    /// (stricter than the file's discrete rule, and faster). Robot problems: the discrete rule.
+    Auto,
+    /// The file's rule: the states at its resolution along each edge (OMPL's discrete motion
+    /// validator).
+    Discrete,
+    /// The exact segment test (C-space sphere problems only).
+    Exact,
+}
 
 /// Arguments of `splice plan`.
 #[derive(Debug, clap::Args)]
@@ -26,6 +40,13 @@ pub(crate) struct PlanArgs {
     /// Print one JSON object instead of a table.
     #[arg(long)]
     json: bool,
+    /// How edges are checked.
+    #[arg(long, value_enum, default_value_t = Motion::Auto)]
+    motion: Motion,
+    /// Racing RRT-Connect searches (one thread each; 0: one per core). The same seed and
+    /// thread count give the same path on any machine; 1 is the plain single-threaded planner.
+    #[arg(long, default_value_t = defaults::PARALLEL_WORKERS)]
+    threads: usize,
 }
 
 #[derive(Debug, serde::Serialize)]
@@ -35,6 +56,8 @@ struct Output<'a> {
     time_s: f64,
     path: Vec<Vec<f64>>,
     length: f64,
+    motion: Motion,
+    threads: usize,
     stats: PlanStats,
     #[serde(skip_serializing_if = "Option::is_none")]
     simplify: Option<SimplifyReport>,
@@ -52,29 +75,45 @@ pub(crate) fn run(args: &PlanArgs) -> anyhow::Result<()> {
         .with_context(|| format!("cannot read {}", args.file.display()))?;
     let file =
         ProblemFile::from_json_str(&text).with_context(|| format!("{}", args.file.display()))?;
-    match file.kind {
-        ProblemKind::Cspace => {
-            let problem = file
-                .cspace_problem()
-                .with_context(|| format!("{}", args.file.display()))?;
-            solve_and_report(args, &file.name, &problem)
+    let in_file = || format!("{}", args.file.display());
+    match (file.kind, args.motion) {
+        (ProblemKind::Cspace, Motion::Auto | Motion::Exact) => {
+            let problem = file.cspace_problem_exact().with_context(in_file)?;
+            solve_and_report(args, &file.name, Motion::Exact, &problem)
         }
-        ProblemKind::Robot => {
-            let problem = splice_hybrid::robot_problem(&file)
-                .with_context(|| format!("{}", args.file.display()))?;
-            solve_and_report(args, &file.name, &problem)
+        (ProblemKind::Cspace, Motion::Discrete) => {
+            let problem = file.cspace_problem().with_context(in_file)?;
+            solve_and_report(args, &file.name, Motion::Discrete, &problem)
+        }
+        (ProblemKind::Robot, Motion::Exact) => bail!(
+            "{}: --motion exact needs sphere obstacles in C-space; robot problems are checked \
+             by the discrete rule (--motion discrete or auto)",
+            in_file()
+        ),
+        (ProblemKind::Robot, Motion::Auto | Motion::Discrete) => {
+            let problem = splice_hybrid::robot_problem(&file).with_context(in_file)?;
+            solve_and_report(args, &file.name, Motion::Discrete, &problem)
         }
     }
 }
 
 /// Solves, optionally simplifies, and prints; the same for C-space and robot problems.
-fn solve_and_report<V: ValidityChecker>(
+fn solve_and_report<V, M>(
     args: &PlanArgs,
     name: &str,
-    problem: &Problem<RealVectorSpace, V, Unconstrained, DiscreteMotionValidator>,
-) -> anyhow::Result<()> {
-    let mut planner = RrtConnect::new(RrtConnectParams {
-        seed: args.seed,
+    motion: Motion,
+    problem: &Problem<RealVectorSpace, V, Unconstrained, M>,
+) -> anyhow::Result<()>
+where
+    V: ValidityChecker + Sync,
+    M: MotionValidator<RealVectorSpace> + Sync,
+{
+    let mut planner = ParallelRrtConnect::new(ParallelParams {
+        rrt: RrtConnectParams {
+            seed: args.seed,
+            ..Default::default()
+        },
+        threads: args.threads,
         ..Default::default()
     });
     let solution = planner.solve(problem, TimeLimit::seconds(args.time_limit))?;
@@ -95,6 +134,8 @@ fn solve_and_report<V: ValidityChecker>(
         time_s,
         length: path.length(problem.space()),
         path: path.to_vecs(),
+        motion,
+        threads: planner.threads(),
         stats: solution.stats,
         simplify,
     };
@@ -118,6 +159,14 @@ fn print_table(o: &Output<'_>) {
         }
     );
     println!("time           {:.3} ms", o.time_s * 1e3);
+    println!(
+        "planner        RRT-Connect, {} thread(s), {} motion checks",
+        o.threads,
+        match o.motion {
+            Motion::Discrete => "discrete",
+            _ => "exact",
+        }
+    );
     println!("iterations     {}", s.iterations);
     println!(
         "tree sizes     start {} / goal {}",

@@ -3,14 +3,16 @@
 //! checks, tree sizes and path length, per shared C-space problem.
 //!
 //! `cargo run --release -p splice-rrt --example plan_stats -- [SEEDS] [TIME_LIMIT_S] [--simplify] [--exact]`
-//! (`--exact`: plan with the exact segment-vs-sphere motion validator instead of the discrete rule)
+//! (`--exact`: plan with the exact segment-vs-sphere motion validator instead of the discrete rule;
+//! `--threads=N`: the OR-parallel planner with N workers instead of the single-threaded one)
 //! (`PROBLEM=6d_narrow` runs only the problems whose name contains it).
 
 use std::time::Duration;
 
 use splice_rrt::{
-    MotionValidator, Planner, Problem, ProblemFile, ProblemKind, RealVectorSpace, RrtConnect,
-    RrtConnectParams, Simplifier, SimplifyParams, SphereWorld, TimeLimit, Unconstrained,
+    MotionValidator, ParallelParams, ParallelRrtConnect, Planner, Problem, ProblemFile,
+    ProblemKind, RealVectorSpace, RrtConnect, RrtConnectParams, Simplifier, SimplifyParams,
+    SphereWorld, TimeLimit, Unconstrained,
 };
 
 fn quantile(v: &mut [f64], q: f64) -> f64 {
@@ -27,6 +29,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let simplify = args.iter().any(|a| a == "--simplify");
     let exact = args.iter().any(|a| a == "--exact");
+    let threads: usize = args
+        .iter()
+        .find_map(|a| a.strip_prefix("--threads="))
+        .map(str::parse)
+        .transpose()?
+        .unwrap_or(1);
     let nums: Vec<&String> = args.iter().filter(|a| !a.starts_with("--")).collect();
     let seeds: u64 = nums.first().map(|s| s.parse()).transpose()?.unwrap_or(100);
     let limit: f64 = nums.get(1).map(|s| s.parse()).transpose()?.unwrap_or(1.0);
@@ -46,30 +54,56 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             continue;
         }
         if exact {
-            run(&file, &file.cspace_problem_exact()?, seeds, limit, simplify);
+            run(
+                &file,
+                &file.cspace_problem_exact()?,
+                seeds,
+                limit,
+                simplify,
+                threads,
+            );
         } else {
-            run(&file, &file.cspace_problem()?, seeds, limit, simplify);
+            run(
+                &file,
+                &file.cspace_problem()?,
+                seeds,
+                limit,
+                simplify,
+                threads,
+            );
         }
     }
     Ok(())
 }
 
-fn run<M: MotionValidator<RealVectorSpace>>(
+fn run<M: MotionValidator<RealVectorSpace> + Sync>(
     file: &ProblemFile,
     problem: &Problem<RealVectorSpace, SphereWorld, Unconstrained, M>,
     seeds: u64,
     limit: f64,
     simplify: bool,
+    threads: usize,
 ) {
     let (mut t, mut checks, mut iters, mut nodes, mut len, mut slen, mut st) =
         (vec![], vec![], vec![], vec![], vec![], vec![], vec![]);
     let mut solved = 0;
     for seed in 1..=seeds {
-        let mut rrt: RrtConnect = RrtConnect::new(RrtConnectParams {
+        let rrt = RrtConnectParams {
             seed,
             ..Default::default()
-        });
-        let Ok(sol) = rrt.solve(problem, TimeLimit::new(Duration::from_secs_f64(limit))) else {
+        };
+        let stop = TimeLimit::new(Duration::from_secs_f64(limit));
+        let solved_by = if threads == 1 {
+            RrtConnect::new(rrt).solve(problem, stop)
+        } else {
+            ParallelRrtConnect::new(ParallelParams {
+                rrt,
+                threads,
+                ..Default::default()
+            })
+            .solve(problem, stop)
+        };
+        let Ok(sol) = solved_by else {
             continue;
         };
         if !sol.is_exact() {

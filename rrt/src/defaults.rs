@@ -4,6 +4,15 @@
 /// OMPL's `MAX_MOTION_LENGTH_AS_SPACE_EXTENT_FRACTION`.
 pub const RANGE_AS_EXTENT_FRACTION: f64 = 0.2;
 
+/// Parallel RRT-Connect: iterations the first worker makes alone before the others start.
+/// Starting a thread costs tens of microseconds, about a thousand cheap iterations; most
+/// problems that are not narrow are solved within this many.
+pub const PARALLEL_SOLO_ITERATIONS: u64 = 1000;
+
+/// Parallel RRT-Connect: workers by default. A fixed number rather than one per core, so that
+/// the same seed gives the same path on every machine (the winner depends on the worker set).
+pub const PARALLEL_WORKERS: usize = 2;
+
 /// The motion-check resolution as a fraction of the space's maximum extent: OMPL's default
 /// `longestValidSegmentFraction`.
 pub const SEGMENT_FRACTION: f64 = 0.01;

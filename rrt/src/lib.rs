@@ -29,7 +29,10 @@ pub use format::{ProblemFile, ProblemKind};
 pub use motion::{CheckStats, DiscreteMotionValidator, MotionValidator};
 pub use nn::{KdTree, LinearScan, NearestNeighbors, SoaScan};
 pub use path::{Path, PathDefect};
-pub use planner::{PlanStats, Planner, RrtConnect, RrtConnectParams, Solution, Status};
+pub use planner::{
+    ParallelParams, ParallelRrtConnect, PlanStats, Planner, RrtConnect, RrtConnectParams, Solution,
+    Status,
+};
 pub use problem::{ConstrainedChecker, Problem};
 
 pub use simplify::{Simplifier, SimplifyParams, SimplifyReport};

@@ -135,3 +135,45 @@ fn bad_input_names_what_is_wrong() {
     let out = splice(&["plan", &problem("cspace_2d_open"), "--time-limit", "-1"]);
     assert!(!out.status.success());
 }
+
+#[test]
+fn motion_rule_and_threads_are_reported_and_change_the_planner() {
+    let file = problem("cspace_2d_narrow");
+    let json = |extra: &[&str]| {
+        let mut args = vec!["plan", file.as_str(), "--seed", "4", "--json"];
+        args.extend_from_slice(extra);
+        let out = splice(&args);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        serde_json::from_slice::<serde_json::Value>(&out.stdout).unwrap()
+    };
+    let default = json(&[]);
+    assert_eq!(default["motion"], "exact");
+    assert_eq!(default["threads"], 2);
+    let single_discrete = json(&["--motion", "discrete", "--threads", "1"]);
+    assert_eq!(single_discrete["motion"], "discrete");
+    assert_eq!(single_discrete["threads"], 1);
+    assert_eq!(single_discrete["solved"], true);
+    // The same settings give the same path; the parallel planner is deterministic too.
+    assert_eq!(json(&[])["path"], default["path"]);
+    assert_eq!(
+        json(&["--motion", "discrete", "--threads", "1"])["path"],
+        single_discrete["path"]
+    );
+}
+
+#[test]
+fn exact_motion_is_refused_for_robot_problems() {
+    let out = splice(&[
+        "plan",
+        &problem("robot_panda_sphere_cage"),
+        "--motion",
+        "exact",
+    ]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("--motion exact"), "{err}");
+}

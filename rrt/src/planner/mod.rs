@@ -1,9 +1,11 @@
 //! Planners and what they return.
 
+mod parallel;
 mod rrt_connect;
 
 use std::time::Duration;
 
+pub use parallel::{ParallelParams, ParallelRrtConnect};
 pub use rrt_connect::{RrtConnect, RrtConnectParams};
 
 use crate::constraint::Constraint;

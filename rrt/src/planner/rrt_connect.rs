@@ -60,6 +60,9 @@ pub struct RrtConnectParams {
 #[derive(Debug, Clone)]
 pub struct RrtConnect<N = SoaScan> {
     params: RrtConnectParams,
+    /// ChaCha stream of the sampler: 0 for a planner of its own, the worker's index in a
+    /// [`ParallelRrtConnect`](super::ParallelRrtConnect), so workers draw independent samples.
+    stream: u64,
     rng: ChaCha8Rng,
     trees: [Tree<N>; 2],
 }
@@ -107,6 +110,7 @@ enum Grow {
 }
 
 /// Buffers of one solve, allocated once.
+#[derive(Debug)]
 struct Work {
     sample: Vec<f64>,
     target: Vec<f64>,
@@ -126,11 +130,25 @@ impl<N: NearestNeighbors> RrtConnect<N> {
     /// A planner with the given settings and nearest-neighbour structure `N`
     /// (`RrtConnect::<LinearScan>::with_nn(params)`).
     pub fn with_nn(params: RrtConnectParams) -> Self {
-        Self {
+        Self::with_stream(params, 0)
+    }
+
+    /// A planner drawing from ChaCha stream `stream` of its seed.
+    pub(crate) fn with_stream(params: RrtConnectParams, stream: u64) -> Self {
+        let mut rrt = Self {
             params,
+            stream,
             rng: ChaCha8Rng::seed_from_u64(params.seed),
             trees: Default::default(),
-        }
+        };
+        rrt.rng = rrt.fresh_rng();
+        rrt
+    }
+
+    fn fresh_rng(&self) -> ChaCha8Rng {
+        let mut rng = ChaCha8Rng::seed_from_u64(self.params.seed);
+        rng.set_stream(self.stream);
+        rng
     }
 
     /// The settings.
@@ -141,7 +159,7 @@ impl<N: NearestNeighbors> RrtConnect<N> {
     /// Sets the seed and rewinds the random stream.
     pub fn set_seed(&mut self, seed: u64) {
         self.params.seed = seed;
-        self.rng = ChaCha8Rng::seed_from_u64(seed);
+        self.rng = self.fresh_rng();
     }
 
     /// The range a solve of this space uses.
@@ -227,38 +245,95 @@ where
     if reach { Grow::Reached } else { Grow::Advanced }
 }
 
-impl<N: NearestNeighbors> Planner for RrtConnect<N> {
-    fn solve<S, V, C, M, T>(&mut self, problem: &Problem<S, V, C, M>, stop: T) -> Result<Solution>
+/// One solve in progress: what [`RrtConnect`] must remember to pause a search and resume it
+/// (the parallel planner runs a first stretch on one thread and spreads out only if needed).
+#[derive(Debug)]
+pub(crate) struct Search {
+    started: Instant,
+    range: f64,
+    iterations: u64,
+    start_turn: bool,
+    joined: Option<(usize, usize)>,
+    w: Work,
+}
+
+impl Search {
+    /// Completed iterations.
+    pub(crate) fn iterations(&self) -> u64 {
+        self.iterations
+    }
+
+    /// Whether the trees have been joined.
+    pub(crate) fn is_solved(&self) -> bool {
+        self.joined.is_some()
+    }
+}
+
+impl<N: NearestNeighbors> RrtConnect<N> {
+    /// Starts new trees at the problem's start and goal.
+    pub(crate) fn begin<S, V, C, M>(
+        &mut self,
+        problem: &Problem<S, V, C, M>,
+        started: Instant,
+    ) -> Result<Search>
     where
         S: StateSpace,
         V: ValidityChecker,
         C: Constraint,
         M: MotionValidator<S>,
-        T: Termination,
     {
-        let started = Instant::now();
         let space = problem.space();
         let d = space.dimension();
         let range = self.range_for(space)?;
-        let mut w = Work {
-            sample: vec![0.0; d],
-            target: vec![0.0; d],
-            new: vec![0.0; d],
-            scratch: vec![0.0; d],
-            stats: CheckStats::default(),
-        };
         let [ts, tg] = &mut self.trees;
         ts.reset();
         tg.reset();
         ts.add(space, problem.start(), ROOT);
         tg.add(space, problem.goal(), ROOT);
-        let mut iterations = 0u64;
-        let mut start_turn = true;
-        let mut joined: Option<(usize, usize)> = None;
+        Ok(Search {
+            started,
+            range,
+            iterations: 0,
+            start_turn: true,
+            joined: None,
+            w: Work {
+                sample: vec![0.0; d],
+                target: vec![0.0; d],
+                new: vec![0.0; d],
+                scratch: vec![0.0; d],
+                stats: CheckStats::default(),
+            },
+        })
+    }
 
-        while !stop.should_stop(started, iterations) {
-            iterations += 1;
-            let (tree, other) = if start_turn {
+    /// Iterates until the trees join or `stop` says so; returns whether they joined.
+    pub(crate) fn advance<S, V, C, M, T>(
+        &mut self,
+        problem: &Problem<S, V, C, M>,
+        search: &mut Search,
+        stop: &T,
+    ) -> bool
+    where
+        S: StateSpace,
+        V: ValidityChecker,
+        C: Constraint,
+        M: MotionValidator<S>,
+        T: Termination + ?Sized,
+    {
+        let space = problem.space();
+        let d = space.dimension();
+        let Search {
+            started,
+            range,
+            iterations,
+            start_turn,
+            joined,
+            w,
+        } = search;
+        let [ts, tg] = &mut self.trees;
+        while joined.is_none() && !stop.should_stop(*started, *iterations) {
+            *iterations += 1;
+            let (tree, other) = if *start_turn {
                 (&mut *ts, &mut *tg)
             } else {
                 (&mut *tg, &mut *ts)
@@ -267,8 +342,8 @@ impl<N: NearestNeighbors> Planner for RrtConnect<N> {
             let gs = grow(
                 tree,
                 problem,
-                range,
-                start_turn,
+                *range,
+                *start_turn,
                 &w.sample,
                 false,
                 &mut w.new,
@@ -283,8 +358,8 @@ impl<N: NearestNeighbors> Planner for RrtConnect<N> {
                     gc = grow(
                         other,
                         problem,
-                        range,
-                        !start_turn,
+                        *range,
+                        !*start_turn,
                         &w.target,
                         true,
                         &mut w.new,
@@ -294,7 +369,7 @@ impl<N: NearestNeighbors> Planner for RrtConnect<N> {
                 }
                 if gc == Grow::Reached {
                     let other_last = other.len() - 1;
-                    joined = Some(if start_turn {
+                    *joined = Some(if *start_turn {
                         (added, other_last)
                     } else {
                         (other_last, added)
@@ -302,12 +377,30 @@ impl<N: NearestNeighbors> Planner for RrtConnect<N> {
                     break;
                 }
             }
-            start_turn = !start_turn;
+            *start_turn = !*start_turn;
         }
+        joined.is_some()
+    }
 
+    /// The path of a search: start to goal if the trees joined, else to the start-tree state
+    /// closest to the goal.
+    pub(crate) fn finish<S, V, C, M>(
+        &self,
+        problem: &Problem<S, V, C, M>,
+        search: &Search,
+    ) -> Solution
+    where
+        S: StateSpace,
+        V: ValidityChecker,
+        C: Constraint,
+        M: MotionValidator<S>,
+    {
+        let space = problem.space();
+        let d = space.dimension();
+        let [ts, tg] = &self.trees;
         let mut path = Path::new(d);
         let mut best = (0usize, 0.0);
-        let status = match joined {
+        let status = match search.joined {
             Some((s_id, g_id)) => {
                 chain(ts, s_id, d, &mut path);
                 path.reverse();
@@ -335,24 +428,38 @@ impl<N: NearestNeighbors> Planner for RrtConnect<N> {
                 Status::Approximate
             }
         };
-        let goal_distance = best.1;
         let stats = PlanStats {
-            iterations,
+            iterations: search.iterations,
             start_tree_size: ts.len(),
             goal_tree_size: tg.len(),
-            checks: w.stats,
-            goal_distance,
-            time: started.elapsed(),
+            checks: search.w.stats,
+            goal_distance: best.1,
+            time: search.started.elapsed(),
         };
-        Ok(Solution {
+        Solution {
             status,
             path,
             stats,
-        })
+        }
+    }
+}
+
+impl<N: NearestNeighbors> Planner for RrtConnect<N> {
+    fn solve<S, V, C, M, T>(&mut self, problem: &Problem<S, V, C, M>, stop: T) -> Result<Solution>
+    where
+        S: StateSpace,
+        V: ValidityChecker,
+        C: Constraint,
+        M: MotionValidator<S>,
+        T: Termination,
+    {
+        let mut search = self.begin(problem, Instant::now())?;
+        self.advance(problem, &mut search, &stop);
+        Ok(self.finish(problem, &search))
     }
 
     fn clear(&mut self) {
-        self.rng = ChaCha8Rng::seed_from_u64(self.params.seed);
+        self.rng = self.fresh_rng();
         self.trees = Default::default();
     }
 }

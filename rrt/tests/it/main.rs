@@ -5,6 +5,7 @@ mod conformance;
 mod constrained;
 mod files;
 mod laws;
+mod parallel;
 mod planning;
 mod regressions;
 mod simplify;

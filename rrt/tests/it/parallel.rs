@@ -1,0 +1,144 @@
+//! The OR-parallel RRT-Connect: deterministic whatever the thread schedule, worker 0 is the
+//! single-threaded planner, every path is valid, and budgets hold.
+
+use splice_rrt::{
+    CancelFlag, IterationLimit, ParallelParams, ParallelRrtConnect, Planner, Problem,
+    RealVectorSpace, RrtConnect, RrtConnectParams, StateSpace, TerminationExt,
+};
+
+use crate::common::cspace_files;
+
+fn params(seed: u64, threads: usize, solo_iterations: u64) -> ParallelParams {
+    ParallelParams {
+        rrt: RrtConnectParams {
+            seed,
+            ..Default::default()
+        },
+        threads,
+        solo_iterations,
+    }
+}
+
+#[test]
+fn same_seed_same_path_whatever_the_schedule() {
+    // solo 0: the workers race from the first iteration, so thread timing would show.
+    for f in cspace_files() {
+        let p = f.cspace_problem_exact().unwrap();
+        let seeds = if f.level.as_deref() == Some("narrow") && f.dimension > 2 {
+            2
+        } else {
+            10
+        };
+        for seed in 0..seeds {
+            let first = ParallelRrtConnect::new(params(seed, 3, 0))
+                .solve(&p, IterationLimit(3_000_000))
+                .unwrap();
+            assert!(first.is_exact(), "{} seed {seed}", f.name);
+            assert_eq!(first.path.check(&p), Ok(()), "{} seed {seed}", f.name);
+            let fine = f.motion_validator().unwrap().max_step() / 10.0;
+            assert_eq!(first.path.check_at_resolution(&p, fine), Ok(()));
+            assert_eq!(first.path.state(0), p.start());
+            assert_eq!(first.path.state(first.path.len() - 1), p.goal());
+            for _ in 0..3 {
+                let again = ParallelRrtConnect::new(params(seed, 3, 0))
+                    .solve(&p, IterationLimit(3_000_000))
+                    .unwrap();
+                assert_eq!(again.path, first.path, "{} seed {seed}", f.name);
+                assert_eq!(again.stats.iterations, first.stats.iterations);
+            }
+        }
+    }
+}
+
+#[test]
+fn solved_alone_is_the_single_threaded_path() {
+    for f in cspace_files()
+        .into_iter()
+        .filter(|f| f.level.as_deref() != Some("narrow"))
+    {
+        let p = f.cspace_problem().unwrap();
+        for seed in 0..5 {
+            let single = RrtConnect::new(RrtConnectParams {
+                seed,
+                ..Default::default()
+            })
+            .solve(&p, IterationLimit(1_000_000))
+            .unwrap();
+            let parallel = ParallelRrtConnect::new(params(seed, 2, u64::MAX))
+                .solve(&p, IterationLimit(1_000_000))
+                .unwrap();
+            assert_eq!(parallel.path, single.path, "{} seed {seed}", f.name);
+            // One worker is the single-threaded planner, however long it searches.
+            let one = ParallelRrtConnect::new(params(seed, 1, 10))
+                .solve(&p, IterationLimit(1_000_000))
+                .unwrap();
+            assert_eq!(one.path, single.path, "{} seed {seed}", f.name);
+        }
+    }
+}
+
+#[test]
+fn racing_workers_need_fewer_iterations() {
+    // The winner is the fewest iterations of k independent searches: never more than worker
+    // 0's own count, and on a hard problem usually fewer.
+    let f = cspace_files()
+        .into_iter()
+        .find(|f| f.name == "cspace_2d_narrow")
+        .unwrap();
+    let p = f.cspace_problem_exact().unwrap();
+    let mut fewer = 0;
+    for seed in 0..20 {
+        let single = RrtConnect::new(RrtConnectParams {
+            seed,
+            ..Default::default()
+        })
+        .solve(&p, IterationLimit(1_000_000))
+        .unwrap();
+        let race = ParallelRrtConnect::new(params(seed, 4, 0))
+            .solve(&p, IterationLimit(1_000_000))
+            .unwrap();
+        assert!(race.stats.iterations <= single.stats.iterations);
+        fewer += usize::from(race.stats.iterations < single.stats.iterations);
+    }
+    assert!(fewer >= 10, "{fewer}/20");
+}
+
+#[test]
+fn impossible_problem_returns_within_its_budget() {
+    let space = RealVectorSpace::new(vec![-1.0; 3], vec![1.0; 3]).unwrap();
+    let shell = |q: &[f64]| {
+        let r = q.iter().map(|x| x * x).sum::<f64>().sqrt();
+        !(0.3..=0.5).contains(&r)
+    };
+    let p = Problem::new(space.clone(), shell, vec![0.9; 3], vec![0.0; 3]).unwrap();
+    let mut rrt = ParallelRrtConnect::new(params(1, 2, 100));
+    let sol = rrt.solve(&p, IterationLimit(3_000)).unwrap();
+    assert!(!sol.is_exact());
+    assert!(sol.stats.iterations <= 3_000);
+    assert!(sol.stats.goal_distance > 0.5 - 1e-9);
+    let tail = sol.path.state(sol.path.len() - 1);
+    assert!((space.distance(tail, p.goal()) - sol.stats.goal_distance).abs() < 1e-12);
+    // A cancelled flag stops every worker at once.
+    let flag = CancelFlag::new();
+    flag.cancel();
+    let sol = rrt.solve(&p, flag.or(IterationLimit(1_000_000))).unwrap();
+    assert!(!sol.is_exact());
+    assert_eq!(sol.stats.iterations, 0);
+}
+
+#[test]
+fn clear_rewinds_every_worker() {
+    let f = cspace_files()
+        .into_iter()
+        .find(|f| f.name == "cspace_2d_narrow")
+        .unwrap();
+    let p = f.cspace_problem_exact().unwrap();
+    let mut rrt = ParallelRrtConnect::new(params(3, 2, 0));
+    let a = rrt.solve(&p, IterationLimit(1_000_000)).unwrap();
+    let b = rrt.solve(&p, IterationLimit(1_000_000)).unwrap();
+    rrt.clear();
+    let c = rrt.solve(&p, IterationLimit(1_000_000)).unwrap();
+    assert_eq!(a.path, c.path);
+    assert_ne!(a.path, b.path);
+    assert_eq!(rrt.threads(), 2);
+}
