@@ -1,7 +1,8 @@
 //! Benchmarks of splice-hetero-gp (issue 3), shaped like the scikit-learn MLHGP peer
 //! (`../shared/peers/gp/mlhgp_sklearn.py --estimator analytic`): the heteroscedastic fit of
 //! hetero_1d (N = 200, no repeated inputs) and of all 11 LfD channels (4 demos × T = 100, reduced
-//! to T points), sequential (like the peer) and in parallel; plus the replicate estimator on LfD.
+//! to T points), sequential (like the peer) and in parallel. On LfD the default picks the
+//! replicate estimator (no EM loop); `closed_form` is the EM loop the peer runs.
 //! Data are compiled in (no file I/O in the timed loops).
 
 use std::hint::black_box;
@@ -57,13 +58,22 @@ fn benches(c: &mut Criterion) {
             black_box(ms)
         })
     });
-    let replicates = HeteroParams::default().estimator(Estimator::Replicates);
-    c.bench_function("hetero_gp/fit_lfd_11_channels_replicates_sequential", |b| {
+    let em = HeteroParams::default().estimator(Estimator::ClosedForm);
+    c.bench_function(
+        "hetero_gp/fit_lfd_11_channels_closed_form_sequential",
+        |b| {
+            b.iter(|| {
+                let ms: Vec<HeteroGp> = chans
+                    .iter()
+                    .map(|y| em.fit(t.as_ref(), y).expect("fit"))
+                    .collect();
+                black_box(ms)
+            })
+        },
+    );
+    c.bench_function("hetero_gp/fit_lfd_11_channels_closed_form_parallel", |b| {
         b.iter(|| {
-            let ms: Vec<HeteroGp> = chans
-                .iter()
-                .map(|y| replicates.fit(t.as_ref(), y).expect("fit"))
-                .collect();
+            let ms: Vec<HeteroGp> = em.fit_many(t.as_ref(), ys.as_ref()).expect("fit");
             black_box(ms)
         })
     });

@@ -54,8 +54,11 @@ pub(crate) struct FitArgs {
     #[arg(long)]
     hetero: bool,
     /// E-step of `--hetero`.
-    #[arg(long, value_enum, default_value_t = EstimatorChoice::ClosedForm, requires = "hetero")]
+    #[arg(long, value_enum, default_value_t = EstimatorChoice::Auto, requires = "hetero")]
     pub(crate) estimator: EstimatorChoice,
+    /// `--hetero`, closed form: keep Kersting's estimator as published (no log-bias correction).
+    #[arg(long, requires = "hetero")]
+    pub(crate) no_bias_correction: bool,
     /// Iteration cap of `--hetero`.
     #[arg(long, default_value_t = splice_hetero_gp::defaults::MAX_ITER, requires = "hetero")]
     pub(crate) max_iter: usize,

@@ -14,7 +14,9 @@ use crate::gp_cmd::{FitArgs, Fitted, ModelKind, report_json};
 /// The E-step of `--hetero`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub(crate) enum EstimatorChoice {
-    /// ½[(y − μ)² + v] in closed form (deterministic).
+    /// `replicates` when every distinct input has ≥ 3 observations, else `closed-form`.
+    Auto,
+    /// ½[(y − μ)² + v] in closed form, its log bias subtracted (deterministic).
     ClosedForm,
     /// Kersting's sampling estimator, 100 draws, seeded with `--seed`.
     MonteCarlo,
@@ -30,12 +32,14 @@ pub(crate) fn fit_hetero<B: LengthScaleKernel + 'static>(
 ) -> Result<Fitted> {
     let x = Mat::from_fn(t.len(), 1, |i, _| t[i]);
     let estimator = match args.estimator {
+        EstimatorChoice::Auto => Estimator::Auto,
         EstimatorChoice::ClosedForm => Estimator::ClosedForm,
         EstimatorChoice::MonteCarlo => Estimator::monte_carlo(args.seed),
         EstimatorChoice::Replicates => Estimator::Replicates,
     };
     let model: HeteroGp<B> = HeteroParams::default()
         .estimator(estimator)
+        .bias_correction(!args.no_bias_correction)
         .max_iter(args.max_iter)
         .mean_restarts(args.restarts)
         .seed(args.seed)

@@ -30,3 +30,8 @@ pub const MIN_DISTINCT_INPUTS: usize = 3;
 /// Relative spread below which the targets count as all identical (then y is only centred,
 /// not scaled, and the data scale is max(|mean|, 1)).
 pub const IDENTICAL_TARGETS_REL: f64 = 1e-12;
+/// The automatic estimator uses the replicate estimator when every distinct input has at
+/// least this many observations (ν = n − 1 ≥ 2 keeps Var[ln s²] = ψ'(ν/2) ≤ 1.65, METHOD §6.2).
+pub const AUTO_MIN_REPLICATES: usize = 3;
+/// Whether the closed-form E-step subtracts the bias of its logarithm (see `estimator`).
+pub const BIAS_CORRECTION: bool = true;

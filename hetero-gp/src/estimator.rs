@@ -6,6 +6,14 @@
 //! default here (no sampling noise in the loop, METHOD §1.3). With n_j observations at one input
 //! the average of the per-point estimates is again exact in terms of the group statistics
 //! (METHOD §6.2): ½ [S_j/n_j + (ȳ_j − μ_j)² + v_j], S_j the within-group sum of squares.
+//!
+//! The noise GP is fitted to the *log* of these estimates, and a log of a noisy estimate is
+//! biased low even when the estimate is unbiased: at the loop's fixed point (μ the true mean, v
+//! the true noise σ², latent variance small) the group estimate is ½σ²(χ²_n/n + 1), so
+//! E[ln r] = ln σ² + E[ln((χ²_n/n + 1)/2)], −0.160 for a single observation. Uncorrected, the
+//! loop settles about 8 % low in noise sd where the noise is large. [`closed_form_log_bias`] is
+//! that constant; subtracting it (the default, `HeteroParams::bias_correction`) makes ln σ² the
+//! fixed point in expectation, as the replicate estimator's ψ correction does for s².
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -16,8 +24,7 @@ use crate::defaults;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Estimator {
     /// The expectation of Kersting's estimator, ½ [(y − μ)² + v], averaged over a group
-    /// (deterministic; the default).
-    #[default]
+    /// (deterministic; the default where inputs are not replicated).
     ClosedForm,
     /// Kersting's Monte-Carlo estimator with `samples` draws per observation, seeded.
     MonteCarlo {
@@ -26,6 +33,12 @@ pub enum Estimator {
         /// Seed; iteration k uses `seed + k`.
         seed: u64,
     },
+    /// [`Replicates`](Self::Replicates) when every distinct input has at least
+    /// [`defaults::AUTO_MIN_REPLICATES`] observations (demonstrations on a shared grid), else
+    /// [`ClosedForm`](Self::ClosedForm): the data decide, the report names the choice. The
+    /// default.
+    #[default]
+    Auto,
     /// The direct replicate estimator of METHOD §6.2: the bias-corrected log sample variance
     /// per distinct input, with the known z-noise ψ'(ν/2), ν = n_j − 1. It does not depend on
     /// the mean GP, so the loop stops after one iteration. Needs ≥ 2 observations per input.
@@ -41,9 +54,22 @@ impl Estimator {
         }
     }
 
-    /// A short name for reports (`closed-form`, `monte-carlo`, `replicates`).
+    /// What [`Auto`](Self::Auto) becomes for data with these observation counts per distinct
+    /// input; any other estimator stays itself.
+    pub fn resolve(self, counts: &[usize]) -> Self {
+        match self {
+            Self::Auto if counts.iter().all(|&n| n >= defaults::AUTO_MIN_REPLICATES) => {
+                Self::Replicates
+            }
+            Self::Auto => Self::ClosedForm,
+            other => other,
+        }
+    }
+
+    /// A short name for reports (`auto`, `closed-form`, `monte-carlo`, `replicates`).
     pub fn name(&self) -> &'static str {
         match self {
+            Self::Auto => "auto",
             Self::ClosedForm => "closed-form",
             Self::MonteCarlo { .. } => "monte-carlo",
             Self::Replicates => "replicates",
@@ -57,6 +83,30 @@ impl Estimator {
 /// and `v` the current predictive mean and variance (including noise) at the input.
 pub fn closed_form(mean: f64, sum_sq: f64, count: usize, mu: f64, v: f64) -> f64 {
     0.5 * (sum_sq / count.max(1) as f64 + (mean - mu).powi(2) + v)
+}
+
+/// E[ln((χ²_n/n + 1)/2)]: the bias of the log of the closed-form estimate of a group of `n`
+/// observations at the loop's fixed point (see the module docs); −0.1597 for n = 1, → 0 as n
+/// grows.
+///
+/// Computed by the trapezoidal rule in s = ln(χ²_n/n), where the integrand is smooth and decays
+/// exponentially on both sides, so the rule converges geometrically (error < 1e-10 here).
+pub fn closed_form_log_bias(n: usize) -> f64 {
+    let k = 0.5 * n.max(1) as f64; // Y = χ²_n/n ~ Gamma(shape k, scale 1/k)
+    let (lo, hi, steps) = (-60.0 / k.min(1.0), 6.0, 12_000);
+    let h = (hi - lo) / steps as f64;
+    // density of s = ln Y, up to a constant: exp(k s − k e^s); normalised numerically
+    let log_density = |s: f64| k * s - k * s.exp();
+    let peak = log_density(0.0); // the maximum, at s = 0
+    let (mut mass, mut acc) = (0.0, 0.0);
+    for i in 0..=steps {
+        let s = lo + h * i as f64;
+        let w = if i == 0 || i == steps { 0.5 } else { 1.0 };
+        let g = w * (log_density(s) - peak).exp();
+        mass += g;
+        acc += g * (0.5 * (s.exp() + 1.0)).ln();
+    }
+    acc / mass
 }
 
 /// Monte-Carlo E-step of one group: the mean over its observations `ys` and `samples` draws
@@ -163,6 +213,40 @@ mod tests {
         assert!(
             (mean - v).abs() < 5.0 * v / (2.0 * n as f64).sqrt(),
             "{mean}"
+        );
+    }
+
+    /// The log bias of the closed form equals a simulation of ln((χ²_n/n + 1)/2).
+    #[test]
+    fn closed_form_log_bias_matches_simulation() {
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        for n in [1usize, 2, 4, 10] {
+            let reps = 200_000;
+            let mut acc = 0.0;
+            let mut acc2 = 0.0;
+            for _ in 0..reps {
+                let chi2: f64 = (0..n).map(|_| standard_normal(&mut rng).powi(2)).sum();
+                let l = (0.5 * (chi2 / n as f64 + 1.0)).ln();
+                acc += l;
+                acc2 += l * l;
+            }
+            let mean = acc / reps as f64;
+            let se = ((acc2 / reps as f64 - mean * mean) / reps as f64).sqrt();
+            let b = closed_form_log_bias(n);
+            assert!((b - mean).abs() < 5.0 * se, "n {n}: {b} vs {mean} ± {se}");
+        }
+        assert!((closed_form_log_bias(1) + 0.1597).abs() < 5e-4);
+        assert!(closed_form_log_bias(1000).abs() < 1e-3);
+    }
+
+    #[test]
+    fn auto_is_replicates_on_replicated_grids_only() {
+        assert_eq!(Estimator::Auto.resolve(&[3, 4, 3]), Estimator::Replicates);
+        assert_eq!(Estimator::Auto.resolve(&[3, 1, 3]), Estimator::ClosedForm);
+        assert_eq!(Estimator::Auto.resolve(&[1; 5]), Estimator::ClosedForm);
+        assert_eq!(
+            Estimator::ClosedForm.resolve(&[4, 4]),
+            Estimator::ClosedForm
         );
     }
 

@@ -62,10 +62,11 @@ pub(crate) fn fit<B: LengthScaleKernel>(
     let g = GroupedData::from_inputs(x, &yn, None)?;
     let (counts, means, ss, group_of) = (g.counts(), g.means(), g.sums_of_squares(), g.group_of());
     let xd = g.inputs();
+    let estimator_kind = params.estimator.resolve(counts);
     let log_bounds = (params.noise_floor.ln(), defaults::NOISE_CEILING.ln());
     let clamp = |z: f64| z.clamp(log_bounds.0, log_bounds.1);
 
-    let replicate_targets = if params.estimator == Estimator::Replicates {
+    let replicate_targets = if estimator_kind == Estimator::Replicates {
         let mut z = Vec::with_capacity(t);
         let mut zn = Vec::with_capacity(t);
         for j in 0..t {
@@ -81,7 +82,22 @@ pub(crate) fn fit<B: LengthScaleKernel>(
     } else {
         None
     };
-    let members = if matches!(params.estimator, Estimator::MonteCarlo { .. }) {
+    // the closed form's log bias per distinct input, from a cache per observation count
+    let log_bias: Vec<f64> = if estimator_kind == Estimator::ClosedForm && params.bias_correction {
+        let mut cache: Vec<Option<f64>> = Vec::new();
+        counts
+            .iter()
+            .map(|&n| {
+                if cache.len() <= n {
+                    cache.resize(n + 1, None);
+                }
+                *cache[n].get_or_insert_with(|| estimator::closed_form_log_bias(n))
+            })
+            .collect()
+    } else {
+        vec![0.0; t]
+    };
+    let members = if matches!(estimator_kind, Estimator::MonteCarlo { .. }) {
         let mut m = vec![Vec::new(); t];
         for (i, &j) in group_of.iter().enumerate() {
             m[j].push(yn[i]);
@@ -108,7 +124,7 @@ pub(crate) fn fit<B: LengthScaleKernel>(
 
     for it in 1..=params.max_iter {
         // E-step: empirical log-noise per distinct input
-        let (z, g2_noise) = match (&params.estimator, &replicate_targets) {
+        let (z, g2_noise) = match (&estimator_kind, &replicate_targets) {
             (Estimator::Replicates, Some((z, zn))) => (z.clone(), Some(zn.clone())),
             (Estimator::MonteCarlo { samples, seed }, _) => {
                 let mut rng = estimator::rng_for(*seed, it);
@@ -125,7 +141,7 @@ pub(crate) fn fit<B: LengthScaleKernel>(
                 let z = (0..t)
                     .map(|j| {
                         let r = estimator::closed_form(means[j], ss[j], counts[j], mu[j], v[j]);
-                        clamp(r.max(f64::MIN_POSITIVE).ln())
+                        clamp(r.max(f64::MIN_POSITIVE).ln() - log_bias[j])
                     })
                     .collect();
                 (z, None)
@@ -173,7 +189,7 @@ pub(crate) fn fit<B: LengthScaleKernel>(
         if !params.keep_best || best.as_ref().is_none_or(|b| lml > b.2) {
             best = Some((g2, g3, lml, it));
         }
-        if params.estimator == Estimator::Replicates {
+        if estimator_kind == Estimator::Replicates {
             // the targets do not depend on the mean GP: one pass is the fixed point
             converged = true;
             break;
@@ -193,7 +209,7 @@ pub(crate) fn fit<B: LengthScaleKernel>(
         reason: "at least one iteration is needed",
     })?;
     let em = EmReport {
-        estimator: params.estimator,
+        estimator: estimator_kind,
         iterations: history.len(),
         history,
         best_iteration,

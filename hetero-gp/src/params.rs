@@ -11,7 +11,8 @@ use crate::model::HeteroGp;
 
 /// Everything a heteroscedastic fit needs besides the data; a builder with defaults.
 ///
-/// Defaults: the closed-form E-step, at most [`defaults::MAX_ITER`] iterations, convergence when
+/// Defaults: the automatic E-step ([`Estimator::Auto`]: the replicate estimator on replicated
+/// grids, else the bias-corrected closed form), at most [`defaults::MAX_ITER`] iterations, convergence when
 /// the G3 likelihood changes by less than [`defaults::TOL_LML`] nats *and* the log-noise at the
 /// training inputs by less than [`defaults::TOL_LOG_NOISE`]; G1 with
 /// [`defaults::MEAN_RESTARTS`] restarts, G2 fitted fresh every iteration with
@@ -29,6 +30,7 @@ pub struct HeteroParams {
     pub(crate) noise_floor: f64,
     pub(crate) warm_start: bool,
     pub(crate) keep_best: bool,
+    pub(crate) bias_correction: bool,
 }
 
 impl Default for HeteroParams {
@@ -44,6 +46,7 @@ impl Default for HeteroParams {
             noise_floor: defaults::NOISE_FLOOR,
             warm_start: true,
             keep_best: true,
+            bias_correction: defaults::BIAS_CORRECTION,
         }
     }
 }
@@ -114,6 +117,14 @@ impl HeteroParams {
     /// earlier one; keeping the last reproduces implementations that simply run the loop.
     pub fn keep_best(mut self, keep_best: bool) -> Self {
         self.keep_best = keep_best;
+        self
+    }
+
+    /// Whether the closed-form E-step subtracts the bias of ln r (default), so that the loop's
+    /// fixed point is the noise level itself rather than about 8 % below it in sd; `false`
+    /// reproduces Kersting et al.'s estimator (and the reference implementations) exactly.
+    pub fn bias_correction(mut self, correct: bool) -> Self {
+        self.bias_correction = correct;
         self
     }
 

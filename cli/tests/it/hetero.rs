@@ -20,18 +20,16 @@ fn hetero_json_adds_noise_gp_and_em() {
     for k in ["signal_variance", "length_scale"] {
         assert!(v["hyperparameters"][k].as_f64().unwrap() > 0.0, "{k}");
     }
-    for k in [
-        "signal_variance",
-        "length_scale",
-        "noise_variance",
-        "prior_mean",
-    ] {
+    for k in ["signal_variance", "length_scale", "prior_mean"] {
         assert!(v["noise_gp"][k].as_f64().unwrap().is_finite(), "{k}");
     }
+    // the replicate estimator's z-noise is known (ψ'(ν/2)), not a fitted hyperparameter
+    assert!(v["noise_gp"]["noise_variance"].is_null());
     let em = &v["em"];
     let n = em["iterations"].as_u64().unwrap() as usize;
     assert!(n >= 1);
-    assert_eq!(em["estimator"], "closed-form");
+    // four demonstrations at every step: the automatic E-step is the replicate estimator
+    assert_eq!(em["estimator"], "replicates");
     assert_eq!(
         em["log_marginal_likelihood_history"]
             .as_array()
@@ -60,7 +58,16 @@ fn hetero_predictions_have_input_dependent_noise() {
     let out = splice()
         .args(["gp", "fit"])
         .arg(example())
-        .args(["--x", "t", "--y", "c6", "--hetero", "--predict"])
+        .args([
+            "--x",
+            "t",
+            "--y",
+            "c6",
+            "--hetero",
+            "--estimator",
+            "closed-form",
+        ])
+        .arg("--predict")
         .arg(&grid)
         .arg("--out")
         .arg(&pred)
@@ -99,6 +106,28 @@ fn hetero_predictions_have_input_dependent_noise() {
         "{rows:?}"
     );
     std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn kerstings_uncorrected_estimator_is_available() {
+    let fit = |extra: &[&str]| {
+        let out = splice()
+            .args(["gp", "fit"])
+            .arg(example())
+            .args(["--x", "t", "--y", "c8", "--hetero", "--json"])
+            .args(["--estimator", "closed-form", "--max-iter", "3"])
+            .args(extra)
+            .output()
+            .unwrap();
+        assert!(out.status.success());
+        serde_json::from_slice::<serde_json::Value>(&out.stdout).unwrap()
+    };
+    let (corrected, published) = (fit(&[]), fit(&["--no-bias-correction"]));
+    assert_eq!(published["em"]["estimator"], "closed-form");
+    assert_ne!(
+        corrected["log_marginal_likelihood"],
+        published["log_marginal_likelihood"]
+    );
 }
 
 #[test]

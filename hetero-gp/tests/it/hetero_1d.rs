@@ -32,12 +32,15 @@ fn homoscedastic_nlpd() -> f64 {
     nlpd(&test.y_sample, &p.mean, &p.total_var())
 }
 
-/// The reference's own configuration (10 iterations, the last iterate kept) reproduces its
-/// closed-form figure.
+/// The reference's own configuration (Kersting's estimator without the log-bias correction,
+/// 10 iterations, the last iterate kept) reproduces its closed-form figure (0.20394).
 #[test]
 fn reference_configuration_meets_the_reference_noise_rmse() {
     let (x, y) = hetero_train();
-    let params = HeteroParams::default().max_iter(10).keep_best(false);
+    let params = HeteroParams::default()
+        .bias_correction(false)
+        .max_iter(10)
+        .keep_best(false);
     let model: HeteroGp = params.fit(column(&x).as_ref(), &y).unwrap();
     let (noise_rmse, nlpd_h) = quality(&model);
     eprintln!("reference configuration: noise-sd RMSE {noise_rmse:.4}, NLPD {nlpd_h:.4}");
@@ -48,11 +51,11 @@ fn reference_configuration_meets_the_reference_noise_rmse() {
     assert!(nlpd_h < homoscedastic_nlpd());
 }
 
-/// The default keeps the iterate with the highest G3 likelihood (iteration 6 here): its noise
-/// RMSE sits on the same plateau (0.202-0.206 over iterations 6-15) and its NLPD is lower than
-/// the reference's 1.392.
+/// The default subtracts the log bias of the closed-form estimate, so the loop settles on the
+/// noise level rather than below it: noise-sd RMSE 0.154 against the reference's 0.204, at a
+/// higher G3 likelihood, and an NLPD below the reference's 1.392.
 #[test]
-fn default_is_on_the_reference_plateau_and_beats_the_homoscedastic_nlpd() {
+fn default_beats_the_reference_noise_rmse_and_the_homoscedastic_nlpd() {
     let (x, y) = hetero_train();
     let model: HeteroGp = HeteroParams::default()
         .fit(column(&x).as_ref(), &y)
@@ -65,9 +68,10 @@ fn default_is_on_the_reference_plateau_and_beats_the_homoscedastic_nlpd() {
         model.em().iterations
     );
     assert!(
-        noise_rmse <= 1.03 * REFERENCE_NOISE_SD_RMSE,
+        noise_rmse <= REFERENCE_NOISE_SD_RMSE,
         "noise-sd RMSE {noise_rmse}"
     );
+    assert_eq!(model.em().estimator, Estimator::ClosedForm);
     assert!(
         nlpd_h < nlpd_homo,
         "NLPD {nlpd_h} vs homoscedastic {nlpd_homo}"

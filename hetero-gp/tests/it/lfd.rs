@@ -57,12 +57,19 @@ fn check(params: &HeteroParams) {
     }
 }
 
+/// The default picks the replicate estimator on this grid (4 demonstrations at every step).
 #[test]
 fn default_noise_is_ten_times_smaller_inside_the_constraint_windows() {
     check(&HeteroParams::default());
+    let (t, ch) = lfd();
+    let model: HeteroGp = HeteroParams::default()
+        .fit(column(&t).as_ref(), &ch[5])
+        .unwrap();
+    assert_eq!(model.em().estimator, Estimator::Replicates);
 }
 
+/// Kersting's EM loop (bias-corrected closed form) separates the windows too.
 #[test]
-fn replicate_estimator_also_separates_the_windows() {
-    check(&HeteroParams::default().estimator(Estimator::Replicates));
+fn closed_form_em_also_separates_the_windows() {
+    check(&HeteroParams::default().estimator(Estimator::ClosedForm));
 }

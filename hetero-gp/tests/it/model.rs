@@ -78,7 +78,11 @@ fn predictions_are_consistent() {
 fn em_report_keeps_the_best_iterate_and_is_deterministic() {
     let (t, y) = step_noise(4, 25, 3);
     let x = column(&t);
-    let params = HeteroParams::default().max_iter(6);
+    // the closed form explicitly: on this replicated grid the default would pick the replicate
+    // estimator, which needs no loop
+    let params = HeteroParams::default()
+        .estimator(splice_hetero_gp::Estimator::ClosedForm)
+        .max_iter(6);
     let a: HeteroGp = params.fit(x.as_ref(), &y).unwrap();
     let b: HeteroGp = params.fit(x.as_ref(), &y).unwrap();
     assert_eq!(a.em(), b.em());
