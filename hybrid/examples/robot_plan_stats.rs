@@ -2,11 +2,17 @@
 //! solve time, checks, path length, over many seeds (criterion only measures time).
 //!
 //! ```sh
-//! cargo run --release -p splice-hybrid --example robot_plan_stats -- [SEEDS=100] [LIMIT_S=1]
+//! cargo run --release -p splice-hybrid --example robot_plan_stats -- [SEEDS=100] [LIMIT_S=1] [THREADS=1]
 //! ```
+//!
+//! THREADS > 1 runs the OR-parallel planner. Every path is also re-checked at 10× the file's
+//! resolution (`valid_10x_finer`).
 
 use splice_hybrid::robot_problem;
-use splice_rrt::{Planner, ProblemFile, RrtConnect, RrtConnectParams, TimeLimit};
+use splice_rrt::{
+    ParallelParams, ParallelRrtConnect, Planner, ProblemFile, RrtConnect, RrtConnectParams,
+    StateSpace, TimeLimit,
+};
 
 const CAGE: &str = include_str!("../tests/problems/robot_panda_sphere_cage.json");
 
@@ -22,25 +28,40 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let seeds: u64 = args.first().map(|s| s.parse()).transpose()?.unwrap_or(100);
     let limit: f64 = args.get(1).map(|s| s.parse()).transpose()?.unwrap_or(1.0);
+    let threads: usize = args.get(2).map(|s| s.parse()).transpose()?.unwrap_or(1);
     let file = ProblemFile::from_json_str(CAGE)?;
     let problem = robot_problem(&file)?;
-    let (mut times, mut checks, mut lengths, mut solved) = (vec![], vec![], vec![], 0);
+    let fine_step = file.resolution * file.space()?.maximum_extent() / 10.0;
+    let (mut times, mut checks, mut lengths, mut solved, mut fine) = (vec![], vec![], vec![], 0, 0);
     for seed in 0..seeds {
-        let mut planner: RrtConnect = RrtConnect::new(RrtConnectParams {
+        let rrt = RrtConnectParams {
             seed,
             ..Default::default()
-        });
-        let s = planner.solve(&problem, TimeLimit::seconds(limit))?;
+        };
+        let stop = TimeLimit::seconds(limit);
+        let s = if threads == 1 {
+            RrtConnect::new(rrt).solve(&problem, stop)?
+        } else {
+            ParallelRrtConnect::new(ParallelParams {
+                rrt,
+                threads,
+                ..Default::default()
+            })
+            .solve(&problem, stop)?
+        };
         if s.is_exact() {
             solved += 1;
+            fine += usize::from(s.path.check_at_resolution(&problem, fine_step).is_ok());
             times.push(s.stats.time.as_secs_f64() * 1e3);
             checks.push(s.stats.checks.state_checks as f64);
             lengths.push(s.path.length(problem.space()));
         }
     }
-    println!("problem,seeds,solved,median_ms,p90_ms,median_state_checks,median_length");
     println!(
-        "{},{seeds},{solved},{:.4},{:.4},{:.0},{:.3}",
+        "problem,threads,seeds,solved,valid_10x_finer,median_ms,p90_ms,median_state_checks,median_length"
+    );
+    println!(
+        "{},{threads},{seeds},{solved},{fine},{:.4},{:.4},{:.0},{:.3}",
         file.name,
         quantile(times.clone(), 0.5),
         quantile(times, 0.9),
