@@ -16,6 +16,7 @@ mod linalg;
 mod lml;
 mod multi;
 pub mod optimize;
+pub mod statespace;
 pub use linalg::Jitter;
 
 pub use error::{GpError, Result};
@@ -30,3 +31,4 @@ pub use kernel::{
 };
 pub use multi::fit_channels;
 pub use optimize::{OptimizationReport, Optimizer, RestartResult, StopParams};
+pub use statespace::{MaternOrder, StateSpaceGp, StateSpaceParams};

@@ -8,3 +8,4 @@ mod multi;
 mod optimize;
 mod reduction;
 mod sklearn;
+mod statespace;
