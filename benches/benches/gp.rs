@@ -7,9 +7,11 @@ use std::hint::black_box;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use faer::Mat;
-use splice_gp::{GpParams, PaperKernel, Reduction, fit_channels};
+use splice_gp::{GpParams, Matern52, PaperKernel, Reduction, StateSpaceParams, fit_channels};
 
 const LFD: &str = include_str!("../../gp/tests/fixtures/lfd_grasp_empty.csv");
+/// Yuan & Wahba's heteroscedastic benchmark: N = 200, x ~ U[0, 1] unsorted, no repeats.
+const HETERO: &str = include_str!("../../gp/tests/fixtures/hetero_1d.csv");
 const SCALING: [(usize, &str); 4] = [
     (
         400,
@@ -146,5 +148,61 @@ fn bench_scaling(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench_lfd, bench_scaling);
+/// The two columns of `hetero_1d.csv`.
+fn parse_xy(csv_text: &str) -> (Vec<f64>, Vec<f64>) {
+    let mut rdr = csv::Reader::from_reader(csv_text.as_bytes());
+    let (mut x, mut y) = (Vec::new(), Vec::new());
+    for rec in rdr.records() {
+        let rec = rec.expect("fixture csv");
+        x.push(rec[0].parse::<f64>().expect("number"));
+        y.push(rec[1].parse::<f64>().expect("number"));
+    }
+    (x, y)
+}
+
+/// State-space (Kalman, O(T)) vs dense (Cholesky, O(T³)) Matérn-5/2 GP: one LML + gradient at
+/// the fitted theta, and one default fit (the paper's start, 3 restarts) at N = 200.
+fn bench_statespace(c: &mut Criterion) {
+    let (xh, yh) = parse_xy(HETERO);
+    let (xl, ys) = parse(LFD);
+    let tl: Vec<f64> = (0..xl.nrows()).map(|i| xl[(i, 0)]).collect();
+    let yl = &ys[5];
+    let mut g = c.benchmark_group("gp/statespace");
+    for (name, x, y) in [("N200_random", &xh, &yh), ("N400_grid4x100", &tl, yl)] {
+        let xm = Mat::from_fn(x.len(), 1, |i, _| x[i]);
+        let ss = StateSpaceParams::default().fit(x, y).expect("fit");
+        let theta = ss.theta();
+        g.bench_function(BenchmarkId::new("lml_grad_statespace", name), |b| {
+            b.iter(|| black_box(ss.log_marginal_likelihood_at(&theta).expect("lml")))
+        });
+        for (kind, red) in [("reduced", Reduction::Auto), ("full", Reduction::Off)] {
+            if kind == "reduced" && name == "N200_random" {
+                continue; // no repeated inputs: reduced is full
+            }
+            let dense = GpParams::<PaperKernel<Matern52>>::paper(xm.as_ref(), y)
+                .expect("valid data")
+                .reduction(red)
+                .optimize(false)
+                .fit(xm.as_ref(), y)
+                .expect("fit");
+            g.bench_function(
+                BenchmarkId::new(format!("lml_grad_dense_{kind}"), name),
+                |b| b.iter(|| black_box(dense.log_marginal_likelihood_at(&theta).expect("lml"))),
+            );
+        }
+    }
+    let xm = Mat::from_fn(xh.len(), 1, |i, _| xh[i]);
+    let ssp = StateSpaceParams::default();
+    g.bench_function("fit_statespace/N200_random", |b| {
+        b.iter(|| black_box(ssp.fit(&xh, &yh).expect("fit")))
+    });
+    let dp = GpParams::<PaperKernel<Matern52>>::paper(xm.as_ref(), &yh).expect("valid data");
+    g.sample_size(10);
+    g.bench_function("fit_dense/N200_random", |b| {
+        b.iter(|| black_box(dp.fit(xm.as_ref(), &yh).expect("fit")))
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench_lfd, bench_scaling, bench_statespace);
 criterion_main!(benches);

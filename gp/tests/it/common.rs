@@ -5,6 +5,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 pub(crate) const LFD_CSV: &str = include_str!("../fixtures/lfd_grasp_empty.csv");
+pub(crate) const HETERO_CSV: &str = include_str!("../fixtures/hetero_1d.csv");
 pub(crate) const SKLEARN_JSON: &str = include_str!("../fixtures/sklearn_lfd.json");
 
 /// The LfD fixture: t (N) and the 11 channels (N each).
@@ -44,4 +45,16 @@ pub(crate) fn random_points(n: usize, d: usize, seed: u64) -> Mat<f64> {
 
 pub(crate) fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / a.abs().max(b.abs()).max(1e-300)
+}
+
+/// Yuan & Wahba's heteroscedastic benchmark (N = 200, x ~ U[0, 1] unsorted): x and y.
+pub(crate) fn hetero_1d() -> (Vec<f64>, Vec<f64>) {
+    let mut rdr = csv::Reader::from_reader(HETERO_CSV.as_bytes());
+    let (mut x, mut y) = (Vec::new(), Vec::new());
+    for rec in rdr.records() {
+        let rec = rec.unwrap();
+        x.push(rec[0].parse::<f64>().unwrap());
+        y.push(rec[1].parse::<f64>().unwrap());
+    }
+    (x, y)
 }

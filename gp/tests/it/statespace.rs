@@ -10,7 +10,7 @@ use splice_gp::{
     StateSpaceParams,
 };
 
-use crate::common::{column, lfd, rel};
+use crate::common::{column, hetero_1d, lfd, rel};
 
 const TOL: f64 = 1e-8;
 
@@ -501,5 +501,23 @@ fn bad_input_gets_typed_errors() {
             .unwrap()
             .log_marginal_likelihood()
             .is_finite()
+    );
+}
+
+#[test]
+fn default_fit_on_hetero_1d_reaches_the_dense_optimum() {
+    let (x, y) = hetero_1d();
+    let xm = column(&x);
+    let dense = GpParams::<PaperKernel<Matern52>>::paper(xm.as_ref(), &y)
+        .unwrap()
+        .fit(xm.as_ref(), &y)
+        .unwrap();
+    let s = StateSpaceParams::default().fit(&x, &y).unwrap();
+    assert!(!s.report().reduced && s.report().n_distinct == 200);
+    assert!(
+        s.log_marginal_likelihood() >= dense.log_marginal_likelihood() - 1e-6,
+        "{} vs {}",
+        s.log_marginal_likelihood(),
+        dense.log_marginal_likelihood()
     );
 }
