@@ -212,6 +212,29 @@ mod tests {
             let lag: f64 = (0..P).map(|k| a[0][k] * c[k][0]).sum();
             let dt = z / order.sqrt_2nu();
             assert!((lag - order.correlation(dt, 1.0)).abs() < 1e-15, "z = {z}");
+            // the rest of the lagged covariance A P∞: cov(x̃_i(t + Δ), x̃_j(t)) with x̃_j = f^(j)/λ^j,
+            // i.e. (−1)^j k^(i+j)(z) (derivatives in z of k/σ_f²), first row and column
+            let apinf: Mat<f64, P> = matmul(&a, &c);
+            let e = (-z).exp();
+            let derivs: Vec<f64> = match order {
+                MaternOrder::Nu32 => vec![(1.0 + z) * e, -z * e, (z - 1.0) * e],
+                MaternOrder::Nu52 => vec![
+                    (1.0 + z + z * z / 3.0) * e,
+                    -(z + z * z) / 3.0 * e,
+                    (z * z - z - 1.0) / 3.0 * e,
+                ],
+            };
+            for j in 0..P {
+                let sign = if j % 2 == 0 { 1.0 } else { -1.0 };
+                assert!(
+                    (apinf[0][j] - sign * derivs[j]).abs() < 1e-15,
+                    "z = {z} row 0 col {j}"
+                );
+                assert!(
+                    (apinf[j][0] - derivs[j]).abs() < 1e-15,
+                    "z = {z} col 0 row {j}"
+                );
+            }
             // the derivative carried by the dual part equals a central difference in z
             let ad = T::transition(Dual::new(z, [1.0, 0.0, 0.0]));
             let h = 1e-6 * z.max(1.0);
