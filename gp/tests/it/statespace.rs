@@ -521,3 +521,30 @@ fn default_fit_on_hetero_1d_reaches_the_dense_optimum() {
         dense.log_marginal_likelihood()
     );
 }
+
+/// Every corner of the default bound box (what the optimiser and the restarts can reach):
+/// the filter stays positive definite and the LML and gradient finite.
+#[test]
+fn corners_of_the_bound_box_are_finite() {
+    let (t, ch) = lfd();
+    let (x, y, _) = random_data(80, 1.0, 2);
+    for (x, y) in [(&t, &ch[5]), (&x, &y)] {
+        for order in [MaternOrder::Nu32, MaternOrder::Nu52] {
+            let s = StateSpaceParams::new(order)
+                .optimize(false)
+                .fit(x, y)
+                .unwrap();
+            let th = s.theta();
+            let f = 1e5f64.ln();
+            for corner in 0..27 {
+                let off = [corner % 3, corner / 3 % 3, corner / 9].map(|k| (k as f64 - 1.0) * f);
+                let at: Vec<f64> = th.iter().zip(off).map(|(a, b)| a + b).collect();
+                let (l, g) = s.log_marginal_likelihood_at(&at).unwrap();
+                assert!(
+                    l.is_finite() && g.iter().all(|v| v.is_finite()),
+                    "{order:?} at {at:?}"
+                );
+            }
+        }
+    }
+}
