@@ -7,7 +7,9 @@ use std::hint::black_box;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use faer::Mat;
-use splice_gp::{GpParams, Matern52, PaperKernel, Reduction, StateSpaceParams, fit_channels};
+use splice_gp::{
+    GpParams, Matern52, PaperKernel, Reduction, Solver, StateSpaceParams, fit_channels,
+};
 
 const LFD: &str = include_str!("../../gp/tests/fixtures/lfd_grasp_empty.csv");
 /// Yuan & Wahba's heteroscedastic benchmark: N = 200, x ~ U[0, 1] unsorted, no repeats.
@@ -181,6 +183,7 @@ fn bench_statespace(c: &mut Criterion) {
             }
             let dense = GpParams::<PaperKernel<Matern52>>::paper(xm.as_ref(), y)
                 .expect("valid data")
+                .solver(Solver::Dense)
                 .reduction(red)
                 .optimize(false)
                 .fit(xm.as_ref(), y)
@@ -196,7 +199,14 @@ fn bench_statespace(c: &mut Criterion) {
     g.bench_function("fit_statespace/N200_random", |b| {
         b.iter(|| black_box(ssp.fit(&xh, &yh).expect("fit")))
     });
-    let dp = GpParams::<PaperKernel<Matern52>>::paper(xm.as_ref(), &yh).expect("valid data");
+    let dp = GpParams::<PaperKernel<Matern52>>::paper(xm.as_ref(), &yh)
+        .expect("valid data")
+        .solver(Solver::Dense);
+    // what a user gets from `GpParams::fit` with this kernel: the automatic state-space solver
+    let auto = GpParams::<PaperKernel<Matern52>>::paper(xm.as_ref(), &yh).expect("valid data");
+    g.bench_function("fit_auto/N200_random", |b| {
+        b.iter(|| black_box(auto.fit(xm.as_ref(), &yh).expect("fit")))
+    });
     g.sample_size(10);
     g.bench_function("fit_dense/N200_random", |b| {
         b.iter(|| black_box(dp.fit(xm.as_ref(), &yh).expect("fit")))

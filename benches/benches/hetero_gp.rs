@@ -2,13 +2,15 @@
 //! (`../shared/peers/gp/mlhgp_sklearn.py --estimator analytic`): the heteroscedastic fit of
 //! hetero_1d (N = 200, no repeated inputs) and of all 11 LfD channels (4 demos × T = 100, reduced
 //! to T points), sequential (like the peer) and in parallel. On LfD the default picks the
-//! replicate estimator (no EM loop); `closed_form` is the EM loop the peer runs.
+//! replicate estimator (no EM loop); `closed_form` is the EM loop the peer runs; `matern52`
+//! is the same loop with Matérn-5/2 kernels, which `splice-gp` fits in state-space form.
 //! Data are compiled in (no file I/O in the timed loops).
 
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use faer::Mat;
+use splice_gp::Matern52;
 use splice_hetero_gp::{Estimator, HeteroGp, HeteroParams};
 
 const LFD: &str = include_str!("../../hetero-gp/tests/fixtures/lfd_grasp_empty.csv");
@@ -38,6 +40,13 @@ fn benches(c: &mut Criterion) {
     c.bench_function("hetero_gp/fit_hetero_1d", |b| {
         b.iter(|| {
             let m: HeteroGp = params.fit(hx.as_ref(), &hy[0]).expect("fit");
+            black_box(m)
+        })
+    });
+    // Matérn-5/2: every GP of the loop in exact state-space form (O(N) per evaluation)
+    c.bench_function("hetero_gp/fit_hetero_1d_matern52", |b| {
+        b.iter(|| {
+            let m: HeteroGp<Matern52> = params.fit(hx.as_ref(), &hy[0]).expect("fit");
             black_box(m)
         })
     });
@@ -71,6 +80,15 @@ fn benches(c: &mut Criterion) {
             })
         },
     );
+    c.bench_function("hetero_gp/fit_lfd_11_channels_matern52_sequential", |b| {
+        b.iter(|| {
+            let ms: Vec<HeteroGp<Matern52>> = chans
+                .iter()
+                .map(|y| params.fit(t.as_ref(), y).expect("fit"))
+                .collect();
+            black_box(ms)
+        })
+    });
     c.bench_function("hetero_gp/fit_lfd_11_channels_closed_form_parallel", |b| {
         b.iter(|| {
             let ms: Vec<HeteroGp> = em.fit_many(t.as_ref(), ys.as_ref()).expect("fit");

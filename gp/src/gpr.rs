@@ -11,6 +11,7 @@ use crate::kernel::{Constant, Kernel, LengthScaleKernel, LengthScales, Points, P
 use crate::linalg::{self, Jitter};
 use crate::lml::System;
 use crate::optimize::{OptimizationReport, Optimizer, optimize_with_restarts};
+use crate::statespace::{MaternOrder, StateSpaceGp, StateSpaceParams};
 
 /// Observation noise, kept apart from the kernel (GPyTorch's likelihood idea), so that latent
 /// and noise variances are reported separately and repeated inputs can be reduced exactly.
@@ -71,11 +72,23 @@ pub enum Reduction {
     Off,
 }
 
+/// How the likelihood is computed during the fit, and predictions after it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Solver {
+    /// The state-space (Kalman) form where it is exact — one input column and a kernel
+    /// σ_f² · Matérn-3/2 or 5/2 ([`Kernel::state_space_form`]): O(N) per likelihood evaluation
+    /// and per prediction instead of O(N³), the same model and optimum to rounding (1e-12 on
+    /// the fixtures). Dense algebra for everything else.
+    Auto,
+    /// Dense Cholesky always.
+    Dense,
+}
+
 /// Everything a fit needs besides the data; a builder with defaults.
 ///
 /// Defaults of [`GpParams::new`]: homoscedastic noise starting at 0.1 with bounds `[1e-5, 1e5]`,
-/// zero prior mean, L-BFGS, no random restarts, seed 0, automatic reduction, optimisation on,
-/// the default [`Jitter`] policy. [`GpParams::paper`] gives the paper's data-scaled model.
+/// zero prior mean, L-BFGS, no random restarts, seed 0, automatic reduction, the automatic
+/// [`Solver`], optimisation on, the default [`Jitter`] policy. [`GpParams::paper`] gives the paper's data-scaled model.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GpParams<K> {
     kernel: K,
@@ -85,6 +98,7 @@ pub struct GpParams<K> {
     restarts: usize,
     seed: u64,
     reduction: Reduction,
+    solver: Solver,
     optimize: bool,
     jitter: Jitter,
 }
@@ -153,9 +167,16 @@ impl<K: Kernel> GpParams<K> {
             restarts: 0,
             seed: defaults::SEED,
             reduction: Reduction::Auto,
+            solver: Solver::Auto,
             optimize: true,
             jitter: Jitter::default(),
         }
+    }
+
+    /// Sets the solver.
+    pub fn solver(mut self, solver: Solver) -> Self {
+        self.solver = solver;
+        self
     }
 
     /// Sets the noise model.
@@ -233,6 +254,13 @@ impl<K: Kernel> GpParams<K> {
     pub fn fit(&self, x: MatRef<'_, f64>, y: &[f64]) -> Result<ExactGp<K>> {
         validate_xy(x, y)?;
         self.kernel.check_input_dim(x.ncols())?;
+        if self.solver == Solver::Auto
+            && x.ncols() == 1
+            && let Some(form) = self.kernel.state_space_form()
+            && let (Some(order), Some(length_scale)) = (form.order, form.length_scale)
+        {
+            return self.fit_state_space(x, y, order, form.signal, length_scale);
+        }
         let n = y.len();
         let mut sigma2 = match &self.noise {
             Noise::Homoscedastic { variance, bounds } => {
@@ -324,13 +352,54 @@ impl<K: Kernel> GpParams<K> {
             kernel,
             noise,
             prior_mean,
-            l: eval.llt.L().to_owned(),
-            alpha: eval.alpha,
+            factor: Factor::Dense {
+                l: eval.llt.L().to_owned(),
+                alpha: eval.alpha,
+            },
             lml: eval.lml,
             grad: eval.grad,
             report,
             system,
             jitter: self.jitter,
+        })
+    }
+
+    /// The fit by the exact state-space form (see [`Solver::Auto`]): same starts, bounds,
+    /// restarts and seed as the dense fit, so the same optimum.
+    fn fit_state_space(
+        &self,
+        x: MatRef<'_, f64>,
+        y: &[f64],
+        order: MaternOrder,
+        signal: (f64, Bounds),
+        length_scale: (f64, Bounds),
+    ) -> Result<ExactGp<K>> {
+        let xs: Vec<f64> = (0..x.nrows()).map(|i| x[(i, 0)]).collect();
+        let ss = StateSpaceParams::new(order)
+            .signal_variance(signal.0, signal.1)
+            .length_scale(length_scale.0, length_scale.1)
+            .noise(self.noise.clone())
+            .prior_mean(self.prior_mean)
+            .optimizer(self.optimizer)
+            .restarts(self.restarts)
+            .seed(self.seed)
+            .optimize(self.optimize)
+            .fit(&xs, y)?;
+        let mut kernel = self.kernel.clone();
+        let nk = kernel.n_free();
+        kernel.set_theta(&ss.theta()[..nk])?;
+        let prior_mean = ss.prior_mean();
+        let yc: Vec<f64> = y.iter().map(|v| v - prior_mean).collect();
+        Ok(ExactGp {
+            kernel,
+            noise: ss.noise().clone(),
+            prior_mean,
+            lml: ss.log_marginal_likelihood(),
+            grad: ss.log_marginal_likelihood_gradient().to_vec(),
+            report: ss.report().clone(),
+            system: self.build_system(x, &yc)?,
+            jitter: self.jitter,
+            factor: Factor::StateSpace(Box::new(ss)),
         })
     }
 
@@ -425,14 +494,23 @@ pub trait Regressor {
     fn n_points(&self) -> usize;
 }
 
+/// What predictions are computed from.
+#[derive(Debug, Clone)]
+enum Factor {
+    /// The Cholesky factor L of K + noise and α = (K + noise)⁻¹ (y − m).
+    Dense { l: Mat<f64>, alpha: Vec<f64> },
+    /// The state-space model (Kalman filter and smoother); a dense factor is built on demand
+    /// for the full covariance only.
+    StateSpace(Box<StateSpaceGp>),
+}
+
 /// An exact GP fitted to data.
 #[derive(Debug, Clone)]
 pub struct ExactGp<K> {
     kernel: K,
     noise: Noise,
     prior_mean: f64,
-    l: Mat<f64>,
-    alpha: Vec<f64>,
+    factor: Factor,
     lml: f64,
     grad: Vec<f64>,
     report: FitReport,
@@ -504,8 +582,16 @@ impl<K: Kernel> ExactGp<K> {
         } else {
             self.noise.variance().unwrap_or(f64::NAN)
         };
+        if let Factor::StateSpace(ss) = &self.factor {
+            return ss.log_marginal_likelihood_at(theta);
+        }
         let e = self.system.evaluate(&k, s2, true, free, None)?;
         Ok((e.lml, e.grad))
+    }
+
+    /// Whether the fit used the exact state-space form ([`Solver::Auto`]).
+    pub fn is_state_space(&self) -> bool {
+        matches!(self.factor, Factor::StateSpace(_))
     }
 
     fn test_points(&self, x: MatRef<'_, f64>) -> Result<Points> {
@@ -522,10 +608,10 @@ impl<K: Kernel> ExactGp<K> {
     }
 
     /// L⁻¹ K(X_train, X_*).
-    fn v_matrix(&self, xs: &Points) -> (Mat<f64>, Mat<f64>) {
+    fn v_matrix(&self, l: MatRef<'_, f64>, xs: &Points) -> (Mat<f64>, Mat<f64>) {
         let ks = self.kernel.cross_points(&self.system.points, xs);
         let mut v = ks.clone();
-        linalg::solve_lower(self.l.as_ref(), &mut v);
+        linalg::solve_lower(l, &mut v);
         (ks, v)
     }
 
@@ -535,14 +621,21 @@ impl<K: Kernel> ExactGp<K> {
     /// [`GpError::DimensionMismatch`], [`GpError::NonFinite`].
     pub fn predict(&self, x: MatRef<'_, f64>) -> Result<Prediction> {
         let xs = self.test_points(x)?;
+        let (l, alpha) = match &self.factor {
+            Factor::Dense { l, alpha } => (l, alpha),
+            Factor::StateSpace(ss) => {
+                let col: Vec<f64> = (0..x.nrows()).map(|i| x[(i, 0)]).collect();
+                return ss.predict(&col);
+            }
+        };
         let q = xs.len();
-        let (ks, v) = self.v_matrix(&xs);
+        let (ks, v) = self.v_matrix(l.as_ref(), &xs);
         let kdiag = self.kernel.diag_points(&xs);
-        let m = self.alpha.len();
+        let m = alpha.len();
         let mut mean = Vec::with_capacity(q);
         let mut latent_var = Vec::with_capacity(q);
         for j in 0..q {
-            let mu: f64 = (0..m).map(|i| ks[(i, j)] * self.alpha[i]).sum();
+            let mu: f64 = (0..m).map(|i| ks[(i, j)] * alpha[i]).sum();
             mean.push(mu + self.prior_mean);
             let vv: f64 = (0..m).map(|i| v[(i, j)].powi(2)).sum();
             latent_var.push((kdiag[j] - vv).max(0.0));
@@ -561,7 +654,18 @@ impl<K: Kernel> ExactGp<K> {
     /// [`GpError::DimensionMismatch`], [`GpError::NonFinite`].
     pub fn predict_cov(&self, x: MatRef<'_, f64>) -> Result<Mat<f64>> {
         let xs = self.test_points(x)?;
-        let (_, v) = self.v_matrix(&xs);
+        let dense;
+        let l = match &self.factor {
+            Factor::Dense { l, .. } => l.as_ref(),
+            Factor::StateSpace(_) => {
+                let s2 = self.noise.variance().unwrap_or(f64::NAN);
+                dense = self
+                    .system
+                    .evaluate(&self.kernel, s2, false, false, Some(&self.jitter))?;
+                dense.llt.L()
+            }
+        };
+        let (_, v) = self.v_matrix(l, &xs);
         let kss = self.kernel.gram_points(&xs);
         let vtv = v.transpose() * &v;
         Ok(Mat::from_fn(xs.len(), xs.len(), |i, j| {

@@ -22,12 +22,13 @@ pub use linalg::Jitter;
 pub use error::{GpError, Result};
 pub use gpr::{
     ExactGp, FitReport, GpParams, Noise, PaperKernel, Prediction, PriorMean, Reduction, Regressor,
+    Solver,
 };
 pub use grouped::GroupedData;
 pub use hyperparameter::{Bounds, Hyperparameter};
 pub use kernel::{
     Constant, Kernel, LengthScaleKernel, LengthScales, Matern32, Matern52, Points, Product,
-    SquaredExponential, Sum, White,
+    SquaredExponential, StateSpaceForm, Sum, White,
 };
 pub use multi::fit_channels;
 pub use optimize::{OptimizationReport, Optimizer, RestartResult, StopParams};

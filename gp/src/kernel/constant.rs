@@ -61,6 +61,14 @@ impl Kernel for Constant {
         Ok(())
     }
 
+    fn state_space_form(&self) -> Option<super::StateSpaceForm> {
+        Some(super::StateSpaceForm {
+            order: None,
+            signal: (self.value, self.bounds),
+            length_scale: None,
+        })
+    }
+
     fn eval(&self, _a: &[f64], _b: &[f64]) -> f64 {
         self.value
     }

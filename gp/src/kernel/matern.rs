@@ -34,5 +34,15 @@ fn profile52(r2: f64) -> (f64, f64) {
     )
 }
 
-radial_kernel!(Matern32, "matern32", profile32);
-radial_kernel!(Matern52, "matern52", profile52);
+radial_kernel!(
+    Matern32,
+    "matern32",
+    profile32,
+    Some(crate::statespace::MaternOrder::Nu32)
+);
+radial_kernel!(
+    Matern52,
+    "matern52",
+    profile52,
+    Some(crate::statespace::MaternOrder::Nu52)
+);

@@ -69,6 +69,34 @@ impl Points {
     }
 }
 
+/// A kernel's factors as the state-space solver needs them: a signal variance (value and
+/// bounds; fixed at 1 for a bare Matérn) and, for a Matérn factor, its order and length scale.
+/// A constant alone has neither order nor length scale.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StateSpaceForm {
+    /// The Matérn order, `None` for a constant factor.
+    pub order: Option<crate::statespace::MaternOrder>,
+    /// σ_f²: value and bounds.
+    pub signal: (f64, crate::hyperparameter::Bounds),
+    /// ℓ: value and bounds, `None` for a constant factor.
+    pub length_scale: Option<(f64, crate::hyperparameter::Bounds)>,
+}
+
+impl StateSpaceForm {
+    /// Constant × Matérn: the constant's variance with the Matérn's order and length scale.
+    pub(crate) fn product(a: Self, b: Self) -> Option<Self> {
+        let unit = b.signal.0.to_bits() == 1f64.to_bits()
+            && b.signal.1 == crate::hyperparameter::Bounds::Fixed;
+        (a.order.is_none() && a.length_scale.is_none() && b.order.is_some() && unit).then_some(
+            Self {
+                order: b.order,
+                signal: a.signal,
+                length_scale: b.length_scale,
+            },
+        )
+    }
+}
+
 /// A covariance function k(a, b) with hyperparameters living in log space.
 ///
 /// Implementations must be cheap to clone (the optimiser clones one per restart and thread) and
@@ -113,6 +141,14 @@ pub trait Kernel: Send + Sync + Clone + std::fmt::Debug {
     /// [`crate::GpError::DimensionMismatch`].
     fn check_input_dim(&self, _d: usize) -> Result<()> {
         Ok(())
+    }
+
+    /// The kernel as σ_f² · Matérn(ν, ℓ) with one length scale, if it is one (constant first in
+    /// a product). One-dimensional fits of such a kernel use the exact O(N) Kalman-filter
+    /// likelihood of [`crate::statespace`] instead of O(N³) dense algebra (see
+    /// [`crate::Solver`]). `None` (the default) for every other kernel.
+    fn state_space_form(&self) -> Option<StateSpaceForm> {
+        None
     }
 
     /// k(a, b) for two points taken from *different* sets (white noise contributes nothing).

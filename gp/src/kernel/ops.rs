@@ -183,6 +183,9 @@ impl<A: Kernel, B: Kernel> Kernel for Product<A, B> {
         self.k1.check_input_dim(d)?;
         self.k2.check_input_dim(d)
     }
+    fn state_space_form(&self) -> Option<super::StateSpaceForm> {
+        super::StateSpaceForm::product(self.k1.state_space_form()?, self.k2.state_space_form()?)
+    }
     fn eval(&self, a: &[f64], b: &[f64]) -> f64 {
         self.k1.eval(a, b) * self.k2.eval(a, b)
     }

@@ -15,4 +15,4 @@ fn profile(r2: f64) -> (f64, f64) {
     (k, k)
 }
 
-radial_kernel!(SquaredExponential, "se", profile);
+radial_kernel!(SquaredExponential, "se", profile, None);

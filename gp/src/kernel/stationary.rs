@@ -217,7 +217,7 @@ pub trait LengthScaleKernel: Kernel {
 }
 
 macro_rules! radial_kernel {
-    ($ty:ident, $short:literal, $profile:expr) => {
+    ($ty:ident, $short:literal, $profile:expr, $order:expr) => {
         impl $ty {
             /// Isotropic kernel with length scale `ell`, bounds `[1e-5, 1e5]`.
             ///
@@ -273,6 +273,16 @@ macro_rules! radial_kernel {
             }
             fn check_input_dim(&self, d: usize) -> $crate::error::Result<()> {
                 self.ls.check_input_dim(d)
+            }
+            fn state_space_form(&self) -> Option<$crate::kernel::StateSpaceForm> {
+                let order: Option<$crate::statespace::MaternOrder> = $order;
+                (self.ls.is_isotropic() && order.is_some()).then(|| {
+                    $crate::kernel::StateSpaceForm {
+                        order,
+                        signal: (1.0, $crate::hyperparameter::Bounds::Fixed),
+                        length_scale: Some((self.ls.values()[0], self.ls.bounds())),
+                    }
+                })
             }
             fn eval(&self, a: &[f64], b: &[f64]) -> f64 {
                 ($profile)(self.ls.r2(a, b)).0

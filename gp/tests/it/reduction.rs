@@ -4,7 +4,7 @@ use faer::Mat;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use splice_gp::{
-    Bounds, Constant, GpParams, GroupedData, Matern52, Noise, PriorMean, Reduction,
+    Bounds, Constant, GpParams, GroupedData, Matern52, Noise, PriorMean, Reduction, Solver,
     SquaredExponential, White,
 };
 
@@ -133,7 +133,9 @@ fn per_point_noise_varying_within_groups_reduces_exactly() {
     for seed in 0..4 {
         let (x, y, noise) = grouped_data(25, seed + 10);
         let k = Constant::new(0.8).unwrap() * Matern52::new(0.4).unwrap();
+        // dense: the reduction of the dense system is what is tested here
         let p = GpParams::new(k)
+            .solver(Solver::Dense)
             .noise(Noise::Fixed(noise))
             .prior_mean(PriorMean::Constant(0.3))
             .optimize(false);

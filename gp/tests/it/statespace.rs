@@ -6,8 +6,8 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use splice_gp::{
     Bounds, Constant, ExactGp, GpError, GpParams, LengthScaleKernel, LengthScales, Matern32,
-    Matern52, MaternOrder, Noise, PaperKernel, PriorMean, Reduction, Regressor, StateSpaceGp,
-    StateSpaceParams,
+    Matern52, MaternOrder, Noise, PaperKernel, PriorMean, Reduction, Regressor, Solver,
+    StateSpaceGp, StateSpaceParams,
 };
 
 use crate::common::{column, hetero_1d, lfd, rel};
@@ -60,6 +60,7 @@ fn dense<B: LengthScaleKernel>(
     let k =
         Constant::new(sf2).unwrap() * B::from_length_scales(LengthScales::isotropic(ell).unwrap());
     GpParams::new(k)
+        .solver(Solver::Dense)
         .noise(noise.clone())
         .prior_mean(prior)
         .reduction(Reduction::Off)
@@ -352,6 +353,7 @@ fn default_fit_reaches_the_dense_optimum() {
     let x = column(&t);
     let dense = GpParams::<PaperKernel<Matern52>>::paper(x.as_ref(), y)
         .unwrap()
+        .solver(Solver::Dense)
         .fit(x.as_ref(), y)
         .unwrap();
     let s = StateSpaceParams::default().fit(&t, y).unwrap();
@@ -376,6 +378,7 @@ fn default_fit_reaches_the_dense_optimum() {
         .unwrap();
     let dense = GpParams::<PaperKernel<Matern32>>::paper(column(&x).as_ref(), &y)
         .unwrap()
+        .solver(Solver::Dense)
         .noise(Noise::Fixed(r))
         .fit(column(&x).as_ref(), &y)
         .unwrap();
@@ -510,6 +513,7 @@ fn default_fit_on_hetero_1d_reaches_the_dense_optimum() {
     let xm = column(&x);
     let dense = GpParams::<PaperKernel<Matern52>>::paper(xm.as_ref(), &y)
         .unwrap()
+        .solver(Solver::Dense)
         .fit(xm.as_ref(), &y)
         .unwrap();
     let s = StateSpaceParams::default().fit(&x, &y).unwrap();
@@ -547,4 +551,58 @@ fn corners_of_the_bound_box_are_finite() {
             }
         }
     }
+}
+
+/// `GpParams::fit` picks the state-space solver by itself for σ_f² · Matérn on one column, and
+/// the fitted model is the dense one: same optimum, predictions, covariance and LML at other θ.
+#[test]
+fn automatic_solver_is_the_dense_fit_in_state_space_form() {
+    let (x, y) = hetero_1d();
+    let xm = column(&x);
+    let params = GpParams::<PaperKernel<Matern52>>::paper(xm.as_ref(), &y).unwrap();
+    let auto = params.fit(xm.as_ref(), &y).unwrap();
+    let dense = params
+        .clone()
+        .solver(Solver::Dense)
+        .fit(xm.as_ref(), &y)
+        .unwrap();
+    assert!(auto.is_state_space() && !dense.is_state_space());
+    let (a, d) = (
+        auto.log_marginal_likelihood(),
+        dense.log_marginal_likelihood(),
+    );
+    assert!((a - d).abs() < 1e-6 * d.abs(), "{a} vs {d}");
+    let (ta, td) = (auto.theta(), dense.theta());
+    assert!(
+        ta.iter().zip(&td).all(|(p, q)| (p - q).abs() < 1e-4),
+        "{ta:?} {td:?}"
+    );
+    let xs = column(&[-0.1, 0.0, 0.31, 0.5, 1.2]);
+    let (pa, pd) = (
+        auto.predict(xs.as_ref()).unwrap(),
+        dense.predict(xs.as_ref()).unwrap(),
+    );
+    for i in 0..5 {
+        assert!((pa.mean[i] - pd.mean[i]).abs() < 1e-5, "{i}");
+        assert!((pa.latent_var[i] - pd.latent_var[i]).abs() < 1e-5 * pd.latent_var[i].max(1e-3));
+        assert_eq!(
+            pa.noise_var[i].to_bits(),
+            auto.noise_variance().unwrap().to_bits()
+        );
+    }
+    let c = auto.predict_cov(xs.as_ref()).unwrap();
+    for i in 0..5 {
+        assert!((c[(i, i)] - pa.latent_var[i]).abs() < 1e-9 * pa.latent_var[i].max(1e-3));
+    }
+    let (la, ga) = auto.log_marginal_likelihood_at(&td).unwrap();
+    let (ld, gd) = dense.log_marginal_likelihood_at(&td).unwrap();
+    assert!((la - ld).abs() < 1e-9 * ld.abs());
+    assert!(
+        ga.iter()
+            .zip(&gd)
+            .all(|(p, q)| (p - q).abs() < 1e-6 * q.abs().max(1.0))
+    );
+    // a squared exponential stays dense
+    let se = GpParams::<PaperKernel>::paper(xm.as_ref(), &y).unwrap();
+    assert!(!se.fit(xm.as_ref(), &y).unwrap().is_state_space());
 }

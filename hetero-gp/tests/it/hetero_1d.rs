@@ -1,6 +1,6 @@
 //! Acceptance on the Yuan & Wahba benchmark (data set "Y" of Kersting et al. 2007).
 
-use splice_gp::{GpParams, PaperKernel};
+use splice_gp::{GpParams, LengthScaleKernel, Matern52, PaperKernel};
 use splice_hetero_gp::{Estimator, HeteroGp, HeteroParams};
 
 use crate::common::{column, hetero_test, hetero_train, nlpd, rmse};
@@ -10,7 +10,7 @@ const REFERENCE_NOISE_SD_RMSE: f64 = 0.204;
 /// Its NLPD on the test grid's noisy draws.
 const REFERENCE_NLPD: f64 = 1.392;
 
-fn quality(model: &HeteroGp) -> (f64, f64) {
+fn quality<B: LengthScaleKernel>(model: &HeteroGp<B>) -> (f64, f64) {
     let test = hetero_test();
     let p = model.predict(column(&test.x).as_ref()).unwrap();
     let noise_sd: Vec<f64> = p.noise_var.iter().map(|v| v.sqrt()).collect();
@@ -94,4 +94,22 @@ fn monte_carlo_estimator_is_seeded_and_beats_the_homoscedastic_nlpd() {
     // the sampling reference reached 0.215; allow for a different seed's jitter
     assert!(noise_rmse < 0.3, "noise-sd RMSE {noise_rmse}");
     assert!(nlpd_h < homoscedastic_nlpd());
+}
+
+/// The Matérn-5/2 model, fitted in state-space form throughout, is as good as the squared
+/// exponential one on this benchmark (noise-sd RMSE 0.150, NLPD 1.389).
+#[test]
+fn matern52_state_space_model_beats_the_reference_too() {
+    let (x, y) = hetero_train();
+    let model: HeteroGp<Matern52> = HeteroParams::default()
+        .fit(column(&x).as_ref(), &y)
+        .unwrap();
+    assert!(model.mean_gp().is_state_space() && model.noise_gp().is_state_space());
+    let (noise_rmse, nlpd_h) = quality(&model);
+    eprintln!("matern52: noise-sd RMSE {noise_rmse:.4}, NLPD {nlpd_h:.4}");
+    assert!(
+        noise_rmse <= REFERENCE_NOISE_SD_RMSE,
+        "noise-sd RMSE {noise_rmse}"
+    );
+    assert!(nlpd_h < REFERENCE_NLPD && nlpd_h < homoscedastic_nlpd());
 }

@@ -1,5 +1,6 @@
 //! Acceptance on the LfD workload: the learned noise separates constraint from free motion.
 
+use splice_gp::{LengthScaleKernel, Matern52, SquaredExponential};
 use splice_hetero_gp::{Estimator, HeteroGp, HeteroParams};
 
 use crate::common::{column, lfd, lfd_windows};
@@ -8,9 +9,9 @@ const T: usize = 100;
 const CUP: [usize; 3] = [5, 6, 7];
 const TRASH: [usize; 3] = [8, 9, 10];
 
-fn noise_on_grid(params: &HeteroParams, c: usize) -> (Vec<f64>, HeteroGp) {
+fn noise_on_grid<B: LengthScaleKernel>(params: &HeteroParams, c: usize) -> (Vec<f64>, HeteroGp<B>) {
     let (t, ch) = lfd();
-    let model: HeteroGp = params.fit(column(&t).as_ref(), &ch[c]).unwrap();
+    let model: HeteroGp<B> = params.fit(column(&t).as_ref(), &ch[c]).unwrap();
     assert_eq!(
         model.mean_gp().report().n_distinct,
         T,
@@ -24,11 +25,11 @@ fn mean(v: &[f64]) -> f64 {
     v.iter().sum::<f64>() / v.len() as f64
 }
 
-fn check(params: &HeteroParams) {
+fn check<B: LengthScaleKernel>(params: &HeteroParams) {
     let ((g0, g1), (e0, e1)) = lfd_windows();
     let e1 = e1.min(T - 1);
     for c in CUP {
-        let (r, m) = noise_on_grid(params, c);
+        let (r, m) = noise_on_grid::<B>(params, c);
         let (inside, start) = (mean(&r[g0..=g1]), r[0]);
         eprintln!(
             "cup c{c}: r(0) {start:.3e}, r(20..40) {inside:.3e}, ratio {:.1}, em it {} conv {}",
@@ -42,7 +43,7 @@ fn check(params: &HeteroParams) {
         );
     }
     for c in TRASH {
-        let (r, m) = noise_on_grid(params, c);
+        let (r, m) = noise_on_grid::<B>(params, c);
         let (inside, mid) = (mean(&r[e0..=e1]), r[50]);
         eprintln!(
             "trash c{c}: r(50) {mid:.3e}, r(85..) {inside:.3e}, ratio {:.1}, em it {} conv {}",
@@ -60,7 +61,7 @@ fn check(params: &HeteroParams) {
 /// The default picks the replicate estimator on this grid (4 demonstrations at every step).
 #[test]
 fn default_noise_is_ten_times_smaller_inside_the_constraint_windows() {
-    check(&HeteroParams::default());
+    check::<SquaredExponential>(&HeteroParams::default());
     let (t, ch) = lfd();
     let model: HeteroGp = HeteroParams::default()
         .fit(column(&t).as_ref(), &ch[5])
@@ -71,5 +72,17 @@ fn default_noise_is_ten_times_smaller_inside_the_constraint_windows() {
 /// Kersting's EM loop (bias-corrected closed form) separates the windows too.
 #[test]
 fn closed_form_em_also_separates_the_windows() {
-    check(&HeteroParams::default().estimator(Estimator::ClosedForm));
+    check::<SquaredExponential>(&HeteroParams::default().estimator(Estimator::ClosedForm));
+}
+
+/// With Matérn-5/2 kernels every GP of the loop runs in state-space form (O(T)).
+#[test]
+fn matern52_state_space_fits_separate_the_windows() {
+    check::<Matern52>(&HeteroParams::default());
+    check::<Matern52>(&HeteroParams::default().estimator(Estimator::ClosedForm));
+    let (t, ch) = lfd();
+    let model: HeteroGp<Matern52> = HeteroParams::default()
+        .fit(column(&t).as_ref(), &ch[9])
+        .unwrap();
+    assert!(model.mean_gp().is_state_space() && model.noise_gp().is_state_space());
 }
