@@ -71,12 +71,27 @@ impl Dual {
     }
 }
 
+/// The partials combined element-wise. A plain loop: `std::array::from_fn` left its closure
+/// uninlined in the filter's hot loop (a third of the LML's time in a profile).
+#[inline(always)]
+fn zip(
+    a: [f64; N_PARTIALS],
+    b: [f64; N_PARTIALS],
+    f: impl Fn(f64, f64) -> f64,
+) -> [f64; N_PARTIALS] {
+    let mut out = [0.0; N_PARTIALS];
+    for k in 0..N_PARTIALS {
+        out[k] = f(a[k], b[k]);
+    }
+    out
+}
+
 impl Add for Dual {
     type Output = Self;
     fn add(self, o: Self) -> Self {
         Self {
             v: self.v + o.v,
-            d: std::array::from_fn(|k| self.d[k] + o.d[k]),
+            d: zip(self.d, o.d, |a, b| a + b),
         }
     }
 }
@@ -86,7 +101,7 @@ impl Sub for Dual {
     fn sub(self, o: Self) -> Self {
         Self {
             v: self.v - o.v,
-            d: std::array::from_fn(|k| self.d[k] - o.d[k]),
+            d: zip(self.d, o.d, |a, b| a - b),
         }
     }
 }
@@ -98,7 +113,7 @@ impl Mul for Dual {
     fn mul(self, o: Self) -> Self {
         Self {
             v: self.v * o.v,
-            d: std::array::from_fn(|k| self.d[k] * o.v + self.v * o.d[k]),
+            d: zip(self.d, o.d, |a, b| a * o.v + self.v * b),
         }
     }
 }
@@ -110,7 +125,7 @@ impl Div for Dual {
         let q = self.v * inv;
         Self {
             v: q,
-            d: std::array::from_fn(|k| (self.d[k] - q * o.d[k]) * inv),
+            d: zip(self.d, o.d, |a, b| (a - q * b) * inv),
         }
     }
 }

@@ -25,16 +25,32 @@ fn predict<S: Scalar, const P: usize>(
     m: &[S; P],
     p: &Mat<S, P>,
 ) -> ([S; P], Mat<S, P>) {
+    // plain loops: `std::array::from_fn` closures stayed uninlined here (see `dual::zip`)
     let zero = S::cst(0.0);
-    let mp: [S; P] = std::array::from_fn(|i| (0..P).fold(zero, |acc, k| acc + a[i][k] * m[k]));
+    let mut mp = [zero; P];
+    let mut d = [[zero; P]; P]; // P − P∞
+    for i in 0..P {
+        for k in 0..P {
+            mp[i] = mp[i] + a[i][k] * m[k];
+            d[i][k] = p[i][k] - pinf[i][k];
+        }
+    }
     // B = A (P − P∞)
-    let b: Mat<S, P> = std::array::from_fn(|i| {
-        std::array::from_fn(|j| (0..P).fold(zero, |acc, k| acc + a[i][k] * (p[k][j] - pinf[k][j])))
-    });
+    let mut b = [[zero; P]; P];
+    for i in 0..P {
+        for j in 0..P {
+            for k in 0..P {
+                b[i][j] = b[i][j] + a[i][k] * d[k][j];
+            }
+        }
+    }
     let mut pp = *pinf;
     for i in 0..P {
         for j in i..P {
-            let v = pinf[i][j] + (0..P).fold(zero, |acc, k| acc + b[i][k] * a[j][k]);
+            let mut v = pinf[i][j];
+            for k in 0..P {
+                v = v + b[i][k] * a[j][k];
+            }
             pp[i][j] = v;
             pp[j][i] = v;
         }
@@ -62,11 +78,14 @@ fn update<S: Scalar, const P: usize>(
         });
     }
     let v = -m[0] + y;
-    let gain: [S; P] = std::array::from_fn(|i| p[i][0] / s);
+    let inv_s = S::cst(1.0) / s;
+    let mut col = [S::cst(0.0); P];
+    let mut gain = [S::cst(0.0); P];
     for i in 0..P {
+        col[i] = p[i][0];
+        gain[i] = col[i] * inv_s;
         m[i] = m[i] + gain[i] * v;
     }
-    let col: [S; P] = std::array::from_fn(|i| p[i][0]);
     for i in 0..P {
         for j in i..P {
             let w = p[i][j] - gain[i] * col[j];
