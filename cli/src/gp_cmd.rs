@@ -183,6 +183,7 @@ pub(crate) fn report_json<K: splice_gp::Kernel>(gp: &ExactGp<K>) -> Value {
     let r = gp.report();
     let mut v = json!({
         "optimizer": "lbfgs",
+        "solver": if gp.is_state_space() { "state-space" } else { "dense" },
         "jitter": r.jitter,
         "reduced": r.reduced,
         "n_points": r.n_points,

@@ -32,6 +32,25 @@ fn fit_json_has_the_documented_fields() {
     assert!(r["iterations"].as_u64().unwrap() > 0 && r["evaluations"].as_u64().unwrap() > 0);
     assert!(r["grad_norm"].as_f64().unwrap() < 1e-2);
     assert_eq!(r["per_restart"].as_array().unwrap().len(), 4);
+    assert_eq!(r["solver"], "dense");
+}
+
+#[test]
+fn matern52_on_time_is_fitted_in_state_space_form() {
+    let fit = |kernel: &str| {
+        let out = splice()
+            .args(["gp", "fit"])
+            .arg(example())
+            .args(["--x", "t", "--y", "c3", "--json", "--kernel", kernel])
+            .output()
+            .unwrap();
+        assert!(out.status.success());
+        serde_json::from_slice::<serde_json::Value>(&out.stdout).unwrap()
+    };
+    let v = fit("matern52");
+    assert_eq!(v["report"]["solver"], "state-space");
+    assert_eq!(v["report"]["n_distinct"], 100);
+    assert!(v["log_marginal_likelihood"].as_f64().unwrap().is_finite());
 }
 
 #[test]
