@@ -45,7 +45,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .collect();
     files.sort();
     println!(
-        "problem,seeds,solved,median_ms,p90_ms,max_ms,median_state_checks,median_iterations,median_tree_nodes,median_length,median_simplified_length,median_simplify_ms"
+        "problem,seeds,solved,mean_ms,median_ms,p90_ms,max_ms,median_state_checks,median_iterations,median_tree_nodes,median_length,median_simplified_length,median_simplify_ms"
     );
     for f in files {
         let file = ProblemFile::from_json_str(&std::fs::read_to_string(&f)?)?;
@@ -127,8 +127,9 @@ fn run<M: MotionValidator<RealVectorSpace> + Sync>(
         }
     }
     println!(
-        "{},{seeds},{solved},{:.4},{:.4},{:.4},{:.0},{:.0},{:.0},{:.3},{:.3},{:.4}",
+        "{},{seeds},{solved},{:.4},{:.4},{:.4},{:.4},{:.0},{:.0},{:.0},{:.3},{:.3},{:.4}",
         file.name,
+        t.iter().sum::<f64>() / t.len().max(1) as f64,
         quantile(&mut t, 0.5),
         quantile(&mut t, 0.9),
         quantile(&mut t, 1.0),

@@ -73,7 +73,7 @@ impl Default for ParallelParams {
 #[derive(Debug, Clone)]
 pub struct ParallelRrtConnect<N = SoaScan> {
     params: ParallelParams,
-    workers: Vec<RrtConnect<N>>,
+    workers: Vec<Slot<RrtConnect<N>>>,
 }
 
 impl ParallelRrtConnect<SoaScan> {
@@ -91,7 +91,7 @@ impl<N: NearestNeighbors + Send> ParallelRrtConnect<N> {
             t => t,
         };
         let workers = (0..threads as u64)
-            .map(|i| RrtConnect::with_stream(params.rrt, i))
+            .map(|i| Slot(RrtConnect::with_stream(params.rrt, i)))
             .collect();
         Self { params, workers }
     }
@@ -109,13 +109,13 @@ impl<N: NearestNeighbors + Send> ParallelRrtConnect<N> {
     /// Sets the seed of every worker and rewinds their random streams.
     pub fn set_seed(&mut self, seed: u64) {
         self.params.rrt.seed = seed;
-        self.workers.iter_mut().for_each(|w| w.set_seed(seed));
+        self.workers.iter_mut().for_each(|w| w.0.set_seed(seed));
     }
 
     /// Forgets all trees and rewinds every worker's random stream.
     pub fn clear(&mut self) {
         use super::Planner;
-        self.workers.iter_mut().for_each(RrtConnect::clear);
+        self.workers.iter_mut().for_each(|w| w.0.clear());
     }
 
     /// Plans from the problem's start to its goal until a worker connects or `stop` says so.
@@ -138,7 +138,7 @@ impl<N: NearestNeighbors + Send> ParallelRrtConnect<N> {
         T: Termination + Clone + Send,
     {
         let started = Instant::now();
-        let (first, others) =
+        let (Slot(first), others) =
             self.workers
                 .split_first_mut()
                 .ok_or(PlanError::InvalidParameter {
@@ -157,28 +157,33 @@ impl<N: NearestNeighbors + Send> ParallelRrtConnect<N> {
             return Ok(first.finish(problem, &lead));
         }
 
-        let best = AtomicU64::new(u64::MAX);
+        let best = Best(AtomicU64::new(u64::MAX));
         let race = |rrt: &mut RrtConnect<N>, search: &mut Search, stop: T| {
-            let rule = Either(Race(&best), stop);
+            let rule = Either(Race(&best.0), stop);
             if rrt.advance(problem, search, &rule) {
-                best.fetch_min(search.iterations(), Ordering::Relaxed);
+                best.0.fetch_min(search.iterations(), Ordering::Relaxed);
             }
         };
-        let mut searches: Vec<Search> = Vec::with_capacity(others.len());
+        let mut searches: Vec<Slot<Search>> = Vec::with_capacity(others.len());
         for rrt in others.iter_mut() {
-            searches.push(rrt.begin(problem, started)?);
+            searches.push(Slot(rrt.0.begin(problem, started)?));
         }
         let race = &race;
         std::thread::scope(|scope| {
             for (rrt, search) in others.iter_mut().zip(searches.iter_mut()) {
                 let stop = stop.clone();
-                scope.spawn(move || race(rrt, search, stop));
+                scope.spawn(move || race(&mut rrt.0, &mut search.0, stop));
             }
             race(first, &mut lead, stop.clone());
         });
 
         let mut results: Vec<(&RrtConnect<N>, &Search)> = vec![(&*first, &lead)];
-        results.extend(others.iter().zip(searches.iter()));
+        results.extend(
+            others
+                .iter()
+                .map(|w| &w.0)
+                .zip(searches.iter().map(|s| &s.0)),
+        );
         // Winner: fewest iterations to connect; if none connected, closest to the goal.
         let winner = results
             .iter()
@@ -196,6 +201,18 @@ impl<N: NearestNeighbors + Send> ParallelRrtConnect<N> {
         Ok(solution)
     }
 }
+
+/// A worker's state on cache lines of its own: each is written on every iteration by its own
+/// thread only, and sharing a line with a neighbour would bounce it between cores.
+#[repr(align(128))]
+#[derive(Debug, Clone)]
+struct Slot<T>(T);
+
+/// The best connection so far, read by every worker on every iteration: alone on its cache
+/// lines, so that the writes of whatever shares its stack neighbourhood (the first worker's
+/// counters) do not bounce the line between cores.
+#[repr(align(128))]
+struct Best(AtomicU64);
 
 /// Stops a worker once it has made as many iterations as the best connection so far: it can
 /// no longer win.
