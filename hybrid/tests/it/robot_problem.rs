@@ -15,7 +15,7 @@ fn panda_sphere_cage_is_solved_with_valid_paths() {
     let problem = robot_problem(&file).unwrap();
     let fine_step = file.resolution * file.space().unwrap().maximum_extent() / 10.0;
     let mut solved = 0;
-    for seed in 0..10 {
+    for seed in 0..100 {
         let mut planner: RrtConnect = RrtConnect::new(RrtConnectParams {
             seed,
             ..Default::default()
@@ -47,7 +47,7 @@ fn panda_sphere_cage_is_solved_with_valid_paths() {
             }
         }
     }
-    assert!(solved >= 9, "solved {solved}/10");
+    assert!(solved >= 99, "solved {solved}/100");
 }
 
 #[test]

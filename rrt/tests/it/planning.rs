@@ -7,15 +7,9 @@ use splice_rrt::{
 
 use crate::common::cspace_files;
 
-/// Seeds per problem: the narrow problems need ~10⁵ iterations a solve, slow in the dev
-/// profile; `examples/plan_stats.rs` runs all 100 seeds of every problem in release.
-fn seeds_for(f: &ProblemFile) -> u64 {
-    if f.level.as_deref() == Some("narrow") && f.dimension > 2 {
-        10
-    } else {
-        100
-    }
-}
+/// Seeds per problem, as the acceptance asks (the narrow problems need ~10⁵ iterations
+/// a solve: a few seconds in all).
+const SEEDS: u64 = 100;
 
 const BUDGET: IterationLimit = IterationLimit(3_000_000);
 
@@ -25,7 +19,7 @@ fn run<C: Constraint, M: MotionValidator<RealVectorSpace>>(
     finer: bool,
 ) {
     let fine = f.motion_validator().unwrap().max_step() / 10.0;
-    let seeds = seeds_for(f);
+    let seeds = SEEDS;
     let mut solved = 0;
     for seed in 0..seeds {
         let mut rrt: RrtConnect = RrtConnect::new(RrtConnectParams {
@@ -58,7 +52,7 @@ fn run<C: Constraint, M: MotionValidator<RealVectorSpace>>(
         assert!(sol.stats.checks.state_checks > 0 && sol.stats.iterations > 0);
         assert!(sol.stats.start_tree_size + sol.stats.goal_tree_size >= path.len());
     }
-    // >= 99 % (all of them when fewer than 100 seeds run).
+    // >= 99 %
     assert!(solved * 100 >= seeds * 99, "{}: {solved}/{seeds}", f.name);
 }
 
