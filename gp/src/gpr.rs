@@ -386,8 +386,9 @@ impl<K: Kernel> GpParams<K> {
             .optimize(self.optimize)
             .fit(&xs, y)?;
         let mut kernel = self.kernel.clone();
-        let nk = kernel.n_free();
-        kernel.set_theta(&ss.theta()[..nk])?;
+        let theta = ss.theta();
+        // the state-space θ is (σ_f², ℓ, σ_n²) restricted to the free ones: the kernel's first
+        kernel.set_theta(theta.get(..kernel.n_free()).unwrap_or(&theta))?;
         let prior_mean = ss.prior_mean();
         let yc: Vec<f64> = y.iter().map(|v| v - prior_mean).collect();
         Ok(ExactGp {

@@ -84,14 +84,16 @@ pub(crate) fn fit<B: LengthScaleKernel>(
     };
     // the closed form's log bias per distinct input, from a cache per observation count
     let log_bias: Vec<f64> = if estimator_kind == Estimator::ClosedForm && params.bias_correction {
-        let mut cache: Vec<Option<f64>> = Vec::new();
+        let mut known: Vec<(usize, f64)> = Vec::new(); // a few distinct counts at most
         counts
             .iter()
-            .map(|&n| {
-                if cache.len() <= n {
-                    cache.resize(n + 1, None);
+            .map(|&n| match known.iter().find(|(m, _)| *m == n) {
+                Some(&(_, b)) => b,
+                None => {
+                    let b = estimator::closed_form_log_bias(n);
+                    known.push((n, b));
+                    b
                 }
-                *cache[n].get_or_insert_with(|| estimator::closed_form_log_bias(n))
             })
             .collect()
     } else {
