@@ -1,4 +1,4 @@
-//! Forward-mode dual numbers with three partials (log σ_f², log ℓ, log σ_n²), so that the
+//! Forward-mode dual numbers with two partials (ln ℓ and one variance; see `lml`), so that the
 //! Kalman filter yields the LML and its exact gradient in one pass without storing a tape.
 
 use std::ops::{Add, Div, Mul, Neg, Sub};
@@ -40,7 +40,7 @@ impl Scalar for f64 {
 }
 
 /// Number of partials carried.
-pub(crate) const N_PARTIALS: usize = 3;
+pub(crate) const N_PARTIALS: usize = 2;
 
 /// v + Σ d_k ε_k with ε_k ε_l = 0.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -187,15 +187,15 @@ mod tests {
     #[test]
     fn chain_rule_matches_hand_derivatives() {
         let (x0, y0) = (0.7, 1.9);
-        let x = Dual::new(x0, [1.0, 0.0, 0.0]);
-        let y = Dual::new(y0, [0.0, 1.0, 0.0]);
+        let x = Dual::new(x0, [1.0, 0.0]);
+        let y = Dual::new(y0, [0.0, 1.0]);
         let f = (x * y).ln() + (x / y).exp() - x * 3.0 + 2.0;
         let e = (x0 / y0).exp();
         assert!((f.v - ((x0 * y0).ln() + e - 3.0 * x0 + 2.0)).abs() < 1e-15);
         assert!((f.d[0] - (1.0 / x0 + e / y0 - 3.0)).abs() < 1e-14);
         assert!((f.d[1] - (1.0 / y0 - e * x0 / (y0 * y0))).abs() < 1e-14);
-        assert!(f.d[2].abs() < 1e-300);
-        let n = -Dual::log_variable(2.0, 2);
-        assert!((n.v + 2.0).abs() < 1e-300 && (n.d[2] + 2.0).abs() < 1e-300);
+        let n = -Dual::log_variable(2.0, 1);
+        assert!((n.v + 2.0).abs() < 1e-300 && (n.d[1] + 2.0).abs() < 1e-300);
+        assert!(n.d[0].abs() < 1e-300);
     }
 }

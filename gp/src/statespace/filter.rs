@@ -119,7 +119,8 @@ impl Sequence {
     }
 }
 
-/// log N(y | 0, K + R) by the Kalman filter; `rate` = λ = √(2ν)/ℓ.
+/// log N(y | 0, K + R) by the Kalman filter, and the value of yᵀ(K + R)⁻¹y = Σ v_k²/S_k;
+/// `rate` = λ = √(2ν)/ℓ.
 ///
 /// # Errors
 /// [`GpError::NotPositiveDefinite`] when an innovation variance is not positive.
@@ -128,20 +129,23 @@ pub(crate) fn log_likelihood<S: Scalar, const P: usize, T: StateModel<P>>(
     sf2: S,
     rate: S,
     sn2: S,
-) -> Result<S> {
+) -> Result<(S, f64)> {
     let pinf = stationary::<S, P, T>(sf2);
     let mut m = [S::cst(0.0); P];
     let mut p = pinf;
     let mut lml = S::cst(0.0);
+    let mut quad = 0.0;
     for k in 0..seq.x.len() {
         if k > 0 {
             let a = T::transition(rate * (seq.x[k] - seq.x[k - 1]));
             (m, p) = predict(&a, &pinf, &m, &p);
         }
         let (v, s) = update(&mut m, &mut p, seq.y[k], seq.noise_at(k, sn2), k)?;
-        lml = lml - (s.ln() + v * v / s) * 0.5 + (-HALF_LN_2PI);
+        let q = v * v / s;
+        quad += q.value();
+        lml = lml - (s.ln() + q) * 0.5 + (-HALF_LN_2PI);
     }
-    Ok(lml)
+    Ok((lml, quad))
 }
 
 /// One point of a prediction sweep: an input and, for training inputs, the index into the
@@ -294,7 +298,9 @@ mod tests {
             homoscedastic: true,
         };
         let (sf2, sn2) = (1.3, 0.2);
-        let lml = log_likelihood::<f64, 3, M52>(&seq, sf2, 2.0, sn2).unwrap();
+        let lml = log_likelihood::<f64, 3, M52>(&seq, sf2, 2.0, sn2)
+            .unwrap()
+            .0;
         let s = sf2 + 0.5 * sn2;
         let want = -0.5 * ((2.0 * std::f64::consts::PI * s).ln() + 0.49 / s);
         assert!((lml - want).abs() < 1e-14);

@@ -61,8 +61,8 @@ impl Problem {
         S::cst(self.order.sqrt_2nu()) / ell
     }
 
-    /// The filter's log N(ȳ | 0, K + R̄) for any scalar type.
-    fn reduced<S: Scalar>(&self, sf2: S, ell: S, sn2: S) -> Result<S> {
+    /// The filter's log N(ȳ | 0, K + R̄) for any scalar type, and ȳᵀ(K + R̄)⁻¹ȳ.
+    fn reduced<S: Scalar>(&self, sf2: S, ell: S, sn2: S) -> Result<(S, f64)> {
         let rate = self.rate(ell);
         match self.order {
             MaternOrder::Nu32 => filter::log_likelihood::<S, 2, M32>(&self.seq, sf2, rate, sn2),
@@ -76,19 +76,32 @@ impl Problem {
     /// # Errors
     /// [`crate::GpError::NotPositiveDefinite`] when an innovation variance is not positive.
     pub(crate) fn evaluate(&self, sf2: f64, ell: f64, sn2: f64) -> Result<(f64, [f64; 3])> {
-        let red = self.reduced(
-            Dual::log_variable(sf2, SLOT_SIGNAL),
-            Dual::log_variable(ell, SLOT_LENGTH),
-            Dual::log_variable(sn2, SLOT_NOISE),
-        )?;
-        let (value, mut grad) = (red.v, red.d);
+        // Two partials carry the whole gradient. Fixed noise: σ_n² is no parameter. Homoscedastic:
+        // scaling σ_f² and σ_n² together by c scales every innovation variance S_k by c and leaves
+        // the innovations v_k alone, so ∂/∂ln σ_f² + ∂/∂ln σ_n² = −T/2 + ½ Σ v_k²/S_k, and the
+        // σ_f² partial follows from the σ_n² one (a third less dual arithmetic in the filter).
+        let mut grad = [0.0; 3];
         if self.seq.homoscedastic {
+            let (red, quad) = self.reduced(
+                Dual::cst(sf2),
+                Dual::log_variable(ell, 0),
+                Dual::log_variable(sn2, 1),
+            )?;
+            let t = self.seq.x.len() as f64;
             let (extra, dextra) = self.grouped.homoscedastic_log_term(sn2);
-            grad[SLOT_NOISE] += dextra;
-            Ok((value + extra, grad))
+            grad[SLOT_LENGTH] = red.d[0];
+            grad[SLOT_SIGNAL] = -0.5 * t + 0.5 * quad - red.d[1];
+            grad[SLOT_NOISE] = red.d[1] + dextra;
+            Ok((red.v + extra, grad))
         } else {
-            grad[SLOT_NOISE] = 0.0;
-            Ok((value + self.grouped.fixed_noise_log_term(), grad))
+            let (red, _) = self.reduced(
+                Dual::log_variable(sf2, 0),
+                Dual::log_variable(ell, 1),
+                Dual::cst(sn2),
+            )?;
+            grad[SLOT_SIGNAL] = red.d[0];
+            grad[SLOT_LENGTH] = red.d[1];
+            Ok((red.v + self.grouped.fixed_noise_log_term(), grad))
         }
     }
 }

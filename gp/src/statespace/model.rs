@@ -236,7 +236,7 @@ mod tests {
                 );
             }
             // the derivative carried by the dual part equals a central difference in z
-            let ad = T::transition(Dual::new(z, [1.0, 0.0, 0.0]));
+            let ad = T::transition(Dual::new(z, [1.0, 0.0]));
             let h = 1e-6 * z.max(1.0);
             let (ap, am) = (
                 T::transition((z + h).max(0.0)),
