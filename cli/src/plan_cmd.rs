@@ -79,11 +79,11 @@ pub(crate) fn run(args: &PlanArgs) -> anyhow::Result<()> {
     match (file.kind, args.motion) {
         (ProblemKind::Cspace, Motion::Auto | Motion::Exact) => {
             let problem = file.cspace_problem_exact().with_context(in_file)?;
-            solve_and_report(args, &file.name, Motion::Exact, &problem)
+            solve_and_report(args, &file.name, Motion::Exact, CSPACE_SOLO, &problem)
         }
         (ProblemKind::Cspace, Motion::Discrete) => {
             let problem = file.cspace_problem().with_context(in_file)?;
-            solve_and_report(args, &file.name, Motion::Discrete, &problem)
+            solve_and_report(args, &file.name, Motion::Discrete, CSPACE_SOLO, &problem)
         }
         (ProblemKind::Robot, Motion::Exact) => bail!(
             "{}: --motion exact needs sphere obstacles in C-space; robot problems are checked \
@@ -92,16 +92,24 @@ pub(crate) fn run(args: &PlanArgs) -> anyhow::Result<()> {
         ),
         (ProblemKind::Robot, Motion::Auto | Motion::Discrete) => {
             let problem = splice_hybrid::robot_problem(&file).with_context(in_file)?;
-            solve_and_report(args, &file.name, Motion::Discrete, &problem)
+            solve_and_report(args, &file.name, Motion::Discrete, ROBOT_SOLO, &problem)
         }
     }
 }
+
+/// Iterations the first worker searches alone: C-space iterations cost tens of nanoseconds, so
+/// a thread start (tens of microseconds) pays only on problems that need more than about this.
+const CSPACE_SOLO: u64 = defaults::PARALLEL_SOLO_ITERATIONS;
+/// Robot iterations cost microseconds (forward kinematics and collision of every link): the
+/// race pays from the first iteration (Panda sphere cage: median 2.01 ms alone, 1.56 ms racing).
+const ROBOT_SOLO: u64 = 0;
 
 /// Solves, optionally simplifies, and prints; the same for C-space and robot problems.
 fn solve_and_report<V, M>(
     args: &PlanArgs,
     name: &str,
     motion: Motion,
+    solo_iterations: u64,
     problem: &Problem<RealVectorSpace, V, Unconstrained, M>,
 ) -> anyhow::Result<()>
 where
@@ -114,7 +122,7 @@ where
             ..Default::default()
         },
         threads: args.threads,
-        ..Default::default()
+        solo_iterations,
     });
     let solution = planner.solve(problem, TimeLimit::seconds(args.time_limit))?;
     let mut path = solution.path.clone();

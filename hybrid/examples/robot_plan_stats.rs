@@ -2,7 +2,7 @@
 //! solve time, checks, path length, over many seeds (criterion only measures time).
 //!
 //! ```sh
-//! cargo run --release -p splice-hybrid --example robot_plan_stats -- [SEEDS=100] [LIMIT_S=1] [THREADS=1]
+//! cargo run --release -p splice-hybrid --example robot_plan_stats -- [SEEDS=100] [LIMIT_S=1] [THREADS=1] [SOLO_ITERATIONS=1000]
 //! ```
 //!
 //! THREADS > 1 runs the OR-parallel planner. Every path is also re-checked at 10× the file's
@@ -29,6 +29,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let seeds: u64 = args.first().map(|s| s.parse()).transpose()?.unwrap_or(100);
     let limit: f64 = args.get(1).map(|s| s.parse()).transpose()?.unwrap_or(1.0);
     let threads: usize = args.get(2).map(|s| s.parse()).transpose()?.unwrap_or(1);
+    let solo: u64 = args
+        .get(3)
+        .map(|s| s.parse())
+        .transpose()?
+        .unwrap_or(splice_rrt::defaults::PARALLEL_SOLO_ITERATIONS);
     let file = ProblemFile::from_json_str(CAGE)?;
     let problem = robot_problem(&file)?;
     let fine_step = file.resolution * file.space()?.maximum_extent() / 10.0;
@@ -45,7 +50,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             ParallelRrtConnect::new(ParallelParams {
                 rrt,
                 threads,
-                ..Default::default()
+                solo_iterations: solo,
             })
             .solve(&problem, stop)?
         };
