@@ -2,8 +2,8 @@
 //!
 //! The solve time of RRT-Connect on hard problems has a long tail (on the narrow shared problems
 //! the 90th percentile is several times the median), so the fastest of k independent searches
-//! is much faster than one: on two cores the median of the narrow problems falls by about 1.8×
-//! (Carpin and Pagello's "OR parallel" RRT, 2002). Easy problems never pay for threads: the
+//! is much faster than one: on two cores the median of the narrow shared problems falls by
+//! 1.5–1.7× (Carpin and Pagello's "OR parallel" RRT, 2002). Easy problems never pay for threads: the
 //! first worker searches alone for [`ParallelParams::solo_iterations`] and only then are the
 //! others started.
 //!
