@@ -78,7 +78,9 @@ pub enum Solver {
     /// The state-space (Kalman) form where it is exact — one input column and a kernel
     /// σ_f² · Matérn-3/2 or 5/2 ([`Kernel::state_space_form`]): O(N) per likelihood evaluation
     /// and per prediction instead of O(N³), the same model and optimum to rounding (1e-12 on
-    /// the fixtures). Dense algebra for everything else.
+    /// the fixtures). Dense algebra for everything else. The state-space form needs neither the
+    /// [`Reduction`] setting (it groups repeated inputs exactly by itself) nor [`Jitter`] (it
+    /// factorises nothing); a dense factor for [`ExactGp::predict_cov`] uses the jitter policy.
     Auto,
     /// Dense Cholesky always.
     Dense,
@@ -88,7 +90,8 @@ pub enum Solver {
 ///
 /// Defaults of [`GpParams::new`]: homoscedastic noise starting at 0.1 with bounds `[1e-5, 1e5]`,
 /// zero prior mean, L-BFGS, no random restarts, seed 0, automatic reduction, the automatic
-/// [`Solver`], optimisation on, the default [`Jitter`] policy. [`GpParams::paper`] gives the paper's data-scaled model.
+/// [`Solver`], optimisation on, the default [`Jitter`] policy. [`GpParams::paper`] gives the
+/// paper's data-scaled model.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GpParams<K> {
     kernel: K,
