@@ -11,9 +11,11 @@
 //! biased low even when the estimate is unbiased: at the loop's fixed point (μ the true mean, v
 //! the true noise σ², latent variance small) the group estimate is ½σ²(χ²_n/n + 1), so
 //! E[ln r] = ln σ² + E[ln((χ²_n/n + 1)/2)], −0.160 for a single observation. Uncorrected, the
-//! loop settles about 8 % low in noise sd where the noise is large. [`closed_form_log_bias`] is
-//! that constant; subtracting it (the default, `HeteroParams::bias_correction`) makes ln σ² the
-//! fixed point in expectation, as the replicate estimator's ψ correction does for s².
+//! loop settles about 8 % low in noise sd where the noise is large. [`closed_form_log_moments`]
+//! gives that constant and the variance of ln r around it (0.268 for one observation).
+//! Subtracting the first (the default, `HeteroParams::bias_correction`) makes ln σ² the fixed
+//! point in expectation, and the second is then the noise GP's known noise: both as the
+//! replicate estimator does for s² with ψ(ν/2) and ψ'(ν/2).
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -85,28 +87,31 @@ pub fn closed_form(mean: f64, sum_sq: f64, count: usize, mu: f64, v: f64) -> f64
     0.5 * (sum_sq / count.max(1) as f64 + (mean - mu).powi(2) + v)
 }
 
-/// E[ln((χ²_n/n + 1)/2)]: the bias of the log of the closed-form estimate of a group of `n`
-/// observations at the loop's fixed point (see the module docs); −0.1597 for n = 1, → 0 as n
-/// grows.
+/// Mean and variance of L = ln((χ²_n/n + 1)/2): the bias of the log of the closed-form estimate
+/// of a group of `n` observations at the loop's fixed point, and its sampling variance (see the
+/// module docs). n = 1: (−0.1597, 0.2682); both → 0 as n grows.
 ///
 /// Computed by the trapezoidal rule in s = ln(χ²_n/n), where the integrand is smooth and decays
 /// exponentially on both sides, so the rule converges geometrically (error < 1e-10 here).
-pub fn closed_form_log_bias(n: usize) -> f64 {
+pub fn closed_form_log_moments(n: usize) -> (f64, f64) {
     let k = 0.5 * n.max(1) as f64; // Y = χ²_n/n ~ Gamma(shape k, scale 1/k)
     let (lo, hi, steps) = (-60.0 / k.min(1.0), 6.0, 12_000);
     let h = (hi - lo) / steps as f64;
     // density of s = ln Y, up to a constant: exp(k s − k e^s); normalised numerically
     let log_density = |s: f64| k * s - k * s.exp();
     let peak = log_density(0.0); // the maximum, at s = 0
-    let (mut mass, mut acc) = (0.0, 0.0);
+    let (mut mass, mut acc, mut acc2) = (0.0, 0.0, 0.0);
     for i in 0..=steps {
         let s = lo + h * i as f64;
         let w = if i == 0 || i == steps { 0.5 } else { 1.0 };
         let g = w * (log_density(s) - peak).exp();
+        let l = (0.5 * (s.exp() + 1.0)).ln();
         mass += g;
-        acc += g * (0.5 * (s.exp() + 1.0)).ln();
+        acc += g * l;
+        acc2 += g * l * l;
     }
-    acc / mass
+    let mean = acc / mass;
+    (mean, (acc2 / mass - mean * mean).max(0.0))
 }
 
 /// Monte-Carlo E-step of one group: the mean over its observations `ys` and `samples` draws
@@ -216,9 +221,9 @@ mod tests {
         );
     }
 
-    /// The log bias of the closed form equals a simulation of ln((χ²_n/n + 1)/2).
+    /// The log moments of the closed form equal a simulation of ln((χ²_n/n + 1)/2).
     #[test]
-    fn closed_form_log_bias_matches_simulation() {
+    fn closed_form_log_moments_match_simulation() {
         let mut rng = ChaCha8Rng::seed_from_u64(11);
         for n in [1usize, 2, 4, 10] {
             let reps = 200_000;
@@ -231,12 +236,16 @@ mod tests {
                 acc2 += l * l;
             }
             let mean = acc / reps as f64;
-            let se = ((acc2 / reps as f64 - mean * mean) / reps as f64).sqrt();
-            let b = closed_form_log_bias(n);
+            let var = acc2 / reps as f64 - mean * mean;
+            let se = (var / reps as f64).sqrt();
+            let (b, v) = closed_form_log_moments(n);
             assert!((b - mean).abs() < 5.0 * se, "n {n}: {b} vs {mean} ± {se}");
+            assert!((v / var - 1.0).abs() < 0.02, "n {n}: {v} vs {var}");
         }
-        assert!((closed_form_log_bias(1) + 0.1597).abs() < 5e-4);
-        assert!(closed_form_log_bias(1000).abs() < 1e-3);
+        let (b1, v1) = closed_form_log_moments(1);
+        assert!((b1 + 0.1597).abs() < 5e-4 && (v1 - 0.2682).abs() < 5e-4);
+        let (b, v) = closed_form_log_moments(1000);
+        assert!(b.abs() < 1e-3 && v < 1e-2);
     }
 
     #[test]

@@ -82,23 +82,22 @@ pub(crate) fn fit<B: LengthScaleKernel>(
     } else {
         None
     };
-    // the closed form's log bias per distinct input, from a cache per observation count
-    let log_bias: Vec<f64> = if estimator_kind == Estimator::ClosedForm && params.bias_correction {
-        let mut known: Vec<(usize, f64)> = Vec::new(); // a few distinct counts at most
-        counts
-            .iter()
-            .map(|&n| match known.iter().find(|(m, _)| *m == n) {
-                Some(&(_, b)) => b,
-                None => {
-                    let b = estimator::closed_form_log_bias(n);
-                    known.push((n, b));
-                    b
-                }
-            })
-            .collect()
-    } else {
-        vec![0.0; t]
-    };
+    // the closed form's log bias and log variance per distinct input (a few distinct counts)
+    let log_moments: Option<Vec<(f64, f64)>> =
+        (estimator_kind == Estimator::ClosedForm && params.bias_correction).then(|| {
+            let mut known: Vec<(usize, (f64, f64))> = Vec::new();
+            counts
+                .iter()
+                .map(|&n| match known.iter().find(|(m, _)| *m == n) {
+                    Some(&(_, b)) => b,
+                    None => {
+                        let b = estimator::closed_form_log_moments(n);
+                        known.push((n, b));
+                        b
+                    }
+                })
+                .collect()
+        });
     let members = if matches!(estimator_kind, Estimator::MonteCarlo { .. }) {
         let mut m = vec![Vec::new(); t];
         for (i, &j) in group_of.iter().enumerate() {
@@ -140,13 +139,20 @@ pub(crate) fn fit<B: LengthScaleKernel>(
                 (z, None)
             }
             _ => {
+                let bias = |j: usize| log_moments.as_ref().map_or(0.0, |m| m[j].0);
                 let z = (0..t)
                     .map(|j| {
                         let r = estimator::closed_form(means[j], ss[j], counts[j], mu[j], v[j]);
-                        clamp(r.max(f64::MIN_POSITIVE).ln() - log_bias[j])
+                        clamp(r.max(f64::MIN_POSITIVE).ln() - bias(j))
                     })
                     .collect();
-                (z, None)
+                // corrected: the z-noise is known; Kersting's: G2 fits it
+                (
+                    z,
+                    log_moments
+                        .as_ref()
+                        .map(|m| m.iter().map(|b| b.1).collect()),
+                )
             }
         };
         // G2: fresh fit of the z-process on the distinct inputs (data-scaled start, mean of z)

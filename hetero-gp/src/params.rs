@@ -121,7 +121,8 @@ impl HeteroParams {
     }
 
     /// Whether the closed-form E-step subtracts the bias of ln r (default), so that the loop's
-    /// fixed point is the noise level itself rather than about 8 % below it in sd; `false`
+    /// fixed point is the noise level itself rather than about 8 % below it in sd, and gives the
+    /// noise GP the known variance of ln r as its noise instead of fitting one; `false`
     /// reproduces Kersting et al.'s estimator (and the reference implementations) exactly.
     pub fn bias_correction(mut self, correct: bool) -> Self {
         self.bias_correction = correct;

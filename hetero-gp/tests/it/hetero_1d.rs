@@ -52,7 +52,7 @@ fn reference_configuration_meets_the_reference_noise_rmse() {
 }
 
 /// The default subtracts the log bias of the closed-form estimate, so the loop settles on the
-/// noise level rather than below it: noise-sd RMSE 0.154 against the reference's 0.204, at a
+/// noise level rather than below it: noise-sd RMSE 0.153 against the reference's 0.204, at a
 /// higher G3 likelihood, and an NLPD below the reference's 1.392.
 #[test]
 fn default_beats_the_reference_noise_rmse_and_the_homoscedastic_nlpd() {
@@ -97,7 +97,7 @@ fn monte_carlo_estimator_is_seeded_and_beats_the_homoscedastic_nlpd() {
 }
 
 /// The Matérn-5/2 model, fitted in state-space form throughout, is as good as the squared
-/// exponential one on this benchmark (noise-sd RMSE 0.150, NLPD 1.389).
+/// exponential one on this benchmark (noise-sd RMSE 0.148, NLPD 1.389).
 #[test]
 fn matern52_state_space_model_beats_the_reference_too() {
     let (x, y) = hetero_train();
