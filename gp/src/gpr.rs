@@ -401,7 +401,8 @@ impl<K: Kernel> GpParams<K> {
             lml: ss.log_marginal_likelihood(),
             grad: ss.log_marginal_likelihood_gradient().to_vec(),
             report: ss.report().clone(),
-            system: self.build_system(x, &yc)?,
+            // ungrouped: only the on-demand dense covariance uses it, and grouping costs a sort
+            system: self.full_system(x, &yc),
             jitter: self.jitter,
             factor: Factor::StateSpace(Box::new(ss)),
         })
@@ -432,17 +433,22 @@ impl<K: Kernel> GpParams<K> {
                 });
             }
         }
+        Ok(self.full_system(x, yc))
+    }
+
+    /// The system on all N points, ungrouped.
+    fn full_system(&self, x: MatRef<'_, f64>, yc: &[f64]) -> System {
         let noise_diag = match &self.noise {
             Noise::Fixed(v) => v.clone(),
             Noise::Homoscedastic { .. } => vec![1.0; yc.len()],
         };
-        Ok(System {
+        System {
             points: Points::new(x),
             r: yc.to_vec(),
             noise_diag,
-            homoscedastic,
+            homoscedastic: matches!(self.noise, Noise::Homoscedastic { .. }),
             grouped: None,
-        })
+        }
     }
 }
 

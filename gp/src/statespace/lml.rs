@@ -20,6 +20,9 @@ pub(crate) struct Problem {
     pub(crate) order: MaternOrder,
     pub(crate) seq: Sequence,
     pub(crate) grouped: GroupedData,
+    /// The within-group terms for fixed noise: constant, so computed once (a logarithm per
+    /// group, which every evaluation would otherwise repeat).
+    fixed_log_term: f64,
 }
 
 impl Problem {
@@ -52,6 +55,7 @@ impl Problem {
         Ok(Self {
             order,
             seq,
+            fixed_log_term: grouped.fixed_noise_log_term(),
             grouped,
         })
     }
@@ -101,7 +105,7 @@ impl Problem {
             )?;
             grad[SLOT_SIGNAL] = red.d[0];
             grad[SLOT_LENGTH] = red.d[1];
-            Ok((red.v + self.grouped.fixed_noise_log_term(), grad))
+            Ok((red.v + self.fixed_log_term, grad))
         }
     }
 }
