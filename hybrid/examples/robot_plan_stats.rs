@@ -10,8 +10,7 @@
 
 use splice_hybrid::robot_problem;
 use splice_rrt::{
-    ParallelParams, ParallelRrtConnect, Planner, ProblemFile, RrtConnect, RrtConnectParams,
-    StateSpace, TimeLimit,
+    ParallelParams, ParallelRrtConnect, ProblemFile, RrtConnectParams, StateSpace, TimeLimit,
 };
 
 const CAGE: &str = include_str!("../tests/problems/robot_panda_sphere_cage.json");
@@ -44,16 +43,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             ..Default::default()
         };
         let stop = TimeLimit::seconds(limit);
-        let s = if threads == 1 {
-            RrtConnect::new(rrt).solve(&problem, stop)?
-        } else {
-            ParallelRrtConnect::new(ParallelParams {
-                rrt,
-                threads,
-                solo_iterations: solo,
-            })
-            .solve(&problem, stop)?
-        };
+        // one worker is exactly the single-threaded `RrtConnect`
+        let s = ParallelRrtConnect::new(ParallelParams {
+            rrt,
+            threads,
+            solo_iterations: solo,
+        })
+        .solve(&problem, stop)?;
         if s.is_exact() {
             solved += 1;
             fine += usize::from(s.path.check_at_resolution(&problem, fine_step).is_ok());

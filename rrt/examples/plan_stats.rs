@@ -10,9 +10,9 @@
 use std::time::Duration;
 
 use splice_rrt::{
-    MotionValidator, ParallelParams, ParallelRrtConnect, Planner, Problem, ProblemFile,
-    ProblemKind, RealVectorSpace, RrtConnect, RrtConnectParams, Simplifier, SimplifyParams,
-    SphereWorld, TimeLimit, Unconstrained,
+    MotionValidator, ParallelParams, ParallelRrtConnect, Problem, ProblemFile, ProblemKind,
+    RealVectorSpace, RrtConnectParams, Simplifier, SimplifyParams, SphereWorld, TimeLimit,
+    Unconstrained,
 };
 
 fn quantile(v: &mut [f64], q: f64) -> f64 {
@@ -93,16 +93,13 @@ fn run<M: MotionValidator<RealVectorSpace> + Sync>(
             ..Default::default()
         };
         let stop = TimeLimit::new(Duration::from_secs_f64(limit));
-        let solved_by = if threads == 1 {
-            RrtConnect::new(rrt).solve(problem, stop)
-        } else {
-            ParallelRrtConnect::new(ParallelParams {
-                rrt,
-                threads,
-                ..Default::default()
-            })
-            .solve(problem, stop)
-        };
+        // one worker is exactly the single-threaded `RrtConnect`
+        let solved_by = ParallelRrtConnect::new(ParallelParams {
+            rrt,
+            threads,
+            ..Default::default()
+        })
+        .solve(problem, stop);
         let Ok(sol) = solved_by else {
             continue;
         };
