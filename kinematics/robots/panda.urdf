@@ -1,7 +1,8 @@
 <?xml version="1.0"?>
 <!-- Franka Emika Panda arm: joint origins of Franka's franka_description URDF (they equal the
      modified DH table of the Franka docs), libfranka limits, tool frame = flange panda_link8
-     0.107 m beyond joint 7, no hand. Coarse collision capsules (see splice_kinematics::robot).
+     0.107 m beyond joint 7. Franka's own coarse collision capsules (franka_description), base radii,
+     not inflated by the 0.03 m safety distance, hand included (see splice_kinematics::robot).
      Generated to match Robot::panda(). -->
 <robot name="panda">
   <link name="panda_link0">
@@ -55,8 +56,23 @@
       <origin xyz="0.0 0.0 0.009999999999999998" rpy="0 0 0"/>
       <geometry><capsule radius="0.04" length="0.14"/></geometry>
     </collision>
+    <collision>
+      <origin xyz="0.042426406871192854 0.042426406871192854 0.082" rpy="0 1.5707963267948966 0.7853981633974483"/>
+      <geometry><capsule radius="0.03" length="0.01"/></geometry>
+    </collision>
   </link>
-  <link name="panda_link8"/>
+  <!-- The hand (franka_hand.xacro) rides on the flange; hand frame = flange turned -pi/4 about z,
+       capsule axes along the hand's y. -->
+  <link name="panda_link8">
+    <collision>
+      <origin xyz="0 0 0.04" rpy="-1.5707963267948966 0 -0.7853981633974483"/>
+      <geometry><capsule radius="0.04" length="0.1"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0 0 0.1" rpy="-1.5707963267948966 0 -0.7853981633974483"/>
+      <geometry><capsule radius="0.02" length="0.1"/></geometry>
+    </collision>
+  </link>
   <joint name="panda_joint1" type="revolute">
     <parent link="panda_link0"/>
     <child link="panda_link1"/>

@@ -18,10 +18,14 @@
 //! Modified DH table of Franka's documentation ("control_parameters", Denavit–Hartenberg
 //! parameters), limits from libfranka (method notes §3.2), tool frame = flange = `panda_link8`,
 //! 0.107 m beyond joint 7. The DH frames coincide with the link frames of Franka's URDF.
-//! Collision capsules follow the coarse self-collision capsules of `franka_description`
-//! (`panda_arm.xacro`, safety distance 0) as remembered, not re-checked against the file: treat the
-//! radii as approximate enclosures. No hand is modelled; attach one with
-//! an attachment in the collision module if needed.
+//! Collision capsules are Franka's own coarse capsules from `franka_description` (franka_ros
+//! 0.10.2, `franka_arm.xacro` and `franka_hand.xacro`; the same numbers in franka_description
+//! 0.4.x), one or two per link plus the hand's palm and fingertips, at their **base radii: not
+//! inflated** by the 0.03 m safety distance that Franka's generated URDF adds. For Franka's
+//! inflated body, add 0.03 m to every radius ([`PANDA_SAFETY_DISTANCE`]). The hand is rigid on
+//! link 7 (hand frame = flange turned −π/4 about z), so its capsules are link 7's, written in the
+//! link-7 frame; the tool frame stays the flange. For the MotionBenchMaker / VAMP 59-sphere body,
+//! load its URDF instead: a different body answers a different question.
 
 use std::f64::consts::{FRAC_PI_2, PI};
 
@@ -314,21 +318,37 @@ fn panda_model() -> Result<Robot> {
     Robot::new("panda", chain, panda_shapes(), vec![(5, 7)])
 }
 
-/// Coarse capsules of the Panda per link (link frames = modified DH frames).
+/// Franka's safety distance (m): the inflation its generated URDF adds to every capsule radius.
+/// [`Robot::panda`] does not add it.
+pub const PANDA_SAFETY_DISTANCE: f64 = 0.03;
+
+/// Franka's coarse capsules of the Panda per link (link frames = modified DH frames), base radii.
 pub(crate) fn panda_shapes() -> Vec<LinkShape> {
-    let z = |body: usize, x: f64, y: f64, zc: f64, len: f64, r: f64| {
-        LinkShape::capsule_between(body, [x, y, zc - len / 2.0], [x, y, zc + len / 2.0], r)
+    // A capsule given as franka_description gives it: centre, unit axis, centre-to-centre length.
+    let capsule = |body: usize, c: [f64; 3], axis: [f64; 3], len: f64, r: f64| {
+        let end = |s: f64| std::array::from_fn(|k| c[k] + s * axis[k] * len / 2.0);
+        LinkShape::capsule_between(body, end(-1.0), end(1.0), r)
     };
+    let (x, z) = ([1.0, 0.0, 0.0], [0.0, 0.0, 1.0]);
+    let h = std::f64::consts::FRAC_1_SQRT_2;
+    // The hand's y axis seen from link 7: the hand frame is the flange turned −π/4 about z.
+    let hand_y = [h, h, 0.0];
     vec![
-        LinkShape::capsule_between(0, [-0.09, 0.0, 0.06], [-0.06, 0.0, 0.06], 0.06),
-        z(1, 0.0, 0.0, -0.1915, 0.283, 0.06),
-        z(2, 0.0, 0.0, 0.0, 0.12, 0.06),
-        z(3, 0.0, 0.0, -0.145, 0.15, 0.06),
-        z(4, 0.0, 0.0, 0.0, 0.12, 0.06),
-        z(5, 0.0, 0.0, -0.26, 0.1, 0.06),
-        z(5, 0.0, 0.08, -0.13, 0.14, 0.025),
-        z(6, 0.0, 0.0, -0.03, 0.08, 0.05),
-        z(7, 0.0, 0.0, 0.01, 0.14, 0.04),
+        capsule(0, [-0.075, 0.0, 0.06], x, 0.03, 0.06),
+        capsule(1, [0.0, 0.0, -0.1915], z, 0.283, 0.06),
+        capsule(2, [0.0, 0.0, 0.0], z, 0.12, 0.06),
+        capsule(3, [0.0, 0.0, -0.145], z, 0.15, 0.06),
+        capsule(4, [0.0, 0.0, 0.0], z, 0.12, 0.06),
+        capsule(5, [0.0, 0.0, -0.26], z, 0.10, 0.06),
+        // Forearm ridge.
+        capsule(5, [0.0, 0.08, -0.13], z, 0.14, 0.025),
+        capsule(6, [0.0, 0.0, -0.03], z, 0.08, 0.05),
+        capsule(7, [0.0, 0.0, 0.01], z, 0.14, 0.04),
+        // Link 7's side bump: (0.06, 0, 0.082) along x in a frame turned +π/4 about z.
+        capsule(7, [0.06 * h, 0.06 * h, 0.082], [h, h, 0.0], 0.01, 0.03),
+        // Hand palm and fingertips (hand frame z = 0.04 and 0.10, axis the hand's y).
+        capsule(7, [0.0, 0.0, PANDA_FLANGE + 0.04], hand_y, 0.10, 0.04),
+        capsule(7, [0.0, 0.0, PANDA_FLANGE + 0.10], hand_y, 0.10, 0.02),
     ]
 }
 

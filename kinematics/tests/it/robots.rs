@@ -126,3 +126,81 @@ proptest! {
         assert_relative_eq!(up(&q), up(&q2), epsilon = 1e-12);
     }
 }
+
+/// Franka's coarse capsules (franka_ros 0.10.2 `franka_arm.xacro` / `franka_hand.xacro`, as
+/// tabulated in `../shared/robots/README.md` §2), copied here so the test runs without it:
+/// (body, centre, unit axis, centre-to-centre length, base radius) in the link frame. The hand
+/// rows are converted from the hand frame (flange turned −π/4 about z, 0.107 m beyond joint 7).
+fn franka_table() -> Vec<(usize, [f64; 3], [f64; 3], f64, f64)> {
+    let h = std::f64::consts::FRAC_1_SQRT_2;
+    vec![
+        (0, [-0.075, 0.0, 0.06], [1.0, 0.0, 0.0], 0.03, 0.06),
+        (1, [0.0, 0.0, -0.1915], [0.0, 0.0, 1.0], 0.283, 0.06),
+        (3, [0.0, 0.0, -0.145], [0.0, 0.0, 1.0], 0.15, 0.06),
+        (5, [0.0, 0.08, -0.13], [0.0, 0.0, 1.0], 0.14, 0.025),
+        (6, [0.0, 0.0, -0.03], [0.0, 0.0, 1.0], 0.08, 0.05),
+        (7, [0.0424, 0.0424, 0.082], [h, h, 0.0], 0.01, 0.03),
+        (7, [0.0, 0.0, 0.107 + 0.04], [h, h, 0.0], 0.10, 0.04),
+        (7, [0.0, 0.0, 0.107 + 0.10], [h, h, 0.0], 0.10, 0.02),
+    ]
+}
+
+#[test]
+fn panda_capsules_are_frankas_own_uninflated() {
+    let panda = Robot::panda();
+    for (body, c, axis, len, r) in franka_table() {
+        let (c, axis) = (Vector3::from(c), Vector3::from(axis));
+        let found = panda.shapes.iter().any(|s| {
+            let splice_kinematics::Primitive::Capsule {
+                radius,
+                half_length,
+            } = s.shape
+            else {
+                return false;
+            };
+            let centre = s.pose.translation.vector;
+            let dir = s.pose.rotation * Vector3::z();
+            s.body == body
+                && (radius - r).abs() < 1e-12
+                && (2.0 * half_length - len).abs() < 1e-12
+                // The table rounds 0.06/√2 to 0.0424.
+                && (centre - c).norm() < 1e-4
+                && dir.cross(&axis).norm() < 1e-12
+        });
+        assert!(
+            found,
+            "no capsule on body {body} at {c:?} along {axis:?}, length {len}, radius {r}"
+        );
+    }
+    assert_eq!(
+        panda.shapes.len(),
+        12,
+        "two capsules on link 5, four on link 7 with the hand"
+    );
+}
+
+#[test]
+fn panda_hand_is_part_of_the_body() {
+    use nalgebra::Isometry3;
+    use splice_kinematics::Primitive;
+    use splice_kinematics::collision::{ArmCollision, Obstacle};
+    use splice_kinematics::robot::PANDA_READY;
+    let panda = Robot::panda();
+    let flange = panda.chain.forward(&PANDA_READY).unwrap();
+    // A 1 cm ball 0.115 m beyond the flange: only the fingertips (hand z = 0.10, radius 0.02)
+    // reach it; the palm ends at 0.08 and the bare flange at 0.
+    let tip = flange * nalgebra::Point3::new(0.0, 0.0, 0.115);
+    let ball = Obstacle::new(
+        "ball",
+        Primitive::Sphere { radius: 0.01 },
+        Isometry3::translation(tip.x, tip.y, tip.z),
+    );
+    let cc = ArmCollision::new(&panda, &[ball], &[]).unwrap();
+    assert!(
+        !cc.is_free(&PANDA_READY),
+        "the fingertips must touch the ball"
+    );
+    // The ready pose itself is free of self-collision with the hand on.
+    let free = ArmCollision::new(&panda, &[], &[]).unwrap();
+    assert!(free.is_free(&PANDA_READY));
+}
