@@ -131,7 +131,9 @@ proptest! {
 /// tabulated in `../shared/robots/README.md` §2), copied here so the test runs without it:
 /// (body, centre, unit axis, centre-to-centre length, base radius) in the link frame. The hand
 /// rows are converted from the hand frame (flange turned −π/4 about z, 0.107 m beyond joint 7).
-fn franka_table() -> Vec<(usize, [f64; 3], [f64; 3], f64, f64)> {
+type CapsuleRow = (usize, [f64; 3], [f64; 3], f64, f64);
+
+fn franka_table() -> Vec<CapsuleRow> {
     let h = std::f64::consts::FRAC_1_SQRT_2;
     vec![
         (0, [-0.075, 0.0, 0.06], [1.0, 0.0, 0.0], 0.03, 0.06),
