@@ -34,3 +34,10 @@ pub const IK_INITIAL_DAMPING: f64 = 1e-3;
 pub const IK_ROT_WEIGHT: f64 = 0.2;
 /// IK: seed of the restart generator.
 pub const IK_SEED: u64 = 0x005e_ed1c;
+
+/// Scenes: a quaternion's norm may differ from 1 by this much (files round to about 6 digits).
+pub const QUATERNION_NORM_TOLERANCE: f64 = 1e-4;
+/// Scenes: the table's half size in x and y about the robot base (m): larger than any arm's reach.
+pub const TABLE_HALF_SIZE: f64 = 5.0;
+/// Scenes: the table's half thickness (m), below its top.
+pub const TABLE_HALF_THICKNESS: f64 = 0.05;

@@ -16,6 +16,7 @@ pub mod joint;
 pub mod kinematics;
 pub mod pinv;
 pub mod robot;
+pub mod scene;
 pub mod shape;
 pub(crate) mod trig;
 pub mod urdf;
@@ -25,6 +26,7 @@ pub use error::{IkError, KinError};
 pub use joint::{DhConvention, DhRow, Joint, JointKind, JointLimit};
 pub use kinematics::Kinematics;
 pub use robot::Robot;
+pub use scene::{Scene, SceneError};
 pub use shape::{LinkShape, Primitive};
 
 /// A rigid pose: rotation (unit quaternion) and translation, in metres.

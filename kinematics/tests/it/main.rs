@@ -8,5 +8,6 @@ mod ik;
 mod jacobian;
 mod pinv;
 mod robots;
+mod scene;
 mod strategies;
 mod urdf;
