@@ -1,0 +1,392 @@
+//! Error types: [`ProductError`] for the Gaussian product, [`DemoError`] for demonstrations.
+//!
+//! Every variant names what failed (the factor's index, the demonstration's source, the row,
+//! column, channel or object) so a caller can report it without re-deriving it.
+
+use std::fmt;
+use std::path::PathBuf;
+
+/// Which part of a factor an error is about.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Part {
+    /// The mean vector μ of a moment-form factor.
+    Mean,
+    /// The covariance matrix Σ of a moment-form factor.
+    Covariance,
+    /// The precision matrix Λ of an information-form factor.
+    Precision,
+    /// The information vector η = Λμ of an information-form factor.
+    Information,
+    /// The Jacobian of a task-space projection.
+    Jacobian,
+}
+
+impl fmt::Display for Part {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Part::Mean => "mean",
+            Part::Covariance => "covariance",
+            Part::Precision => "precision",
+            Part::Information => "information vector",
+            Part::Jacobian => "Jacobian",
+        })
+    }
+}
+
+/// Why a Gaussian product could not be formed. `factor` is the index of the offending factor in
+/// the slice given to the product.
+#[non_exhaustive]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ProductError {
+    /// The product of no factors is not a Gaussian (it would be the flat, improper density).
+    #[error("the product needs at least one factor")]
+    NoFactors,
+    /// A factor has dimension 0.
+    #[error("factor {factor}: dimension 0")]
+    ZeroDimension {
+        /// Index of the factor.
+        factor: usize,
+    },
+    /// A vector or matrix has the wrong size. `expected` is the dimension of factor 0 (or, for
+    /// factor 0, of its own mean or information vector).
+    #[error("factor {factor}: {part} is {rows}×{cols}, expected dimension {expected}")]
+    DimensionMismatch {
+        /// Index of the factor.
+        factor: usize,
+        /// Which part has the wrong size.
+        part: Part,
+        /// The dimension it should have.
+        expected: usize,
+        /// Its number of rows (a vector's length).
+        rows: usize,
+        /// Its number of columns (1 for a vector).
+        cols: usize,
+    },
+    /// An entry is NaN or infinite.
+    #[error("factor {factor}: {part} entry ({row}, {col}) is not finite ({value})")]
+    NonFinite {
+        /// Index of the factor.
+        factor: usize,
+        /// Which part holds the entry.
+        part: Part,
+        /// Row of the entry (the index, for a vector).
+        row: usize,
+        /// Column of the entry (0 for a vector).
+        col: usize,
+        /// The value itself.
+        value: f64,
+    },
+    /// A covariance or precision matrix is not symmetric (beyond
+    /// [`crate::defaults::SYMMETRY_TOLERANCE`]).
+    #[error(
+        "factor {factor}: {part} is not symmetric: entries ({row}, {col}) and ({col}, {row}) differ by {difference}"
+    )]
+    NotSymmetric {
+        /// Index of the factor.
+        factor: usize,
+        /// The covariance or the precision.
+        part: Part,
+        /// Row of the worst pair.
+        row: usize,
+        /// Column of the worst pair.
+        col: usize,
+        /// `|Aᵢⱼ − Aⱼᵢ|` of the worst pair.
+        difference: f64,
+    },
+    /// A covariance is not positive definite (its Cholesky factorisation failed).
+    #[error("factor {factor}: covariance is not positive definite")]
+    NotPositiveDefinite {
+        /// Index of the factor.
+        factor: usize,
+    },
+    /// The precision of an information-form factor has a clearly negative eigenvalue.
+    #[error(
+        "factor {factor}: precision is not positive semidefinite (smallest eigenvalue {min_eigenvalue})"
+    )]
+    NotPositiveSemidefinite {
+        /// Index of the factor.
+        factor: usize,
+        /// Its smallest eigenvalue.
+        min_eigenvalue: f64,
+    },
+    /// The summed precision Λ = Σᵢ Λᵢ is not positive definite: the factors together leave some
+    /// direction unconstrained (e.g. only rank-deficient task-space factors).
+    #[error(
+        "the summed precision of the {factors} factors is not positive definite (some direction is unconstrained)"
+    )]
+    SumNotPositiveDefinite {
+        /// Number of factors.
+        factors: usize,
+    },
+}
+
+/// Where in a demonstration a value sits: a sample index (for data given in memory) or a line of
+/// the CSV file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Location {
+    /// 0-based sample index.
+    Sample(usize),
+    /// 1-based line of the CSV file (the header is line 1).
+    Line(u64),
+}
+
+impl fmt::Display for Location {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Location::Sample(i) => write!(f, "sample {i}"),
+            Location::Line(l) => write!(f, "line {l}"),
+        }
+    }
+}
+
+/// Why a demonstration (or a set of them) cannot be read, written or used. `demo` is the
+/// demonstration's source (its file name, or the name given in memory).
+#[non_exhaustive]
+#[derive(Debug, thiserror::Error)]
+pub enum DemoError {
+    /// A file could not be read or written.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The operating system's reason.
+        source: std::io::Error,
+    },
+    /// The CSV is malformed (bad quoting, invalid UTF-8).
+    #[error("{demo}: malformed CSV: {source}")]
+    Csv {
+        /// The demonstration.
+        demo: String,
+        /// The CSV reader's reason.
+        source: csv::Error,
+    },
+    /// The objects JSON (sidecar) is malformed or has unknown fields.
+    #[error("{demo}: malformed objects JSON: {source}")]
+    Json {
+        /// The demonstration.
+        demo: String,
+        /// The JSON reader's reason.
+        source: serde_json::Error,
+    },
+    /// The first column is not `t`.
+    #[error("{demo}: the first column must be `t`, found `{found}`")]
+    MissingTimeColumn {
+        /// The demonstration.
+        demo: String,
+        /// The first header field found.
+        found: String,
+    },
+    /// There are no channel columns after `t`.
+    #[error("{demo}: no channel columns after `t`")]
+    NoChannels {
+        /// The demonstration.
+        demo: String,
+    },
+    /// A channel name is empty, `t`, starts with `obj.` (reserved for object columns) or has
+    /// surrounding whitespace; or an object name is empty or has surrounding whitespace.
+    #[error(
+        "{demo}: `{name}` cannot be a {what} name (empty, `t`, `obj.…`, or surrounding whitespace)"
+    )]
+    ReservedName {
+        /// The demonstration.
+        demo: String,
+        /// `"channel"` or `"object"`.
+        what: &'static str,
+        /// The name.
+        name: String,
+    },
+    /// Two channels have the same name.
+    #[error("{demo}: channel `{name}` appears twice")]
+    DuplicateChannel {
+        /// The demonstration.
+        demo: String,
+        /// The name.
+        name: String,
+    },
+    /// Two objects have the same name.
+    #[error("{demo}: object `{name}` appears twice")]
+    DuplicateObject {
+        /// The demonstration.
+        demo: String,
+        /// The name.
+        name: String,
+    },
+    /// Fewer than 2 samples.
+    #[error("{demo}: {got} sample(s), at least 2 are needed")]
+    TooFewSamples {
+        /// The demonstration.
+        demo: String,
+        /// Number of samples.
+        got: usize,
+    },
+    /// A row has a different number of fields than the header.
+    #[error("{demo}: {at} has {got} fields, the header has {expected}")]
+    RowLength {
+        /// The demonstration.
+        demo: String,
+        /// The row.
+        at: Location,
+        /// Fields in the header.
+        expected: usize,
+        /// Fields in the row.
+        got: usize,
+    },
+    /// A channel given in memory has a different number of samples than the time axis.
+    #[error("{demo}: channel `{channel}` has {got} samples, the time axis has {expected}")]
+    ChannelLength {
+        /// The demonstration.
+        demo: String,
+        /// The channel.
+        channel: String,
+        /// Number of time samples.
+        expected: usize,
+        /// Number of channel samples.
+        got: usize,
+    },
+    /// Channel names and channel data given in memory differ in number.
+    #[error("{demo}: {names} channel names but {channels} channels of data")]
+    ChannelCount {
+        /// The demonstration.
+        demo: String,
+        /// Number of names.
+        names: usize,
+        /// Number of data vectors.
+        channels: usize,
+    },
+    /// A field is not a number.
+    #[error("{demo}: {at}, column `{column}`: `{text}` is not a number")]
+    Parse {
+        /// The demonstration.
+        demo: String,
+        /// The row.
+        at: Location,
+        /// The column's header.
+        column: String,
+        /// The field.
+        text: String,
+    },
+    /// A time or channel value is NaN or infinite.
+    #[error("{demo}: {at}, column `{column}`: value {value} is not finite")]
+    NonFinite {
+        /// The demonstration.
+        demo: String,
+        /// The row.
+        at: Location,
+        /// `t` or the channel's name.
+        column: String,
+        /// The value.
+        value: f64,
+    },
+    /// Times do not strictly increase.
+    #[error("{demo}: {at}: time {time} does not come after the previous time {previous}")]
+    TimeNotIncreasing {
+        /// The demonstration.
+        demo: String,
+        /// The row whose time is not larger than the one before.
+        at: Location,
+        /// The previous time.
+        previous: f64,
+        /// This time.
+        time: f64,
+    },
+    /// An `obj.` column is not `obj.<name>.x`, `.y` or `.z`, or an object's axes have a gap
+    /// (`.x` and `.z` without `.y`).
+    #[error("{demo}: object column `{column}`: {reason}")]
+    ObjectColumn {
+        /// The demonstration.
+        demo: String,
+        /// The column's header.
+        column: String,
+        /// What is wrong.
+        reason: &'static str,
+    },
+    /// An object's position is empty, or a position or orientation entry is not finite, or a
+    /// quaternion has zero norm.
+    #[error("{demo}: object `{object}`: {reason}")]
+    BadObject {
+        /// The demonstration.
+        demo: String,
+        /// The object.
+        object: String,
+        /// What is wrong.
+        reason: &'static str,
+    },
+    /// Objects are given both by `obj.` columns and by a sidecar file.
+    #[error("{demo}: objects given both by `obj.` columns and by a sidecar `.objects.json`")]
+    ObjectsTwice {
+        /// The demonstration.
+        demo: String,
+    },
+    /// Objects cannot be written as `obj.` columns (more than 3 coordinates, or an orientation).
+    #[error("{demo}: object `{object}` cannot be written as columns: {reason}")]
+    ObjectNotColumnar {
+        /// The demonstration.
+        demo: String,
+        /// The object.
+        object: String,
+        /// Why.
+        reason: &'static str,
+    },
+    /// A set operation got no demonstrations.
+    #[error("no demonstrations")]
+    NoDemonstrations,
+    /// A demonstration's channels differ (in names or order) from the first demonstration's.
+    #[error("{demo}: channels {got:?} differ from {reference}'s {expected:?}")]
+    ChannelsDiffer {
+        /// The demonstration.
+        demo: String,
+        /// The demonstration compared with (the first).
+        reference: String,
+        /// The reference's channels.
+        expected: Vec<String>,
+        /// This demonstration's channels.
+        got: Vec<String>,
+    },
+    /// A demonstration lacks an object that another demonstration has.
+    #[error("{demo}: lacks object `{object}` (present in {present_in})")]
+    MissingObject {
+        /// The demonstration that lacks it.
+        demo: String,
+        /// The object.
+        object: String,
+        /// A demonstration that has it.
+        present_in: String,
+    },
+    /// An object's position has a different dimension than in the first demonstration having it.
+    #[error("{demo}: object `{object}` has a {got}-D position, {reference} has {expected}-D")]
+    ObjectDimension {
+        /// The demonstration.
+        demo: String,
+        /// The object.
+        object: String,
+        /// The demonstration compared with.
+        reference: String,
+        /// The reference's dimension.
+        expected: usize,
+        /// This demonstration's dimension.
+        got: usize,
+    },
+    /// Resampling to fewer than 2 steps.
+    #[error("cannot resample to {steps} step(s), at least 2 are needed")]
+    TooFewSteps {
+        /// The number asked for.
+        steps: usize,
+    },
+    /// The DTW reference index is not in the set.
+    #[error("DTW reference {reference} is not one of the {count} demonstrations")]
+    BadReference {
+        /// The index asked for.
+        reference: usize,
+        /// Number of demonstrations.
+        count: usize,
+    },
+    /// The DTW band is not a finite number in (0, 1].
+    #[error("DTW band {band} must be a finite fraction in (0, 1]")]
+    BadBand {
+        /// The band asked for.
+        band: f64,
+    },
+}
+
+/// Result of the demonstration functions.
+pub type Result<T, E = DemoError> = std::result::Result<T, E>;

@@ -1,0 +1,13 @@
+#![doc = include_str!("../README.md")]
+#![cfg_attr(
+    not(test),
+    deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)
+)]
+#![deny(rustdoc::broken_intra_doc_links)]
+
+pub mod defaults;
+pub mod error;
+pub mod product;
+
+pub use error::{DemoError, Location, Part, ProductError};
+pub use product::{Factor, Gaussian, Information, product, product_of};
