@@ -6,8 +6,10 @@
 #![deny(rustdoc::broken_intra_doc_links)]
 
 pub mod defaults;
+pub mod demo;
 pub mod error;
 pub mod product;
 
+pub use demo::{Demonstration, ObjectPose, Orientation, Resampled};
 pub use error::{DemoError, Location, Part, ProductError};
 pub use product::{Factor, Gaussian, Information, product, product_of};

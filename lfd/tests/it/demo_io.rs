@@ -1,0 +1,265 @@
+//! Reading and writing the demonstration CSV format; round trips.
+
+use proptest::prelude::*;
+use splice_lfd::demo::{Demonstration, ObjectPose, ObjectStorage, Orientation, io::sidecar_path};
+use splice_lfd::{DemoError, Location};
+
+use crate::scratch;
+
+fn sample() -> Demonstration {
+    Demonstration::new(
+        "sample",
+        vec![0.0, 0.1, 0.25],
+        vec!["q0".into(), "q1".into()],
+        vec![vec![0.1, -0.2, 1e-300], vec![3.5, 1e21, -0.0]],
+        vec![
+            ObjectPose::at("cup", vec![0.4, 0.1, 0.02]),
+            ObjectPose {
+                name: "bowl".into(),
+                position: vec![0.1, 0.5, 0.0],
+                orientation: Some(Orientation::Rpy([0.0, 0.0, std::f64::consts::FRAC_PI_2])),
+            },
+        ],
+    )
+    .unwrap()
+}
+
+#[test]
+fn sidecar_round_trip_through_files() {
+    let dir = scratch("sidecar_round_trip");
+    let path = dir.join("demo1.csv");
+    let demo = sample();
+    demo.write(&path, ObjectStorage::Sidecar).unwrap();
+    assert!(dir.join("demo1.objects.json").exists());
+    let back = Demonstration::read(&path).unwrap();
+    assert_eq!(back.source(), path.display().to_string());
+    assert_eq!(back.with_source("sample"), demo);
+}
+
+#[test]
+fn column_round_trip_and_stale_sidecar_removed() {
+    let dir = scratch("column_round_trip");
+    let path = dir.join("d.csv");
+    let mut objects = sample().objects().to_vec();
+    objects[1].orientation = None;
+    objects.push(ObjectPose::at("pen", vec![7.0])); // a 1-D position: obj.pen.x only
+    let demo = Demonstration::new(
+        "d",
+        sample().times().to_vec(),
+        sample().channel_names().to_vec(),
+        sample().channels().to_vec(),
+        objects,
+    )
+    .unwrap();
+    sample().write(&path, ObjectStorage::Sidecar).unwrap();
+    demo.write(&path, ObjectStorage::Columns).unwrap();
+    assert!(!sidecar_path(&path).exists(), "stale sidecar must go");
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(
+        text.starts_with("t,q0,q1,obj.cup.x,obj.cup.y,obj.cup.z,obj.bowl.x"),
+        "{text}"
+    );
+    assert_eq!(Demonstration::read(&path).unwrap().with_source("d"), demo);
+}
+
+#[test]
+fn columns_refuse_orientation_and_more_than_three_axes() {
+    let err = sample().to_csv(ObjectStorage::Columns).unwrap_err();
+    assert!(
+        matches!(&err, DemoError::ObjectNotColumnar { object, .. } if object == "bowl"),
+        "{err}"
+    );
+}
+
+#[test]
+fn byte_order_marks_are_accepted() {
+    let csv = "\u{feff}t,x\n0,1\n1,2\n";
+    let json = "\u{feff}{\"objects\": [{\"name\": \"goal\", \"position\": [0, 0]}]}";
+    let demo = Demonstration::parse("bom.csv", csv.as_bytes(), Some(json.as_bytes())).unwrap();
+    assert_eq!(demo.channel_names(), &["x".to_string()]);
+    assert_eq!(demo.object("goal").unwrap().position, vec![0.0, 0.0]);
+}
+
+#[test]
+fn object_columns_take_the_first_row_and_are_not_channels() {
+    let csv = "t, x ,obj.cup.x,obj.cup.y,y\n0,1,0.5,0.25,9\n1,2,,,8\n2,3,99,99,7\n";
+    let demo = Demonstration::parse("c.csv", csv.as_bytes(), None).unwrap();
+    assert_eq!(demo.channel_names(), &["x".to_string(), "y".to_string()]);
+    assert_eq!(demo.channel(1), &[9.0, 8.0, 7.0]);
+    assert_eq!(demo.objects(), &[ObjectPose::at("cup", vec![0.5, 0.25])]);
+}
+
+#[test]
+fn orientation_forms_in_the_sidecar() {
+    let json = r#"{"objects": [
+        {"name": "a", "position": [1, 2, 3], "orientation": {"quaternion_xyzw": [0, 0, 0, 1]}},
+        {"name": "b", "position": [1, 2, 3], "orientation": {"rpy": [0.1, 0.2, 0.3]}}]}"#;
+    let demo = Demonstration::parse("o", b"t,x\n0,0\n1,1\n", Some(json.as_bytes())).unwrap();
+    assert_eq!(
+        demo.objects()[0].orientation,
+        Some(Orientation::QuaternionXyzw([0.0, 0.0, 0.0, 1.0]))
+    );
+    assert_eq!(
+        demo.objects()[1].orientation,
+        Some(Orientation::Rpy([0.1, 0.2, 0.3]))
+    );
+}
+
+#[test]
+fn file_errors_name_the_line_and_column() {
+    let parse = |csv: &str| Demonstration::parse("f.csv", csv.as_bytes(), None).unwrap_err();
+    match parse("t,x,y\n0,1,2\n1,2\n") {
+        DemoError::RowLength {
+            demo,
+            at: Location::Line(3),
+            expected: 3,
+            got: 2,
+        } => {
+            assert_eq!(demo, "f.csv")
+        }
+        e => panic!("{e:?}"),
+    }
+    match parse("t,x,y\n0,1,2\n1,2,abc\n") {
+        DemoError::Parse {
+            at: Location::Line(3),
+            column,
+            text,
+            ..
+        } => {
+            assert_eq!((column.as_str(), text.as_str()), ("y", "abc"))
+        }
+        e => panic!("{e:?}"),
+    }
+    match parse("t,x,y\n0,1,2\n1,2,NaN\n") {
+        DemoError::NonFinite {
+            at: Location::Line(3),
+            column,
+            ..
+        } => assert_eq!(column, "y"),
+        e => panic!("{e:?}"),
+    }
+    let e = parse("t,x\n0,1\n0.5,1\n0.5,2\n");
+    assert!(
+        matches!(
+            e,
+            DemoError::TimeNotIncreasing {
+                at: Location::Line(4),
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+    assert_eq!(
+        e.to_string(),
+        "f.csv: line 4: time 0.5 does not come after the previous time 0.5"
+    );
+    assert!(
+        matches!(parse("time,x\n0,1\n1,2\n"), DemoError::MissingTimeColumn { found, .. } if found == "time")
+    );
+    assert!(matches!(parse(""), DemoError::MissingTimeColumn { .. }));
+    assert!(matches!(parse("t\n0\n1\n"), DemoError::NoChannels { .. }));
+    assert!(matches!(
+        parse("t,x\n0,1\n"),
+        DemoError::TooFewSamples { got: 1, .. }
+    ));
+    assert!(
+        matches!(parse("t,x,x\n0,1,1\n1,2,2\n"), DemoError::DuplicateChannel { name, .. } if name == "x")
+    );
+    assert!(
+        matches!(parse("t,x,obj.cup.w\n0,1,1\n1,2,2\n"), DemoError::ObjectColumn { column, .. } if column == "obj.cup.w")
+    );
+    assert!(matches!(
+        parse("t,x,obj.cup.x,obj.cup.z\n0,1,1,1\n1,2,2,2\n"),
+        DemoError::ObjectColumn { .. }
+    ));
+    assert!(matches!(
+        parse("t,x,obj.cup.x,obj.cup.x\n0,1,1,1\n1,2,2,2\n"),
+        DemoError::ObjectColumn { .. }
+    ));
+    let e = Demonstration::parse(
+        "f.csv",
+        b"t,x,obj.a.x\n0,1,1\n1,2,2\n",
+        Some(b"{\"objects\": []}"),
+    )
+    .unwrap_err();
+    assert!(matches!(e, DemoError::ObjectsTwice { .. }), "{e:?}");
+    let e = Demonstration::parse(
+        "f.csv",
+        b"t,x\n0,1\n1,2\n",
+        Some(b"{\"objects\": [{\"name\": \"a\", \"pos\": [1]}]}"),
+    )
+    .unwrap_err();
+    assert!(matches!(e, DemoError::Json { .. }), "{e:?}");
+}
+
+#[test]
+fn missing_file_is_an_io_error_naming_it() {
+    let dir = scratch("missing_file");
+    let e = Demonstration::read(dir.join("nope.csv")).unwrap_err();
+    assert!(
+        matches!(&e, DemoError::Io { path, .. } if path.ends_with("nope.csv")),
+        "{e:?}"
+    );
+}
+
+/// Random demonstrations: 1–4 channels, 2–20 samples, 0–3 objects of dimension 1–3, optional
+/// orientations; names from a small alphabet (never reserved).
+fn demo() -> impl Strategy<Value = Demonstration> {
+    (1usize..=4, 2usize..=20, 0usize..=3).prop_flat_map(|(c, n, o)| {
+        (
+            -1e3..1e3f64,
+            proptest::collection::vec(1e-6..10.0f64, n - 1),
+            proptest::collection::vec(proptest::collection::vec(-1e6..1e6f64, n), c),
+            proptest::collection::vec(
+                (
+                    proptest::collection::vec(-10.0..10.0f64, 1..=3),
+                    proptest::option::of(proptest::array::uniform4(-1.0..1.0f64)),
+                    proptest::option::of(proptest::array::uniform3(-3.0..3.0f64)),
+                ),
+                o,
+            ),
+        )
+            .prop_map(move |(t0, dts, channels, objects)| {
+                let mut times = vec![t0];
+                for dt in dts {
+                    times.push(times[times.len() - 1] + dt);
+                }
+                let names = (0..c).map(|k| format!("ch {k}")).collect();
+                let objects = objects
+                    .into_iter()
+                    .enumerate()
+                    .map(|(k, (position, quat, rpy))| ObjectPose {
+                        name: format!("obj{k}"),
+                        position,
+                        orientation: match (quat, rpy) {
+                            (Some(q), _) if q.iter().any(|v| *v != 0.0) => {
+                                Some(Orientation::QuaternionXyzw(q))
+                            }
+                            (_, Some(r)) => Some(Orientation::Rpy(r)),
+                            _ => None,
+                        },
+                    })
+                    .collect();
+                Demonstration::new("random", times, names, channels, objects)
+            })
+            .prop_filter_map("times collided", Result::ok)
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(128))]
+
+    #[test]
+    fn random_demo_round_trips_in_memory(demo in demo()) {
+        let (csv, sidecar) = demo.to_csv(ObjectStorage::Sidecar).unwrap();
+        let back = Demonstration::parse("random", csv.as_bytes(), sidecar.as_deref().map(str::as_bytes)).unwrap();
+        prop_assert_eq!(back, demo.clone());
+        // without orientations the objects also round-trip as columns
+        if demo.objects().iter().all(|o| o.orientation.is_none()) {
+            let (csv, sidecar) = demo.to_csv(ObjectStorage::Columns).unwrap();
+            prop_assert!(sidecar.is_none());
+            let back = Demonstration::parse("random", csv.as_bytes(), None).unwrap();
+            prop_assert_eq!(back, demo);
+        }
+    }
+}
