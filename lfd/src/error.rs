@@ -109,6 +109,21 @@ pub enum ProductError {
         /// Its smallest eigenvalue.
         min_eigenvalue: f64,
     },
+    /// A factor's precision or information vector is not representable: a covariance so close to
+    /// singular (or entries so large) that its inverse overflows.
+    #[error(
+        "factor {factor}: its precision or information vector overflows (covariance too close to singular?)"
+    )]
+    Overflow {
+        /// Index of the factor.
+        factor: usize,
+    },
+    /// The summed information form, or the product solved from it, overflows.
+    #[error("the product of the {factors} factors overflows")]
+    ProductOverflow {
+        /// Number of factors.
+        factors: usize,
+    },
     /// The summed precision Λ = Σᵢ Λᵢ is not positive definite: the factors together leave some
     /// direction unconstrained (e.g. only rank-deficient task-space factors).
     #[error(

@@ -148,6 +148,9 @@ impl Information {
         let weighted = chol.solve(jacobian); // (Σ^x)⁻¹ J, m × n
         let precision = symmetrise(jacobian.transpose() * &weighted);
         let info = weighted.transpose() * &task.mean; // Jᵀ (Σ^x)⁻¹ Δx
+        if !all_finite(&precision, &info) {
+            return Err(ProductError::Overflow { factor: 0 });
+        }
         Ok(Self { precision, info })
     }
 
@@ -207,7 +210,9 @@ impl FactorRef<'_> {
 ///   compared with factor 0's mean);
 /// - [`ProductError::NonFinite`] naming the factor, mean or covariance, and the entry;
 /// - [`ProductError::NotSymmetric`], [`ProductError::NotPositiveDefinite`] for a covariance;
-/// - [`ProductError::SumNotPositiveDefinite`] if the summed precision is numerically singular.
+/// - [`ProductError::Overflow`] if a factor's inverse is not representable;
+/// - [`ProductError::SumNotPositiveDefinite`] if the summed precision is numerically singular,
+///   [`ProductError::ProductOverflow`] if the sum or its solution overflows.
 ///
 /// # Examples
 /// ```
@@ -266,8 +271,16 @@ fn information_sum(factors: &[FactorRef<'_>]) -> Result<Information> {
             FactorRef::Moments(g) => moments_to_information(index, g, n)?,
             FactorRef::Information(i) => checked_information(index, i, n)?,
         };
+        if !all_finite(&part.precision, &part.info) {
+            return Err(ProductError::Overflow { factor: index });
+        }
         precision += part.precision;
         info += part.info;
+    }
+    if !all_finite(&precision, &info) {
+        return Err(ProductError::ProductOverflow {
+            factors: factors.len(),
+        });
     }
     Ok(Information {
         precision: symmetrise(precision),
@@ -288,7 +301,14 @@ fn solve(sum: Information, factors: usize) -> Result<Gaussian> {
     }
     let mean = chol.solve(&sum.info);
     let cov = symmetrise(chol.inverse());
+    if !all_finite(&cov, &mean) {
+        return Err(ProductError::ProductOverflow { factors });
+    }
     Ok(Gaussian { mean, cov })
+}
+
+fn all_finite(m: &DMatrix<f64>, v: &DVector<f64>) -> bool {
+    m.iter().chain(v.iter()).all(|x| x.is_finite())
 }
 
 fn moments_to_information(factor: usize, g: &Gaussian, n: usize) -> Result<Information> {

@@ -262,4 +262,37 @@ proptest! {
             prop_assert_eq!(back, demo);
         }
     }
+
+    /// Written to files and read back (sidecar for every demo, columns where possible).
+    #[test]
+    fn random_demo_round_trips_through_files(demo in demo()) {
+        let dir = scratch("proptest_files");
+        let path = dir.join("random.csv");
+        demo.write(&path, ObjectStorage::Sidecar).unwrap();
+        prop_assert_eq!(Demonstration::read(&path).unwrap().with_source("random"), demo.clone());
+        if demo.objects().iter().all(|o| o.orientation.is_none()) {
+            demo.write(&path, ObjectStorage::Columns).unwrap();
+            prop_assert_eq!(Demonstration::read(&path).unwrap().with_source("random"), demo);
+        }
+    }
+
+    /// Arbitrary bytes (the `demo_parse` fuzz target of STYLE.md G10 as a proptest): an error or
+    /// a valid demonstration, never a panic.
+    #[test]
+    fn arbitrary_input_never_panics(
+        csv in proptest::collection::vec(
+            prop_oneof![
+                Just(b't'), Just(b','), Just(b'\n'), Just(b'.'), Just(b'0'), Just(b'1'),
+                Just(b'x'), Just(b'-'), Just(b'"'), Just(b' '), any::<u8>(),
+            ],
+            0..80,
+        ),
+        prefix in prop_oneof![Just(&b"t,x,obj.a.x\n"[..]), Just(&b""[..]), Just(&b"\xEF\xBB\xBFt,"[..])],
+        sidecar in proptest::option::of(proptest::collection::vec(any::<u8>(), 0..40)),
+    ) {
+        let bytes = [prefix, &csv[..]].concat();
+        if let Ok(d) = Demonstration::parse("fuzz", &bytes, sidecar.as_deref()) {
+            prop_assert!(d.len() >= 2 && d.duration() > 0.0);
+        }
+    }
 }

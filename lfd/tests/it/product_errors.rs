@@ -147,3 +147,72 @@ fn jacobian_with_wrong_rows_is_named() {
         }
     );
 }
+
+#[test]
+fn overflow_names_the_factor() {
+    let tiny = Gaussian::new(dvector![1.0], dmatrix![1e-320]);
+    assert_eq!(
+        product(&[unit(1), tiny]).unwrap_err(),
+        ProductError::Overflow { factor: 1 }
+    );
+}
+
+/// Arbitrary factors, including NaN, ±∞, huge, tiny, asymmetric and indefinite entries (the
+/// `gaussian_fuse` fuzz target of STYLE.md G4 as a proptest): never a panic; `Ok` only with a
+/// finite symmetric covariance that is below every moment-form factor's in the Loewner order.
+mod arbitrary {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn entry() -> impl Strategy<Value = f64> {
+        prop_oneof![
+            24 => -10.0..10.0f64,
+            1 => Just(f64::NAN),
+            1 => Just(f64::INFINITY),
+            1 => prop_oneof![Just(1e300), Just(-1e300), Just(1e-300), Just(0.0)],
+        ]
+    }
+
+    fn vector(n: usize) -> impl Strategy<Value = DVector<f64>> {
+        proptest::collection::vec(entry(), n).prop_map(DVector::from_vec)
+    }
+
+    /// Mostly SPD (A·Aᵀ), sometimes garbage (NaN, ∞, overflow, singular).
+    fn gram(n: usize) -> impl Strategy<Value = DMatrix<f64>> {
+        proptest::collection::vec(entry(), n * n).prop_map(move |v| {
+            let a = DMatrix::from_vec(n, n, v);
+            &a * a.transpose()
+        })
+    }
+
+    fn raw(n: usize) -> impl Strategy<Value = DMatrix<f64>> {
+        proptest::collection::vec(entry(), n * n).prop_map(move |v| DMatrix::from_vec(n, n, v))
+    }
+
+    fn factor(n: usize) -> impl Strategy<Value = Factor> {
+        prop_oneof![
+            (vector(n), gram(n)).prop_map(|(m, c)| Factor::Moments(Gaussian::new(m, c))),
+            (vector(n), raw(n)).prop_map(|(m, c)| Factor::Moments(Gaussian::new(m, c))),
+            (vector(n), gram(n)).prop_map(|(i, p)| Factor::Information(Information::new(p, i))),
+        ]
+    }
+
+    proptest! {
+        #[test]
+        fn never_panics_and_ok_is_sound(
+            fs in (1usize..=4).prop_flat_map(|n| proptest::collection::vec(
+                prop_oneof![4 => factor(n), 1 => factor(n + 1)], 0..=4))
+        ) {
+            if let Ok(p) = product_of(&fs) {
+                prop_assert!(p.mean.iter().chain(p.cov.iter()).all(|v| v.is_finite()));
+                prop_assert!((&p.cov - p.cov.transpose()).amax() == 0.0);
+                for f in &fs {
+                    if let Factor::Moments(g) = f {
+                        let min = (&g.cov - &p.cov).symmetric_eigenvalues().min();
+                        prop_assert!(min >= -1e-8 * g.cov.amax().max(p.cov.amax()), "{min}");
+                    }
+                }
+            }
+        }
+    }
+}
