@@ -311,6 +311,20 @@ impl Demonstration {
     }
 }
 
+/// Reads several demonstrations ([`Demonstration::read`]) and checks them as a set
+/// ([`super::validate_set`]): the usual start of learning.
+///
+/// # Errors
+/// The first error of any file, then the errors of [`super::validate_set`].
+pub fn read_set<P: AsRef<Path>>(paths: &[P]) -> Result<Vec<Demonstration>> {
+    let demos = paths
+        .iter()
+        .map(Demonstration::read)
+        .collect::<Result<Vec<_>>>()?;
+    super::validate_set(&demos)?;
+    Ok(demos)
+}
+
 fn write_atomically(path: &Path, text: &str) -> Result<()> {
     let mut tmp = path.as_os_str().to_owned();
     tmp.push(".tmp");

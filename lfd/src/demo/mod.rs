@@ -41,7 +41,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::{DemoError, Location, Result};
 
 pub use align::{Alignment, DtwParams, Warp};
-pub use io::ObjectStorage;
+pub use io::{ObjectStorage, read_set};
 pub use resample::{Prepared, Resampled, prepare};
 
 /// An object's orientation at the start of a demonstration.
@@ -194,6 +194,16 @@ impl Demonstration {
                     });
                 }
             }
+        }
+        // Finite times can still span more than f64 holds; normalising by it would give NaN.
+        let duration = self.duration();
+        if !duration.is_finite() {
+            return Err(DemoError::NonFinite {
+                demo: demo(),
+                at: locate(n - 1),
+                column: "t (duration)".into(),
+                value: duration,
+            });
         }
         validate_objects(&self.source, &self.objects)
     }

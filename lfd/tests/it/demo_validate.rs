@@ -174,3 +174,40 @@ fn set_error_says_which_demo_lacks_which_object() {
     );
     validate_set(&[a, b]).unwrap();
 }
+
+#[test]
+fn a_duration_beyond_f64_is_rejected() {
+    let e = Demonstration::new(
+        "huge",
+        vec![-1e308, 1e308],
+        vec!["x".into()],
+        vec![vec![0.0, 1.0]],
+        vec![],
+    )
+    .unwrap_err();
+    assert!(
+        matches!(
+            e,
+            DemoError::NonFinite {
+                at: Location::Sample(1),
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+}
+
+#[test]
+fn read_set_names_the_file_that_lacks_an_object() {
+    let dir = crate::scratch("read_set");
+    let a = demo("a", &["x"], vec![ObjectPose::at("cup", vec![0.0, 0.0])]);
+    let b = demo("b", &["x"], vec![]);
+    a.write(dir.join("a.csv"), Default::default()).unwrap();
+    b.write(dir.join("b.csv"), Default::default()).unwrap();
+    let e = splice_lfd::demo::read_set(&[dir.join("a.csv"), dir.join("b.csv")]).unwrap_err();
+    assert!(
+        matches!(&e, DemoError::MissingObject { demo, object, .. }
+        if demo.ends_with("b.csv") && object == "cup"),
+        "{e:?}"
+    );
+}

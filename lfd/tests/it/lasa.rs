@@ -1,7 +1,7 @@
 //! Two real LASA handwriting demonstrations (`tests/data/README.md`): read, validate, resample,
 //! align.
 
-use splice_lfd::demo::{Alignment, Demonstration, DtwParams, prepare, validate_set};
+use splice_lfd::demo::{Alignment, DtwParams, prepare, read_set};
 
 use crate::data;
 
@@ -15,10 +15,7 @@ fn mean_distance(a: &[Vec<f64>], b: &[Vec<f64>]) -> f64 {
 
 #[test]
 fn two_lasa_angle_demos() {
-    let demos: Vec<Demonstration> = (0..2)
-        .map(|k| Demonstration::read(data(&format!("lasa_angle_{k}.csv"))).unwrap())
-        .collect();
-    validate_set(&demos).unwrap();
+    let demos = read_set(&[data("lasa_angle_0.csv"), data("lasa_angle_1.csv")]).unwrap();
     for d in &demos {
         assert_eq!(d.len(), 201);
         assert_eq!(d.channel_names(), &["x".to_string(), "y".to_string()]);
