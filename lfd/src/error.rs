@@ -124,7 +124,7 @@ pub enum ProductError {
         /// Number of factors.
         factors: usize,
     },
-    /// The summed precision Λ = Σᵢ Λᵢ is not positive definite: the factors together leave some
+    /// The summed precision Λ = ∑ᵢ Λᵢ is not positive definite: the factors together leave some
     /// direction unconstrained (e.g. only rank-deficient task-space factors).
     #[error(
         "the summed precision of the {factors} factors is not positive definite (some direction is unconstrained)"

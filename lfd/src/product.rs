@@ -3,8 +3,8 @@
 //! For factors N(μᵢ, Σᵢ), i = 1..K, the product is, up to a scale factor, the Gaussian
 //!
 //! ```text
-//! Λ = Σᵢ Σᵢ⁻¹          (precisions add)
-//! η = Σᵢ Σᵢ⁻¹ μᵢ       (information vectors add)
+//! Λ = ∑ᵢ Σᵢ⁻¹          (precisions add; ∑ is a sum, Σᵢ a covariance)
+//! η = ∑ᵢ Σᵢ⁻¹ μᵢ       (information vectors add)
 //! Σ = Λ⁻¹,  μ = Λ⁻¹ η
 //! ```
 //!
@@ -245,7 +245,7 @@ pub fn product_of(factors: &[Factor]) -> Result<Gaussian> {
     solve(sum, factors.len())
 }
 
-/// The summed information form (Λ = Σᵢ Λᵢ, η = Σᵢ ηᵢ) of the factors, before solving; Λ is only
+/// The summed information form (Λ = ∑ᵢ Λᵢ, η = ∑ᵢ ηᵢ) of the factors, before solving; Λ is only
 /// guaranteed positive semidefinite. [`Information::to_gaussian`] turns it into moments.
 ///
 /// # Errors
