@@ -82,7 +82,9 @@ impl Gaussian {
 }
 
 /// A Gaussian in information (canonical) form: precision Λ and information vector η = Λμ.
-/// Λ may be only positive semidefinite, as for a task-space estimate seen in joint space.
+/// Λ may be only positive semidefinite, as for a task-space estimate seen in joint space; η should
+/// then lie in Λ's range (as `Jᵀ(Σ^x)⁻¹Δx` does), which is not checked: a component outside it
+/// would pull along a direction the factor claims to know nothing about.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Information {
     /// Precision Λ (n × n, symmetric positive semidefinite).

@@ -41,7 +41,7 @@ fn sampled(name: &str, n: usize, duration: f64, w: &dyn Fn(f64) -> f64) -> Demon
     .unwrap()
 }
 
-/// RMS over steps of the z-free per-channel error relative to each channel's range.
+/// RMS over steps and channels of the error relative to each channel's range.
 fn relative_rms(a: &[Vec<f64>], b: &[Vec<f64>]) -> f64 {
     let mut total = 0.0;
     for (ca, cb) in a.iter().zip(b) {
