@@ -2,6 +2,7 @@
 
 use faer::MatRef;
 
+use crate::defaults;
 use crate::error::{GpError, Result};
 
 /// Checks training inputs and targets: non-empty, same length, all finite.
@@ -24,22 +25,50 @@ pub(crate) fn validate_xy(x: MatRef<'_, f64>, y: &[f64]) -> Result<()> {
         });
     }
     validate_x(x, "x")?;
-    if let Some(index) = y.iter().position(|v| !v.is_finite()) {
-        return Err(GpError::NonFinite { what: "y", index });
+    for (index, &v) in y.iter().enumerate() {
+        check_value(v, "y", index)?;
     }
     Ok(())
 }
 
-/// Checks that every entry of `x` is finite; the error names the row.
+/// Checks that every entry of `x` is finite and not too large; the error names the row.
 pub(crate) fn validate_x(x: MatRef<'_, f64>, what: &'static str) -> Result<()> {
     for i in 0..x.nrows() {
         for j in 0..x.ncols() {
-            if !x[(i, j)].is_finite() {
-                return Err(GpError::NonFinite { what, index: i });
-            }
+            check_value(x[(i, j)], what, i)?;
         }
     }
     Ok(())
+}
+
+/// One data value: finite, and small enough to be squared and summed
+/// ([`defaults::MAX_ABS_VALUE`]); a cheap check that names the value, before any arithmetic
+/// could turn it into an infinite variance or a likelihood of −inf.
+pub(crate) fn check_value(v: f64, what: &'static str, index: usize) -> Result<()> {
+    if !v.is_finite() {
+        return Err(GpError::NonFinite { what, index });
+    }
+    if v.abs() > defaults::MAX_ABS_VALUE {
+        return Err(GpError::ValueTooLarge {
+            what,
+            index,
+            value: v,
+            max: defaults::MAX_ABS_VALUE,
+        });
+    }
+    Ok(())
+}
+
+/// The backstop after a fit or a prediction: every value of `values` must be finite.
+pub(crate) fn check_result(values: &[f64], quantity: &'static str) -> Result<()> {
+    match values.iter().position(|v| !v.is_finite()) {
+        Some(index) => Err(GpError::NonFiniteResult {
+            quantity,
+            index,
+            value: values[index],
+        }),
+        None => Ok(()),
+    }
 }
 
 /// Checks a per-point noise vector: right length, positive, finite.

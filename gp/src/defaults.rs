@@ -22,6 +22,22 @@ pub const LENGTH_SCALE_START: f64 = 0.1;
 pub const NOISE_VARIANCE_START: f64 = 0.1;
 /// Random restarts of the default model, in addition to the documented start.
 pub const RESTARTS: usize = 3;
+/// Most random restarts one fit accepts; more is [`crate::GpError::TooManyRestarts`].
+///
+/// Every restart is a full optimisation (up to [`MAX_EVAL`] likelihood evaluations, each
+/// O(N³) dense or O(N) state-space), and the report keeps one record per restart: ten thousand
+/// already take minutes on a few hundred points, while the best LML stops improving after a
+/// few dozen starts on the project's data. The limit turns a mistyped count (10¹²) into an
+/// immediate error instead of hours of work or an out-of-memory abort.
+pub const MAX_RESTARTS: usize = 10_000;
+/// Largest magnitude of a data value (x, y, test inputs) a fit or prediction accepts; larger is
+/// [`crate::GpError::ValueTooLarge`].
+///
+/// The kernel squares differences of inputs and the likelihood squares targets and sums the
+/// squares over all points; f64 overflows above ≈ 1.8e308, so values beyond ≈ 1.3e154 cannot be
+/// squared at all, and 1e150 leaves headroom for sums over up to 10⁸ points and for the
+/// data-scaled bounds (1e5 × the data variance).
+pub const MAX_ABS_VALUE: f64 = 1e150;
 /// Seed of the restart sampler.
 pub const SEED: u64 = 0;
 

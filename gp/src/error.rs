@@ -31,6 +31,48 @@ pub enum GpError {
         /// Row (for `x`), element (for vectors) or hyperparameter index.
         index: usize,
     },
+    /// A data value too large for the kernel and likelihood arithmetic (see
+    /// [`crate::defaults::MAX_ABS_VALUE`]), found before any computation.
+    #[error(
+        "{what} value {value:e} at index {index} is too large: values above {max:e} overflow f64 \
+         when squared or summed in the kernel and likelihood; rescale {what} (e.g. standardise it, \
+         or change its units)"
+    )]
+    ValueTooLarge {
+        /// Which input (`x`, `y`, `test inputs`).
+        what: &'static str,
+        /// Row (for `x`) or element (for `y`).
+        index: usize,
+        /// The value found.
+        value: f64,
+        /// The largest magnitude accepted.
+        max: f64,
+    },
+    /// A fit or a prediction produced a NaN or an infinite value: the backstop behind the
+    /// up-front data checks, so that no non-finite number is ever returned as a result.
+    #[error(
+        "{quantity} at index {index} is not finite ({value}): the data's scale overflows f64 \
+         arithmetic in the kernel or the likelihood; rescale x and y (e.g. standardise them)"
+    )]
+    NonFiniteResult {
+        /// Which result (`log marginal likelihood`, `hyperparameter`, `predictive mean`, ...).
+        quantity: &'static str,
+        /// Hyperparameter index in theta, test-input index, or 0 for a scalar.
+        index: usize,
+        /// The value produced.
+        value: f64,
+    },
+    /// More random restarts than [`crate::defaults::MAX_RESTARTS`].
+    #[error(
+        "{requested} random restarts requested, at most {max} are allowed: each restart is a \
+         full optimisation of up to a few hundred likelihood evaluations; use fewer restarts"
+    )]
+    TooManyRestarts {
+        /// The count asked for.
+        requested: usize,
+        /// The documented maximum.
+        max: usize,
+    },
     /// A noise variance that is not a positive finite number.
     #[error("noise variance at index {index} must be positive and finite, got {value}")]
     InvalidNoise {
@@ -79,7 +121,10 @@ pub enum GpError {
     },
     /// Every optimiser start failed (all evaluations were bad values).
     #[error(
-        "hyperparameter optimisation failed after {iterations} iterations (last value {last_value})"
+        "hyperparameter optimisation failed: the log marginal likelihood was {last_value} at every \
+         start (best start: {iterations} iterations); the kernel matrix could not be factorised at \
+         any hyperparameters tried: check the data's scale (rescale y, e.g. standardise it) and \
+         the bounds"
     )]
     OptimizerFailed {
         /// Iterations of the best attempt.

@@ -2,7 +2,7 @@
 
 use faer::{Mat, MatRef};
 
-use crate::data::{validate_noise, validate_x, validate_xy};
+use crate::data::{check_result, validate_noise, validate_x, validate_xy};
 use crate::defaults;
 use crate::error::{GpError, Result};
 use crate::grouped::GroupedData;
@@ -247,10 +247,13 @@ impl<K: Kernel> GpParams<K> {
     /// Inside the optimiser a failed Cholesky scores −LML = +inf (a bad step, not an abort).
     ///
     /// # Errors
-    /// [`GpError::EmptyData`], [`GpError::DimensionMismatch`], [`GpError::NonFinite`] (with the
-    /// row of `x` or index of `y`), [`GpError::InvalidNoise`], [`GpError::InvalidHyperparameter`]
-    /// (noise bounds), [`GpError::InfiniteBoundsWithRestarts`], [`GpError::ReductionUnsupported`],
-    /// [`GpError::OptimizerFailed`], [`GpError::NotPositiveDefinite`].
+    /// [`GpError::EmptyData`], [`GpError::DimensionMismatch`], [`GpError::NonFinite`] and
+    /// [`GpError::ValueTooLarge`] (with the row of `x` or index of `y`),
+    /// [`GpError::InvalidNoise`], [`GpError::InvalidHyperparameter`] (noise bounds),
+    /// [`GpError::InfiniteBoundsWithRestarts`], [`GpError::TooManyRestarts`],
+    /// [`GpError::ReductionUnsupported`], [`GpError::OptimizerFailed`],
+    /// [`GpError::NotPositiveDefinite`], and [`GpError::NonFiniteResult`] if the fitted LML or a
+    /// hyperparameter is not finite.
     ///
     /// # References
     /// Rasmussen & Williams, GPML Alg. 2.1 and eq. 5.9.
@@ -337,6 +340,9 @@ impl<K: Kernel> GpParams<K> {
             sigma2 = theta[nk].exp();
         }
         let eval = system.evaluate(&kernel, sigma2, true, noise_free, Some(&self.jitter))?;
+        check_result(&[eval.lml], "log marginal likelihood")?;
+        let natural: Vec<f64> = theta.iter().map(|t| t.exp()).collect();
+        check_result(&natural, "hyperparameter (theta order)")?;
         let noise = match &self.noise {
             Noise::Homoscedastic { bounds, .. } => Noise::Homoscedastic {
                 variance: sigma2,
@@ -496,7 +502,9 @@ pub trait Regressor {
     /// Predictive marginals at the rows of `x`.
     ///
     /// # Errors
-    /// [`GpError::DimensionMismatch`] (columns of `x`), [`GpError::NonFinite`].
+    /// [`GpError::DimensionMismatch`] (columns of `x`), [`GpError::NonFinite`] and
+    /// [`GpError::ValueTooLarge`] (a test input), [`GpError::NonFiniteResult`] (a mean or
+    /// variance that is not finite: never returned as a number).
     fn predict(&self, x: MatRef<'_, f64>) -> Result<Prediction>;
     /// The log marginal likelihood of the training data at the fitted hyperparameters.
     fn log_marginal_likelihood(&self) -> f64;
@@ -628,7 +636,8 @@ impl<K: Kernel> ExactGp<K> {
     /// Predictive marginals; see [`Regressor::predict`].
     ///
     /// # Errors
-    /// [`GpError::DimensionMismatch`], [`GpError::NonFinite`].
+    /// [`GpError::DimensionMismatch`], [`GpError::NonFinite`], [`GpError::ValueTooLarge`],
+    /// [`GpError::NonFiniteResult`].
     pub fn predict(&self, x: MatRef<'_, f64>) -> Result<Prediction> {
         let xs = self.test_points(x)?;
         let (l, alpha) = match &self.factor {
@@ -650,6 +659,8 @@ impl<K: Kernel> ExactGp<K> {
             let vv: f64 = (0..m).map(|i| v[(i, j)].powi(2)).sum();
             latent_var.push((kdiag[j] - vv).max(0.0));
         }
+        check_result(&mean, "predictive mean")?;
+        check_result(&latent_var, "predictive variance")?;
         let noise_var = vec![self.noise.variance().unwrap_or(0.0); q];
         Ok(Prediction {
             mean,
@@ -661,7 +672,8 @@ impl<K: Kernel> ExactGp<K> {
     /// Full posterior covariance of the latent function at the rows of `x`.
     ///
     /// # Errors
-    /// [`GpError::DimensionMismatch`], [`GpError::NonFinite`].
+    /// [`GpError::DimensionMismatch`], [`GpError::NonFinite`], [`GpError::ValueTooLarge`],
+    /// [`GpError::NonFiniteResult`].
     pub fn predict_cov(&self, x: MatRef<'_, f64>) -> Result<Mat<f64>> {
         let xs = self.test_points(x)?;
         let dense;
@@ -678,9 +690,12 @@ impl<K: Kernel> ExactGp<K> {
         let (_, v) = self.v_matrix(l, &xs);
         let kss = self.kernel.gram_points(&xs);
         let vtv = v.transpose() * &v;
-        Ok(Mat::from_fn(xs.len(), xs.len(), |i, j| {
-            kss[(i, j)] - vtv[(i, j)]
-        }))
+        let q = xs.len();
+        let entries: Vec<f64> = (0..q * q)
+            .map(|k| kss[(k % q, k / q)] - vtv[(k % q, k / q)])
+            .collect();
+        check_result(&entries, "predictive covariance (column-major entry)")?;
+        Ok(Mat::from_fn(q, q, |i, j| entries[i + j * q]))
     }
 
     /// The jitter policy the model was fitted with.

@@ -224,7 +224,7 @@ pub(crate) fn fit<B: LengthScaleKernel>(
         converged,
         homoscedastic_lml: g1.log_marginal_likelihood() - ln_scale,
     };
-    Ok(HeteroGp {
+    let model = HeteroGp {
         mean_gp,
         noise_gp,
         homoscedastic: g1,
@@ -233,5 +233,35 @@ pub(crate) fn fit<B: LengthScaleKernel>(
         log_noise_bounds: log_bounds,
         n_points: n,
         em,
-    })
+    };
+    // the backstop: the exact GPs check their own results, the mapping to original units here
+    let signal = model.mean_gp.kernel().k1.value() * y_scale * y_scale;
+    for (quantity, value) in [
+        ("standardisation scale (sd of y)", y_scale),
+        ("signal variance (original units)", signal),
+        (
+            "log marginal likelihood (original units)",
+            model.log_marginal_likelihood(),
+        ),
+        (
+            "homoscedastic start log marginal likelihood (original units)",
+            model.em.homoscedastic_lml,
+        ),
+    ] {
+        finite(quantity, value)?;
+    }
+    Ok(model)
+}
+
+/// A result that must be finite, else [`GpError::NonFiniteResult`](splice_gp::GpError).
+pub(crate) fn finite(quantity: &'static str, value: f64) -> splice_gp::Result<()> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(splice_gp::GpError::NonFiniteResult {
+            quantity,
+            index: 0,
+            value,
+        })
+    }
 }

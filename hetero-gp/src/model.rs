@@ -2,7 +2,7 @@
 
 use faer::{Mat, MatRef};
 use splice_gp::{
-    ExactGp, LengthScaleKernel, PaperKernel, Prediction, Regressor, SquaredExponential,
+    ExactGp, GpError, LengthScaleKernel, PaperKernel, Prediction, Regressor, SquaredExponential,
 };
 
 use crate::estimator::Estimator;
@@ -117,12 +117,14 @@ impl<B: LengthScaleKernel> HeteroGp<B> {
     /// variance of a new observation is [`Prediction::total_var`].
     ///
     /// # Errors
-    /// [`splice_gp::GpError::DimensionMismatch`], [`splice_gp::GpError::NonFinite`].
+    /// [`splice_gp::GpError::DimensionMismatch`], [`splice_gp::GpError::NonFinite`],
+    /// [`splice_gp::GpError::ValueTooLarge`], and [`splice_gp::GpError::NonFiniteResult`] for a
+    /// mean or variance that is not finite (never returned as a number).
     pub fn predict(&self, x: MatRef<'_, f64>) -> splice_gp::Result<Prediction> {
         let p = self.mean_gp.predict(x)?;
         let noise_var = self.noise_variance(x)?;
         let s2 = self.y_scale * self.y_scale;
-        Ok(Prediction {
+        let p = Prediction {
             mean: p
                 .mean
                 .iter()
@@ -130,7 +132,21 @@ impl<B: LengthScaleKernel> HeteroGp<B> {
                 .collect(),
             latent_var: p.latent_var.iter().map(|v| s2 * v).collect(),
             noise_var,
-        })
+        };
+        for (quantity, values) in [
+            ("predictive mean (original units)", &p.mean),
+            ("predictive latent variance (original units)", &p.latent_var),
+            ("predictive noise variance (original units)", &p.noise_var),
+        ] {
+            if let Some(index) = values.iter().position(|v| !v.is_finite()) {
+                return Err(GpError::NonFiniteResult {
+                    quantity,
+                    index,
+                    value: values[index],
+                });
+            }
+        }
+        Ok(p)
     }
 
     /// Full posterior covariance of the latent function at the rows of `x`, original units.

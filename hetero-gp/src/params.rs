@@ -181,7 +181,9 @@ impl HeteroParams {
     /// # Errors
     /// [`HeteroError::InvalidParameter`], [`HeteroError::TooFewDistinctInputs`],
     /// [`HeteroError::TooFewReplicates`] (replicate estimator), and the exact GPs' errors
-    /// (NaN/inf, empty or mismatched data, not positive definite) as [`HeteroError::Gp`].
+    /// (NaN/inf or too large values, empty or mismatched data, not positive definite, too many
+    /// restarts, a non-finite LML or hyperparameter of G1, G2, G3 or of the model in original
+    /// units) as [`HeteroError::Gp`].
     pub fn fit<B: LengthScaleKernel>(&self, x: MatRef<'_, f64>, y: &[f64]) -> Result<HeteroGp<B>> {
         crate::fit::fit(self, x, y)
     }

@@ -5,6 +5,7 @@ use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 
 use super::{Objective, OptResult, Optimizer};
+use crate::defaults;
 use crate::error::{GpError, Result};
 
 /// One start of the optimiser, reported in terms of the log marginal likelihood.
@@ -62,13 +63,20 @@ impl OptimizationReport {
     }
 }
 
-/// Draws `n` starts uniformly in the log-space box (seeded), after the given `x0`.
+/// Draws `n` starts uniformly in the log-space box (seeded), after the given `x0`; at most
+/// [`defaults::MAX_RESTARTS`] (checked before anything is allocated).
 pub(crate) fn draw_starts(
     x0: &[f64],
     bounds: &[(f64, f64)],
     n: usize,
     seed: u64,
 ) -> Result<Vec<Vec<f64>>> {
+    if n > defaults::MAX_RESTARTS {
+        return Err(GpError::TooManyRestarts {
+            requested: n,
+            max: defaults::MAX_RESTARTS,
+        });
+    }
     let mut starts = vec![x0.to_vec()];
     if n == 0 {
         return Ok(starts);
@@ -141,4 +149,29 @@ pub(crate) fn optimize_with_restarts(
         });
     }
     Ok(OptimizationReport { best, restarts })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The documented maximum is accepted, one more is not, and the seeded draws are a prefix
+    /// of each other (what keeps results bit-identical for normal counts).
+    #[test]
+    fn restart_count_limit_and_prefix_draws() {
+        let bounds = [(-1.0, 1.0), (0.0, 2.0)];
+        let all = draw_starts(&[0.0, 1.0], &bounds, defaults::MAX_RESTARTS, 3).unwrap();
+        assert_eq!(all.len(), defaults::MAX_RESTARTS + 1);
+        let few = draw_starts(&[0.0, 1.0], &bounds, 4, 3).unwrap();
+        assert_eq!(few[..], all[..5]);
+        for n in [defaults::MAX_RESTARTS + 1, usize::MAX] {
+            assert_eq!(
+                draw_starts(&[0.0, 1.0], &bounds, n, 3),
+                Err(GpError::TooManyRestarts {
+                    requested: n,
+                    max: defaults::MAX_RESTARTS
+                })
+            );
+        }
+    }
 }

@@ -6,7 +6,7 @@ use super::filter::{self, Event};
 use super::lml::Problem;
 use super::model::{M32, M52, MaternOrder};
 use super::params::Layout;
-use crate::data::validate_x;
+use crate::data::{check_result, check_value, validate_x};
 use crate::error::{GpError, Result};
 use crate::gpr::{FitReport, Noise, Prediction, Regressor};
 use crate::hyperparameter::check_theta;
@@ -122,14 +122,12 @@ impl StateSpaceGp {
     /// training inputs).
     ///
     /// # Errors
-    /// [`GpError::NonFinite`] (index of the test input), [`GpError::NotPositiveDefinite`]
-    /// (a numerically singular predicted covariance).
+    /// [`GpError::NonFinite`] and [`GpError::ValueTooLarge`] (index of the test input),
+    /// [`GpError::NotPositiveDefinite`] (a numerically singular predicted covariance),
+    /// [`GpError::NonFiniteResult`] (a mean or variance that is not finite).
     pub fn predict(&self, xs: &[f64]) -> Result<Prediction> {
-        if let Some(index) = xs.iter().position(|v| !v.is_finite()) {
-            return Err(GpError::NonFinite {
-                what: "test inputs",
-                index,
-            });
+        for (index, &v) in xs.iter().enumerate() {
+            check_value(v, "test inputs", index)?;
         }
         let (events, slot) = merge(&self.problem.seq.x, xs);
         let seq = &self.problem.seq;
@@ -139,11 +137,13 @@ impl StateSpaceGp {
             MaternOrder::Nu32 => filter::smooth::<2, M32>(seq, &events, sf2, rate, sn2)?,
             MaternOrder::Nu52 => filter::smooth::<3, M52>(seq, &events, sf2, rate, sn2)?,
         };
-        let mean = slot
+        let mean: Vec<f64> = slot
             .iter()
             .map(|&e| moments[e].0 + self.prior_mean)
             .collect();
-        let latent_var = slot.iter().map(|&e| moments[e].1.max(0.0)).collect();
+        let latent_var: Vec<f64> = slot.iter().map(|&e| moments[e].1.max(0.0)).collect();
+        check_result(&mean, "predictive mean")?;
+        check_result(&latent_var, "predictive variance")?;
         Ok(Prediction {
             mean,
             latent_var,

@@ -5,7 +5,7 @@ use faer::Mat;
 use super::gp::StateSpaceGp;
 use super::lml::{Problem, SLOT_LENGTH, SLOT_NOISE, SLOT_SIGNAL};
 use super::model::MaternOrder;
-use crate::data::{validate_noise, validate_xy};
+use crate::data::{check_result, validate_noise, validate_xy};
 use crate::defaults;
 use crate::error::{GpError, Result};
 use crate::gpr::{FitReport, Noise, PriorMean};
@@ -129,9 +129,11 @@ impl StateSpaceParams {
     ///
     /// # Errors
     /// [`GpError::EmptyData`], [`GpError::DimensionMismatch`] (`y` or per-point noise length),
-    /// [`GpError::NonFinite`] (with the index in `x` or `y`), [`GpError::InvalidNoise`],
-    /// [`GpError::InvalidHyperparameter`] (a start or bound), [`GpError::InfiniteBoundsWithRestarts`],
-    /// [`GpError::OptimizerFailed`], [`GpError::NotPositiveDefinite`].
+    /// [`GpError::NonFinite`] (with the index in `x` or `y`), [`GpError::ValueTooLarge`],
+    /// [`GpError::InvalidNoise`], [`GpError::InvalidHyperparameter`] (a start or bound),
+    /// [`GpError::InfiniteBoundsWithRestarts`], [`GpError::TooManyRestarts`],
+    /// [`GpError::OptimizerFailed`], [`GpError::NotPositiveDefinite`], and
+    /// [`GpError::NonFiniteResult`] if the fitted LML or a hyperparameter is not finite.
     pub fn fit(&self, x: &[f64], y: &[f64]) -> Result<StateSpaceGp> {
         let xm = Mat::from_fn(x.len(), 1, |i, _| x[i]);
         validate_xy(xm.as_ref(), y)?;
@@ -203,6 +205,11 @@ impl StateSpaceParams {
             optimization = Some(report);
         }
         let (lml, grad) = problem.evaluate(values[0], values[1], values[2])?;
+        check_result(&[lml], "log marginal likelihood")?;
+        check_result(
+            &values,
+            "hyperparameter (signal variance, length scale, noise variance)",
+        )?;
         let noise = match noise {
             Noise::Homoscedastic { bounds, .. } => Noise::Homoscedastic {
                 variance: values[2],

@@ -5,6 +5,16 @@ use splice_gp::{
     Bounds, Constant, GpError, GpParams, GroupedData, Kernel, Noise, SquaredExponential,
 };
 
+/// `assert!(matches!(value, pattern))` that prints the value found when it fails.
+macro_rules! assert_matches {
+    ($e:expr, $p:pat) => {
+        match $e {
+            $p => {}
+            ref other => panic!("expected {}, got {other:?}", stringify!($p)),
+        }
+    };
+}
+
 fn params() -> GpParams<splice_gp::PaperKernel> {
     GpParams::new(Constant::new(1.0).unwrap() * SquaredExponential::new(0.3).unwrap())
 }
@@ -17,15 +27,15 @@ fn data() -> (Mat<f64>, Vec<f64>) {
 #[test]
 fn empty_data() {
     let x = Mat::<f64>::zeros(0, 1);
-    assert!(matches!(
+    assert_matches!(
         params().fit(x.as_ref(), &[]),
         Err(GpError::EmptyData { .. })
-    ));
+    );
     let x0 = Mat::<f64>::zeros(3, 0);
-    assert!(matches!(
+    assert_matches!(
         params().fit(x0.as_ref(), &[1.0, 2.0, 3.0]),
         Err(GpError::EmptyData { .. })
-    ));
+    );
 }
 
 #[test]
@@ -58,12 +68,12 @@ fn non_finite_values_name_the_index() {
             index: 2
         }
     );
-    assert!(matches!(
+    assert_matches!(
         GpParams::new(SquaredExponential::new(1.0).unwrap())
             .prior_mean(splice_gp::PriorMean::Constant(f64::NAN))
             .fit(x.as_ref(), &y),
         Err(GpError::NonFinite { .. })
-    ));
+    );
 }
 
 #[test]
@@ -78,37 +88,37 @@ fn mismatched_lengths() {
         }
     );
     let noisy = params().noise(Noise::Fixed(vec![0.1; 5]));
-    assert!(matches!(
+    assert_matches!(
         noisy.fit(x.as_ref(), &y),
         Err(GpError::DimensionMismatch {
             expected: 8,
             got: 5,
             ..
         })
-    ));
+    );
     let gp = params().fit(x.as_ref(), &y).unwrap();
     let xs = Mat::<f64>::zeros(2, 2);
-    assert!(matches!(
+    assert_matches!(
         gp.predict(xs.as_ref()),
         Err(GpError::DimensionMismatch {
             expected: 1,
             got: 2,
             ..
         })
-    ));
-    assert!(matches!(
+    );
+    assert_matches!(
         gp.predict_cov(xs.as_ref()),
         Err(GpError::DimensionMismatch { .. })
-    ));
+    );
     let ard = GpParams::new(SquaredExponential::ard(vec![1.0, 1.0]).unwrap());
-    assert!(matches!(
+    assert_matches!(
         ard.fit(x.as_ref(), &y),
         Err(GpError::DimensionMismatch {
             expected: 2,
             got: 1,
             ..
         })
-    ));
+    );
 }
 
 #[test]
@@ -123,36 +133,36 @@ fn non_positive_or_non_finite_noise() {
             }
             other => panic!("{bad}: {other:?}"),
         }
-        assert!(matches!(
+        assert_matches!(
             params()
                 .noise(Noise::homoscedastic(bad))
                 .fit(x.as_ref(), &y),
             Err(GpError::InvalidNoise { index: 0, .. })
-        ));
+        );
     }
-    assert!(matches!(
+    assert_matches!(
         GroupedData::from_inputs(x.as_ref(), &y, Some(&[-1.0; 8])),
         Err(GpError::InvalidNoise { index: 0, .. })
-    ));
+    );
 }
 
 #[test]
 fn invalid_hyperparameter_values_and_bounds() {
     for bad in [0.0, -2.0, f64::NAN, f64::INFINITY] {
-        assert!(matches!(
+        assert_matches!(
             SquaredExponential::new(bad),
             Err(GpError::InvalidHyperparameter {
                 name: "length_scale",
                 ..
             })
-        ));
-        assert!(matches!(
+        );
+        assert_matches!(
             Constant::new(bad),
             Err(GpError::InvalidHyperparameter {
                 name: "constant_value",
                 ..
             })
-        ));
+        );
     }
     // empty or NaN intervals
     for b in [
@@ -228,7 +238,8 @@ fn infinite_bounds_with_restarts() {
             .unwrap();
     let p = GpParams::new(k);
     // fine without restarts (unbounded optimisation)...
-    assert!(p.clone().fit(x.as_ref(), &y).is_ok());
+    let unbounded = p.clone().fit(x.as_ref(), &y);
+    assert!(unbounded.is_ok(), "{:?}", unbounded.err());
     // ...but restarts need somewhere to draw from
     match p.restarts(2).fit(x.as_ref(), &y) {
         Err(GpError::InfiniteBoundsWithRestarts { index: 1, lo, hi }) => {
@@ -262,10 +273,7 @@ fn failed_choleskys_inside_the_objective_are_bad_values_not_aborts() {
         .noise(Noise::Fixed(vec![1e-300; 6]))
         .reduction(splice_gp::Reduction::Off)
         .restarts(2);
-    assert!(matches!(
-        p.fit(x.as_ref(), &y),
-        Err(GpError::OptimizerFailed { .. })
-    ));
+    assert_matches!(p.fit(x.as_ref(), &y), Err(GpError::OptimizerFailed { .. }));
     // the same data reduced is well posed (the group means carry the noise), and fits
     let ok = params()
         .noise(Noise::Fixed(vec![1e-3; 6]))
@@ -273,4 +281,175 @@ fn failed_choleskys_inside_the_objective_are_bad_values_not_aborts() {
         .fit(x.as_ref(), &y)
         .unwrap();
     assert!(ok.log_marginal_likelihood().is_finite());
+}
+
+/// Issue 9, item 3: y values around 1e200 used to end in "optimisation failed after 0
+/// iterations (last value -inf)"; they are named up front, with what to do.
+#[test]
+fn values_too_large_for_f64_are_named_before_the_fit() {
+    let (x, y) = data();
+    let mut big: Vec<f64> = y.iter().map(|v| v * 1e200).collect();
+    big[0] = 1.0; // the first too-large value is at index 1
+    for (name, r) in [
+        (
+            "paper",
+            GpParams::<splice_gp::PaperKernel>::paper(x.as_ref(), &big).map(|_| ()),
+        ),
+        ("fit", params().fit(x.as_ref(), &big).map(|_| ())),
+        (
+            "state space",
+            GpParams::new(Constant::new(1.0).unwrap() * splice_gp::Matern32::new(0.3).unwrap())
+                .fit(x.as_ref(), &big)
+                .map(|_| ()),
+        ),
+    ] {
+        match r {
+            Err(
+                ref e @ GpError::ValueTooLarge {
+                    what: "y",
+                    index: 1,
+                    value,
+                    max,
+                },
+            ) => {
+                assert_eq!(value, big[1], "{name}");
+                assert_eq!(max, splice_gp::defaults::MAX_ABS_VALUE, "{name}");
+                let msg = e.to_string();
+                assert!(msg.contains("rescale y"), "{name}: {msg}");
+            }
+            other => panic!("{name}: expected ValueTooLarge for y[1], got {other:?}"),
+        }
+    }
+    let mut xb = x.clone();
+    xb[(4, 0)] = -1e151;
+    let r = params().fit(xb.as_ref(), &y);
+    assert!(
+        matches!(
+            r,
+            Err(GpError::ValueTooLarge {
+                what: "x",
+                index: 4,
+                ..
+            })
+        ),
+        "{r:?}"
+    );
+    // test inputs: dense and state-space predictions
+    let xs = Mat::from_fn(2, 1, |i, _| if i == 1 { 1e200 } else { 0.5 });
+    let dense = params().fit(x.as_ref(), &y).unwrap();
+    let ss = GpParams::new(Constant::new(1.0).unwrap() * splice_gp::Matern32::new(0.3).unwrap())
+        .fit(x.as_ref(), &y)
+        .unwrap();
+    assert!(ss.is_state_space());
+    for (name, r) in [
+        ("dense", dense.predict(xs.as_ref())),
+        ("state space", ss.predict(xs.as_ref())),
+    ] {
+        assert!(
+            matches!(
+                r,
+                Err(GpError::ValueTooLarge {
+                    what: "test inputs",
+                    index: 1,
+                    ..
+                })
+            ),
+            "{name}: {r:?}"
+        );
+    }
+}
+
+/// Issue 9, item 3: the backstop behind the up-front check. Values allowed one by one
+/// (|y| = 1e150) with a tiny fixed signal and noise variance (1e-10 each) make y'K⁻¹y overflow
+/// (40 × 1e300 / 2e-10): the LML is −inf, and that is an error naming the LML, never a fitted
+/// model with an LML of −inf.
+#[test]
+fn a_non_finite_lml_is_an_error_not_a_fit() {
+    let x = Mat::from_fn(40, 1, |i, _| i as f64);
+    let y: Vec<f64> = (0..40)
+        .map(|i| if i % 2 == 0 { 1e150 } else { -1e150 })
+        .collect();
+    let fixed = |v| {
+        Constant::new(v)
+            .unwrap()
+            .with_bounds(Bounds::Fixed)
+            .unwrap()
+    };
+    let noise = Noise::Homoscedastic {
+        variance: 1e-10,
+        bounds: Bounds::Fixed,
+    };
+    let se = GpParams::new(
+        fixed(1e-10)
+            * SquaredExponential::new(0.1)
+                .unwrap()
+                .with_bounds(Bounds::Fixed)
+                .unwrap(),
+    )
+    .noise(noise.clone())
+    .fit(x.as_ref(), &y);
+    let m32 = GpParams::new(
+        fixed(1e-10)
+            * splice_gp::Matern32::new(0.1)
+                .unwrap()
+                .with_bounds(Bounds::Fixed)
+                .unwrap(),
+    )
+    .noise(noise)
+    .fit(x.as_ref(), &y);
+    for (name, r) in [("dense", se.map(|_| ())), ("state space", m32.map(|_| ()))] {
+        match r {
+            Err(
+                ref e @ GpError::NonFiniteResult {
+                    quantity: "log marginal likelihood",
+                    value,
+                    ..
+                },
+            ) => {
+                assert!(value.is_infinite() || value.is_nan(), "{name}: {value}");
+                assert!(e.to_string().contains("rescale"), "{name}: {e}");
+            }
+            other => panic!("{name}: expected NonFiniteResult for the LML, got {other:?}"),
+        }
+    }
+}
+
+/// Issue 9, item 4: 10¹² restarts used to allocate every start up front and run out of memory;
+/// any count above the documented maximum is rejected before anything is drawn.
+#[test]
+fn too_many_restarts_are_rejected_at_once() {
+    let (x, y) = data();
+    let huge = 1_000_000_000_000usize;
+    let t0 = std::time::Instant::now();
+    for (name, r) in [
+        (
+            "dense",
+            params().restarts(huge).fit(x.as_ref(), &y).map(|_| ()),
+        ),
+        (
+            "state space",
+            GpParams::new(Constant::new(1.0).unwrap() * splice_gp::Matern52::new(0.3).unwrap())
+                .restarts(huge)
+                .fit(x.as_ref(), &y)
+                .map(|_| ()),
+        ),
+        (
+            "one above the maximum",
+            params()
+                .restarts(splice_gp::defaults::MAX_RESTARTS + 1)
+                .fit(x.as_ref(), &y)
+                .map(|_| ()),
+        ),
+    ] {
+        match r {
+            Err(ref e @ GpError::TooManyRestarts { requested, max }) => {
+                assert!(requested > max, "{name}");
+                assert_eq!(max, splice_gp::defaults::MAX_RESTARTS, "{name}");
+                assert!(e.to_string().contains("use fewer restarts"), "{name}: {e}");
+            }
+            other => panic!("{name}: expected TooManyRestarts, got {other:?}"),
+        }
+    }
+    // generous: the check precedes any optimisation (an 8-point fit takes milliseconds)
+    assert!(t0.elapsed() < std::time::Duration::from_secs(20));
 }

@@ -2,7 +2,7 @@
 
 use splice_gp::{GpParams, Optimizer, PaperKernel};
 
-use crate::common::{column, lfd};
+use crate::common::{column, lfd, sklearn};
 
 #[test]
 fn optimisation_improves_lml_and_stays_in_bounds() {
@@ -55,17 +55,39 @@ fn more_restarts_never_lower_the_best_lml() {
 
 #[test]
 fn restarts_escape_the_poorer_optimum_on_joint4_and_trash_x() {
-    // scikit-learn's start (0.1) ends in a poorer optimum on these channels (fixture README)
+    // scikit-learn from its start (ell = 0.1) stops in a poorer optimum on these channels; its
+    // probe runs from ell = 1 and 10 (`init_probe_norm`, standardised y) find the better one
+    // (fixture README: joint4 -270.50 vs -271.93, trash_x -218.63 vs -219.89). In original
+    // units (LML_orig = LML_norm - N ln sd(y), the fixture's `orig` convention) that is
+    // 257.8 vs 256.4 and 505.7 vs 504.4; the default fit (3 seeded restarts) must reach it.
     let (t, ys) = lfd();
     let x = column(&t);
-    for (c, better) in [(4, 257.8), (8, 505.6)] {
+    let reference = sklearn();
+    for c in [4, 8] {
+        let ch = &reference["channels"][c];
+        let shift = ch["N"].as_f64().unwrap() * ch["y_std"].as_f64().unwrap().ln();
+        let best_probe = ch["init_probe_norm"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|p| p["lml"].as_f64().unwrap())
+            .fold(f64::NEG_INFINITY, f64::max)
+            - shift;
+        let sklearn_own = ch["orig"]["lml"].as_f64().unwrap();
+        // the fixture's claim, so that this test cannot pass on a channel without two optima
+        assert!(
+            best_probe > sklearn_own + 1.0,
+            "channel {c}: {best_probe} vs {sklearn_own}"
+        );
         let gp = GpParams::<PaperKernel>::paper(x.as_ref(), &ys[c])
             .unwrap()
             .fit(x.as_ref(), &ys[c])
             .unwrap();
+        // 1e-3 nats: the optimisers' stopping tolerances (ftol 2.2e-9 relative, gtol 1e-5),
+        // far below the 1.3-1.4 nats between the two optima
         assert!(
-            gp.log_marginal_likelihood() > better,
-            "channel {c}: {}",
+            gp.log_marginal_likelihood() > best_probe - 1e-3,
+            "channel {c}: {} vs the better optimum {best_probe}",
             gp.log_marginal_likelihood()
         );
     }

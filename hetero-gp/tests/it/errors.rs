@@ -119,3 +119,67 @@ fn prediction_with_wrong_columns_is_an_error() {
         .unwrap_err();
     assert!(matches!(e, GpError::NonFinite { .. }), "{e:?}");
 }
+
+/// Issue 9, item 3: y values around 1e200 used to give a "converged" fit with an infinite
+/// signal variance, an LML of −inf and NaN predictions. Every estimator now stops with a typed
+/// error naming the value and what to do; so does a many-channel fit, naming the channel.
+#[test]
+fn values_too_large_for_f64_are_an_error_not_a_nan_model() {
+    let (x, y) = crate::common::hetero_train();
+    let x = &x[..60];
+    let big: Vec<f64> = y[..60].iter().map(|v| v * 1e200).collect();
+    for est in [
+        Estimator::Auto,
+        Estimator::ClosedForm,
+        Estimator::monte_carlo(1),
+    ] {
+        let r: Result<HeteroGp, _> = HeteroParams::default()
+            .estimator(est)
+            .max_iter(3)
+            .fit(column(x).as_ref(), &big);
+        match r {
+            Err(HeteroError::Gp(
+                ref e @ GpError::ValueTooLarge {
+                    what: "y",
+                    index: 0,
+                    ..
+                },
+            )) => {
+                assert!(e.to_string().contains("rescale y"), "{est:?}: {e}");
+            }
+            other => panic!("{est:?}: expected ValueTooLarge for y[0], got {other:?}"),
+        }
+    }
+    // two channels, the second too large: the error says which
+    let ys = Mat::from_fn(60, 2, |i, c| if c == 0 { y[i] } else { big[i] });
+    let r = HeteroParams::default()
+        .max_iter(3)
+        .fit_many::<splice_gp::SquaredExponential>(column(x).as_ref(), ys.as_ref());
+    match r {
+        Err(ref e @ HeteroError::Channel { channel: 1, .. }) => {
+            assert!(e.to_string().contains("channel 1"), "{e}");
+            assert!(e.to_string().contains("too large"), "{e}");
+        }
+        other => panic!("expected channel 1 to fail, got {:?}", other.err()),
+    }
+}
+
+/// Issue 9, item 4: the restart limit of `gp` holds for the homoscedastic start G1 as well.
+#[test]
+fn too_many_restarts_are_rejected() {
+    let (x, y) = crate::common::hetero_train();
+    let r: Result<HeteroGp, _> = HeteroParams::default()
+        .mean_restarts(1_000_000_000_000)
+        .fit(column(&x).as_ref(), &y);
+    assert!(
+        matches!(
+            r,
+            Err(HeteroError::Gp(GpError::TooManyRestarts {
+                requested: 1_000_000_000_000,
+                max: splice_gp::defaults::MAX_RESTARTS,
+            }))
+        ),
+        "{:?}",
+        r.err()
+    );
+}
