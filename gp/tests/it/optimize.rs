@@ -57,7 +57,8 @@ fn more_restarts_never_lower_the_best_lml() {
 fn restarts_escape_the_poorer_optimum_on_joint4_and_trash_x() {
     // scikit-learn from its start (ell = 0.1) stops in a poorer optimum on these channels; its
     // probe runs from ell = 1 and 10 (`init_probe_norm`, standardised y) find the better one
-    // (fixture README: joint4 -270.50 vs -271.93, trash_x -218.63 vs -219.89). In original
+    // (`../shared/fixtures/gp/README.md`: joint4 -270.50 vs -271.93, trash_x -218.63 vs -219.89;
+    // the figures are read from the in-repo copy `tests/fixtures/sklearn_lfd.json`). In original
     // units (LML_orig = LML_norm - N ln sd(y), the fixture's `orig` convention) that is
     // 257.8 vs 256.4 and 505.7 vs 504.4; the default fit (3 seeded restarts) must reach it.
     let (t, ys) = lfd();

@@ -5,10 +5,35 @@ use splice_hetero_gp::{Estimator, HeteroGp, HeteroParams};
 
 use crate::common::{column, hetero_test, hetero_train, nlpd, rmse};
 
-/// The closed-form reference figure of our scikit-learn MLHGP (fixtures README).
+/// The closed-form reference figure of our scikit-learn MLHGP (fixtures README of
+/// `../shared/fixtures/gp`: "noise-sd RMSE 0.204; NLPD 1.392").
 const REFERENCE_NOISE_SD_RMSE: f64 = 0.204;
 /// Its NLPD on the test grid's noisy draws.
 const REFERENCE_NLPD: f64 = 1.392;
+
+/// What this code reaches on the fixture (measured with `cargo test -p splice-hetero-gp --test
+/// it hetero_1d -- --nocapture`, commit of issue 9): the reference configuration, the default
+/// (squared exponential), the default with Matérn-5/2, and the Monte-Carlo E-step (seed 5).
+const MEASURED_REFERENCE_CONFIG: f64 = 0.2039;
+const MEASURED_DEFAULT: f64 = 0.1526;
+const MEASURED_MATERN52: f64 = 0.1480;
+const MEASURED_MONTE_CARLO: f64 = 0.2170;
+/// Allowed relative change of a measured noise-sd RMSE. Every figure is deterministic (fixed
+/// data, seeds and iteration counts), so the margin only absorbs floating-point differences
+/// across machines (SIMD width and summation order in faer, libm), which move an optimum by far
+/// less; a real regression of 5 % or more fails. (Bounding by the reference's 0.204 instead let
+/// a 33 % regression of the default pass.)
+const MARGIN: f64 = 0.05;
+
+/// `measured` within [`MARGIN`] of `expected`, on both sides: a much better figure means the
+/// model or the fixture changed and the constant must be re-measured.
+fn assert_near(what: &str, measured: f64, expected: f64) {
+    assert!(
+        (measured / expected - 1.0).abs() <= MARGIN,
+        "{what}: noise-sd RMSE {measured:.5}, expected {expected} within {:.0} %",
+        MARGIN * 100.0
+    );
+}
 
 fn quality<B: LengthScaleKernel>(model: &HeteroGp<B>) -> (f64, f64) {
     let test = hetero_test();
@@ -43,10 +68,15 @@ fn reference_configuration_meets_the_reference_noise_rmse() {
         .keep_best(false);
     let model: HeteroGp = params.fit(column(&x).as_ref(), &y).unwrap();
     let (noise_rmse, nlpd_h) = quality(&model);
-    eprintln!("reference configuration: noise-sd RMSE {noise_rmse:.4}, NLPD {nlpd_h:.4}");
+    eprintln!("reference configuration: noise-sd RMSE {noise_rmse:.5}, NLPD {nlpd_h:.5}");
     assert!(
         noise_rmse <= REFERENCE_NOISE_SD_RMSE,
         "noise-sd RMSE {noise_rmse}"
+    );
+    assert_near(
+        "reference configuration",
+        noise_rmse,
+        MEASURED_REFERENCE_CONFIG,
     );
     assert!(nlpd_h < homoscedastic_nlpd());
 }
@@ -63,14 +93,12 @@ fn default_beats_the_reference_noise_rmse_and_the_homoscedastic_nlpd() {
     let (noise_rmse, nlpd_h) = quality(&model);
     let nlpd_homo = homoscedastic_nlpd();
     eprintln!(
-        "default: noise-sd RMSE {noise_rmse:.4}, NLPD {nlpd_h:.4} (homoscedastic {nlpd_homo:.4}), best iteration {} of {}",
+        "default: noise-sd RMSE {noise_rmse:.5}, NLPD {nlpd_h:.5} (homoscedastic {nlpd_homo:.5}), best iteration {} of {}",
         model.em().best_iteration,
         model.em().iterations
     );
-    assert!(
-        noise_rmse <= REFERENCE_NOISE_SD_RMSE,
-        "noise-sd RMSE {noise_rmse}"
-    );
+    assert_near("default", noise_rmse, MEASURED_DEFAULT);
+    assert!(MEASURED_DEFAULT * (1.0 + MARGIN) < REFERENCE_NOISE_SD_RMSE);
     assert_eq!(model.em().estimator, Estimator::ClosedForm);
     assert!(
         nlpd_h < nlpd_homo,
@@ -90,9 +118,9 @@ fn monte_carlo_estimator_is_seeded_and_beats_the_homoscedastic_nlpd() {
     let b: HeteroGp = params.fit(x.as_ref(), &y).unwrap();
     assert_eq!(a.em(), b.em());
     let (noise_rmse, nlpd_h) = quality(&a);
-    eprintln!("monte carlo: noise-sd RMSE {noise_rmse:.4}, NLPD {nlpd_h:.4}");
-    // the sampling reference reached 0.215; allow for a different seed's jitter
-    assert!(noise_rmse < 0.3, "noise-sd RMSE {noise_rmse}");
+    eprintln!("monte carlo: noise-sd RMSE {noise_rmse:.5}, NLPD {nlpd_h:.5}");
+    // seeded, so deterministic: the sampling reference reached 0.215 with its own seed
+    assert_near("monte carlo", noise_rmse, MEASURED_MONTE_CARLO);
     assert!(nlpd_h < homoscedastic_nlpd());
 }
 
@@ -106,10 +134,8 @@ fn matern52_state_space_model_beats_the_reference_too() {
         .unwrap();
     assert!(model.mean_gp().is_state_space() && model.noise_gp().is_state_space());
     let (noise_rmse, nlpd_h) = quality(&model);
-    eprintln!("matern52: noise-sd RMSE {noise_rmse:.4}, NLPD {nlpd_h:.4}");
-    assert!(
-        noise_rmse <= REFERENCE_NOISE_SD_RMSE,
-        "noise-sd RMSE {noise_rmse}"
-    );
+    eprintln!("matern52: noise-sd RMSE {noise_rmse:.5}, NLPD {nlpd_h:.5}");
+    assert_near("matern52", noise_rmse, MEASURED_MATERN52);
+    assert!(MEASURED_MATERN52 * (1.0 + MARGIN) < REFERENCE_NOISE_SD_RMSE);
     assert!(nlpd_h < REFERENCE_NLPD && nlpd_h < homoscedastic_nlpd());
 }
