@@ -35,7 +35,8 @@ pub(crate) struct FitArgs {
     /// Covariance function.
     #[arg(long, value_enum, default_value_t = KernelChoice::Se)]
     kernel: KernelChoice,
-    /// Random restarts of the optimiser besides the documented start.
+    /// Random restarts of the optimiser besides the documented start (at most 10000,
+    /// `splice_gp::defaults::MAX_RESTARTS`).
     #[arg(long, default_value_t = defaults::RESTARTS)]
     pub(crate) restarts: usize,
     /// Seed of the restart sampler.
@@ -123,11 +124,22 @@ fn fit(args: &FitArgs, kind: ModelKind) -> Result<()> {
         Some(p) => Some(read_columns(p, &[&args.x])?.remove(0)),
         None => None,
     };
-    let fitted =
-        fit_model(kind, args, t, y).with_context(|| format!("fitting {}", args.file.display()))?;
+    let fitted = fit_model(kind, args, t, y).with_context(|| {
+        format!(
+            "fitting column '{}' against '{}' of {}",
+            args.y,
+            args.x,
+            args.file.display()
+        )
+    })?;
+    // the library never returns a non-finite prediction, and the file is written through a
+    // temporary file and a rename: on any error an existing --out stays as it was
     if let (Some(g), Some(out)) = (&grid, &args.out) {
         let xs = Mat::from_fn(g.len(), 1, |i, _| g[i]);
-        let p = fitted.model.predict(xs.as_ref()).context("predicting")?;
+        let p = fitted
+            .model
+            .predict(xs.as_ref())
+            .with_context(|| format!("predicting column '{}'", args.y))?;
         write_predictions(out, g, &p)?;
     }
     if args.json {

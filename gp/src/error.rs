@@ -35,8 +35,8 @@ pub enum GpError {
     /// [`crate::defaults::MAX_ABS_VALUE`]), found before any computation.
     #[error(
         "{what} value {value:e} at index {index} is too large: values above {max:e} overflow f64 \
-         when squared or summed in the kernel and likelihood; rescale {what} (e.g. standardise it, \
-         or change its units)"
+         when squared or summed in the kernel and likelihood; rescale {what} (e.g. standardise, \
+         or change the units)"
     )]
     ValueTooLarge {
         /// Which input (`x`, `y`, `test inputs`).

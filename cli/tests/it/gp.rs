@@ -185,3 +185,80 @@ fn errors_exit_non_zero_and_write_nothing() {
     }
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+/// Issue 9, item 3: the plain fit on y values around 1e200 said "optimisation failed after 0
+/// iterations (last value -inf)"; it now names the value and what to do. A test input that is
+/// too large fails the prediction, and an existing `--out` stays as it was.
+#[test]
+fn values_too_large_name_the_cause_and_keep_the_output_file() {
+    let dir = scratch("huge");
+    let data = dir.join("huge.csv");
+    let mut text = String::from("t,y\n");
+    for i in 0..40 {
+        let t = i as f64 / 39.0;
+        text.push_str(&format!("{t},{:e}\n", (1.0 + (6.0 * t).sin()) * 1e200));
+    }
+    std::fs::write(&data, text).unwrap();
+    let big_grid = dir.join("grid.csv");
+    std::fs::write(&big_grid, "t\n0.5\n1e200\n").unwrap();
+    let pred = dir.join("pred.csv");
+    let before = "x,mean,sd,noise_sd,total_sd\n0.5,1,1,1,1\n";
+    std::fs::write(&pred, before).unwrap();
+    let cases: Vec<(std::ffi::OsString, &str, [&str; 3])> = vec![
+        (
+            data.clone().into(),
+            "y",
+            ["column 'y'", "too large", "rescale y"],
+        ),
+        (
+            example().into(),
+            "c0",
+            ["predicting column 'c0'", "test inputs", "too large"],
+        ),
+    ];
+    for (file, y, needles) in cases {
+        for kernel in ["se", "matern52"] {
+            let out = splice()
+                .args(["gp", "fit"])
+                .arg(&file)
+                .args(["--x", "t", "--y", y, "--kernel", kernel])
+                .arg("--predict")
+                .arg(&big_grid)
+                .arg("--out")
+                .arg(&pred)
+                .output()
+                .unwrap();
+            let err = String::from_utf8_lossy(&out.stderr);
+            assert!(!out.status.success(), "{y} {kernel}: exit 0; {err}");
+            for needle in needles {
+                assert!(err.contains(needle), "{y} {kernel}: no '{needle}' in {err}");
+            }
+            assert!(out.stdout.is_empty(), "{y} {kernel}");
+            assert_eq!(std::fs::read_to_string(&pred).unwrap(), before);
+        }
+    }
+    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 3);
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+/// Issue 9, item 4: `--restarts 1000000000000` used to allocate every start and run out of
+/// memory; it is rejected at once with the documented maximum.
+#[test]
+fn restarts_above_the_maximum_are_rejected() {
+    for extra in [&[][..], &["--hetero"][..]] {
+        let out = splice()
+            .args(["gp", "fit"])
+            .arg(example())
+            .args(["--x", "t", "--y", "c0", "--restarts", "1000000000000"])
+            .args(extra)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "{extra:?}: exit 0");
+        assert!(
+            err.contains("1000000000000 random restarts requested, at most 10000"),
+            "{extra:?}: {err}"
+        );
+        assert!(out.stdout.is_empty(), "{extra:?}");
+    }
+}

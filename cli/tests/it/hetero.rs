@@ -153,3 +153,49 @@ fn hetero_only_options_need_hetero_and_bad_data_fails() {
     assert!(err.contains("too few distinct inputs"), "{err}");
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+/// Issue 9, item 3: `--hetero` on y values around 1e200 used to exit 0, print an infinite
+/// signal variance and "converged", and overwrite `--out` with NaN rows. It must fail, say why
+/// and what to do, and leave an existing output file as it was.
+#[test]
+fn hetero_on_values_too_large_fails_and_keeps_the_output_file() {
+    let dir = scratch("hetero-huge");
+    let data = dir.join("huge.csv");
+    let mut text = String::from("t,y\n");
+    for i in 0..40 {
+        let t = i as f64 / 39.0;
+        text.push_str(&format!("{t},{:e}\n", (1.0 + (6.0 * t).sin()) * 1e200));
+    }
+    std::fs::write(&data, text).unwrap();
+    let grid = dir.join("grid.csv");
+    std::fs::write(&grid, "t\n0.25\n0.5\n").unwrap();
+    let pred = dir.join("pred.csv");
+    let before = "x,mean,sd,noise_sd,total_sd\n0.5,1,1,1,1\n";
+    std::fs::write(&pred, before).unwrap();
+    for estimator in ["auto", "closed-form", "monte-carlo"] {
+        let out = splice()
+            .args(["gp", "fit"])
+            .arg(&data)
+            .args(["--x", "t", "--y", "y", "--hetero", "--estimator", estimator])
+            .arg("--predict")
+            .arg(&grid)
+            .arg("--out")
+            .arg(&pred)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "{estimator}: exit 0; {err}");
+        for needle in ["column 'y'", "too large", "rescale y"] {
+            assert!(err.contains(needle), "{estimator}: no '{needle}' in {err}");
+        }
+        assert!(out.stdout.is_empty(), "{estimator}");
+        assert_eq!(
+            std::fs::read_to_string(&pred).unwrap(),
+            before,
+            "{estimator}"
+        );
+    }
+    // the output file and the inputs only: no temporary file left behind
+    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 3);
+    std::fs::remove_dir_all(dir).unwrap();
+}
