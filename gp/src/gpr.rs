@@ -2,7 +2,7 @@
 
 use faer::{Mat, MatRef};
 
-use crate::data::{check_result, validate_noise, validate_x, validate_xy};
+use crate::data::{check_result, check_value, validate_noise, validate_x, validate_xy};
 use crate::defaults;
 use crate::error::{GpError, Result};
 use crate::grouped::GroupedData;
@@ -287,12 +287,7 @@ impl<K: Kernel> GpParams<K> {
         let prior_mean = match self.prior_mean {
             PriorMean::Zero => 0.0,
             PriorMean::Constant(c) => {
-                if !c.is_finite() {
-                    return Err(GpError::NonFinite {
-                        what: "prior mean",
-                        index: 0,
-                    });
-                }
+                check_value(c, "prior mean", 0)?;
                 c
             }
             PriorMean::DataMean => y.iter().sum::<f64>() / n as f64,

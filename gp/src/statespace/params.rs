@@ -5,7 +5,7 @@ use faer::Mat;
 use super::gp::StateSpaceGp;
 use super::lml::{Problem, SLOT_LENGTH, SLOT_NOISE, SLOT_SIGNAL};
 use super::model::MaternOrder;
-use crate::data::{check_result, validate_noise, validate_xy};
+use crate::data::{check_result, check_value, validate_noise, validate_xy};
 use crate::defaults;
 use crate::error::{GpError, Result};
 use crate::gpr::{FitReport, Noise, PriorMean};
@@ -265,11 +265,7 @@ fn data_scale(x: &[f64], y: &[f64]) -> (f64, f64) {
 fn resolve_prior_mean(p: PriorMean, y: &[f64]) -> Result<f64> {
     match p {
         PriorMean::Zero => Ok(0.0),
-        PriorMean::Constant(c) if c.is_finite() => Ok(c),
-        PriorMean::Constant(_) => Err(GpError::NonFinite {
-            what: "prior mean",
-            index: 0,
-        }),
+        PriorMean::Constant(c) => check_value(c, "prior mean", 0).map(|()| c),
         PriorMean::DataMean => Ok(y.iter().sum::<f64>() / y.len() as f64),
     }
 }

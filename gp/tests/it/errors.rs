@@ -312,8 +312,12 @@ fn values_too_large_for_f64_are_named_before_the_fit() {
                     max,
                 },
             ) => {
-                assert_eq!(value, big[1], "{name}");
-                assert_eq!(max, splice_gp::defaults::MAX_ABS_VALUE, "{name}");
+                assert_eq!(value.to_bits(), big[1].to_bits(), "{name}");
+                assert_eq!(
+                    max.to_bits(),
+                    splice_gp::defaults::MAX_ABS_VALUE.to_bits(),
+                    "{name}"
+                );
                 let msg = e.to_string();
                 assert!(msg.contains("rescale y"), "{name}: {msg}");
             }
@@ -334,6 +338,29 @@ fn values_too_large_for_f64_are_named_before_the_fit() {
         ),
         "{r:?}"
     );
+    for kernel_ss in [false, true] {
+        let p = if kernel_ss {
+            GpParams::new(Constant::new(1.0).unwrap() * splice_gp::Matern32::new(0.3).unwrap())
+                .prior_mean(splice_gp::PriorMean::Constant(1e200))
+                .fit(x.as_ref(), &y)
+                .map(|_| ())
+        } else {
+            params()
+                .prior_mean(splice_gp::PriorMean::Constant(1e200))
+                .fit(x.as_ref(), &y)
+                .map(|_| ())
+        };
+        assert!(
+            matches!(
+                p,
+                Err(GpError::ValueTooLarge {
+                    what: "prior mean",
+                    ..
+                })
+            ),
+            "state space {kernel_ss}: {p:?}"
+        );
+    }
     // test inputs: dense and state-space predictions
     let xs = Mat::from_fn(2, 1, |i, _| if i == 1 { 1e200 } else { 0.5 });
     let dense = params().fit(x.as_ref(), &y).unwrap();

@@ -1,7 +1,9 @@
 //! Kernel conformance over a zoo (scikit-learn's kernel tests, GPy's checkgrad).
 
 use proptest::prelude::*;
-use splice_gp::{Bounds, Constant, Kernel, Matern32, Matern52, SquaredExponential, White, check};
+use splice_gp::{
+    Bounds, Constant, GpError, Kernel, Matern32, Matern52, SquaredExponential, White, check,
+};
 
 use crate::common::random_points;
 
@@ -112,9 +114,20 @@ fn set_theta_is_all_or_nothing() {
     let mut k = Constant::new(1.5).unwrap() * SquaredExponential::new(0.3).unwrap()
         + White::new(0.1).unwrap();
     let before = k.theta();
-    assert!(k.set_theta(&[0.0, 0.0]).is_err());
-    assert!(k.set_theta(&[0.0, f64::NAN, 0.0]).is_err());
-    assert!(k.set_theta(&[0.0, 0.0, f64::INFINITY]).is_err());
+    assert_eq!(
+        k.set_theta(&[0.0, 0.0]),
+        Err(GpError::ThetaLength {
+            expected: 3,
+            got: 2
+        })
+    );
+    for (index, bad) in [(1, [0.0, f64::NAN, 0.0]), (2, [0.0, 0.0, f64::INFINITY])] {
+        let r = k.set_theta(&bad);
+        assert!(
+            matches!(r, Err(GpError::NonFinite { what: "theta", index: i }) if i == index),
+            "{bad:?}: {r:?}"
+        );
+    }
     assert_eq!(k.theta(), before);
 }
 
@@ -137,8 +150,19 @@ fn bounds_log_follow_theta_order() {
 #[test]
 fn ard_kernel_rejects_wrong_input_dimension() {
     let k = SquaredExponential::ard(vec![1.0, 2.0]).unwrap();
-    assert!(k.check_input_dim(3).is_err());
-    assert!(k.check_input_dim(2).is_ok());
+    let r = k.check_input_dim(3);
+    assert!(
+        matches!(
+            r,
+            Err(GpError::DimensionMismatch {
+                expected: 2,
+                got: 3,
+                ..
+            })
+        ),
+        "{r:?}"
+    );
+    assert_eq!(k.check_input_dim(2), Ok(()));
 }
 
 proptest! {

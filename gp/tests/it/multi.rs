@@ -63,6 +63,37 @@ fn a_bad_channel_is_named() {
         ),
         other => panic!("{other:?}"),
     }
+    // issue 9, item 3: a channel too large for f64 is named, with the cause
+    let y = Mat::from_fn(
+        t.len(),
+        3,
+        |i, c| if c == 1 { ys[c][i] * 1e200 } else { ys[c][i] },
+    );
+    let r = fit_channels(x.as_ref(), y.as_ref(), |_, yc| {
+        GpParams::<PaperKernel>::paper(x.as_ref(), yc)
+    });
+    match r {
+        Err(
+            ref e @ GpError::Channel {
+                channel: 1,
+                ref source,
+            },
+        ) => {
+            assert!(
+                matches!(
+                    **source,
+                    GpError::ValueTooLarge {
+                        what: "y",
+                        index: 0,
+                        ..
+                    }
+                ),
+                "{source:?}"
+            );
+            assert!(e.to_string().starts_with("channel 1: y value"), "{e}");
+        }
+        other => panic!("expected channel 1 to be too large, got {:?}", other.err()),
+    }
     let wrong = Mat::<f64>::zeros(5, 2);
     assert!(matches!(
         p.fit_many(x.as_ref(), wrong.as_ref()),

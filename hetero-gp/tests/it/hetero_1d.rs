@@ -98,7 +98,7 @@ fn default_beats_the_reference_noise_rmse_and_the_homoscedastic_nlpd() {
         model.em().iterations
     );
     assert_near("default", noise_rmse, MEASURED_DEFAULT);
-    assert!(MEASURED_DEFAULT * (1.0 + MARGIN) < REFERENCE_NOISE_SD_RMSE);
+    assert!(noise_rmse < REFERENCE_NOISE_SD_RMSE, "{noise_rmse}");
     assert_eq!(model.em().estimator, Estimator::ClosedForm);
     assert!(
         nlpd_h < nlpd_homo,
@@ -136,6 +136,6 @@ fn matern52_state_space_model_beats_the_reference_too() {
     let (noise_rmse, nlpd_h) = quality(&model);
     eprintln!("matern52: noise-sd RMSE {noise_rmse:.5}, NLPD {nlpd_h:.5}");
     assert_near("matern52", noise_rmse, MEASURED_MATERN52);
-    assert!(MEASURED_MATERN52 * (1.0 + MARGIN) < REFERENCE_NOISE_SD_RMSE);
+    assert!(noise_rmse < REFERENCE_NOISE_SD_RMSE, "{noise_rmse}");
     assert!(nlpd_h < REFERENCE_NLPD && nlpd_h < homoscedastic_nlpd());
 }
