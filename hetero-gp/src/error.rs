@@ -4,14 +4,28 @@ use splice_gp::GpError;
 
 /// Everything that can go wrong when fitting or querying a heteroscedastic GP.
 ///
-/// Problems of the underlying exact GPs (NaN in the data, mismatched lengths, a matrix that is
-/// not positive definite even with jitter) arrive wrapped in [`HeteroError::Gp`].
+/// Problems of the data found by `splice-gp`'s checks (NaN or too large values, mismatched
+/// lengths) arrive wrapped in [`HeteroError::Gp`], as does a model whose likelihood or scale in
+/// original units is not finite; an error inside one of the exact GPs G1, G2, G3 (a matrix that
+/// is not positive definite even with jitter, too many restarts, a non-finite LML) arrives in
+/// [`HeteroError::Stage`], which names the GP and the iteration.
 #[non_exhaustive]
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum HeteroError {
-    /// An error of one of the exact GPs (G1, G2 or G3).
+    /// An error of the data checks shared with the exact GPs (empty, mismatched, NaN/inf or
+    /// too large values) before any GP is fitted, or a non-finite result in original units.
     #[error(transparent)]
     Gp(#[from] GpError),
+    /// An error of one of the exact GPs (G1, G2 or G3), with where in the loop it happened.
+    #[error("{stage}{}: {source}", iteration_suffix(*.iteration))]
+    Stage {
+        /// Which GP.
+        stage: Stage,
+        /// The 1-based iteration (0 for the homoscedastic start G1).
+        iteration: usize,
+        /// What went wrong there.
+        source: GpError,
+    },
     /// The noise GP needs a few distinct inputs to say anything about how the noise varies.
     #[error("too few distinct inputs for a noise GP: {distinct} (need at least {required})")]
     TooFewDistinctInputs {
@@ -48,6 +62,35 @@ pub enum HeteroError {
         /// Why it is invalid.
         reason: &'static str,
     },
+}
+
+/// The three exact GPs of the EM-like loop.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stage {
+    /// G1, the homoscedastic start.
+    Homoscedastic,
+    /// G2, the noise GP on the log-noise estimates.
+    Noise,
+    /// G3, the mean GP with the fixed per-point noise.
+    Mean,
+}
+
+impl std::fmt::Display for Stage {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Self::Homoscedastic => "homoscedastic start G1",
+            Self::Noise => "noise GP G2",
+            Self::Mean => "mean GP G3",
+        })
+    }
+}
+
+fn iteration_suffix(iteration: usize) -> String {
+    if iteration == 0 {
+        String::new()
+    } else {
+        format!(" (iteration {iteration})")
+    }
 }
 
 /// Result alias with [`HeteroError`] as the default error.

@@ -6,7 +6,7 @@ use splice_gp::{
 };
 
 use crate::defaults;
-use crate::error::{HeteroError, Result};
+use crate::error::{HeteroError, Result, Stage};
 use crate::estimator::{self, Estimator};
 use crate::model::{EmReport, HeteroGp, IterationRecord};
 use crate::params::HeteroParams;
@@ -30,13 +30,22 @@ fn predictive<K: Kernel>(
     gp: &ExactGp<K>,
     xd: MatRef<'_, f64>,
     noise: Option<&[f64]>,
-) -> Result<(Vec<f64>, Vec<f64>)> {
+) -> splice_gp::Result<(Vec<f64>, Vec<f64>)> {
     let p = gp.predict(xd)?;
     let v = match noise {
         Some(r) => p.latent_var.iter().zip(r).map(|(a, b)| a + b).collect(),
         None => p.total_var(),
     };
     Ok((p.mean, v))
+}
+
+/// Wraps an error of one of the exact GPs with where in the loop it happened.
+fn stage(stage: Stage, iteration: usize) -> impl Fn(splice_gp::GpError) -> HeteroError {
+    move |source| HeteroError::Stage {
+        stage,
+        iteration,
+        source,
+    }
 }
 
 /// A kept iterate: (G2, G3, G3 LML in original units, iteration).
@@ -109,14 +118,17 @@ pub(crate) fn fit<B: LengthScaleKernel>(
     };
 
     // G1: homoscedastic GP on the standardised data (zero mean: yn has mean 0)
-    let g1_params = GpParams::<PaperKernel<B>>::paper(x, &yn)?
+    let g1_params = GpParams::<PaperKernel<B>>::paper(x, &yn)
+        .map_err(stage(Stage::Homoscedastic, 0))?
         .prior_mean(PriorMean::Zero)
         .restarts(params.mean_restarts)
         .seed(params.seed);
-    let g1 = g1_params.fit(x, &yn)?;
+    let g1 = g1_params
+        .fit(x, &yn)
+        .map_err(stage(Stage::Homoscedastic, 0))?;
     let n = y.len();
     let ln_scale = n as f64 * y_scale.ln();
-    let (mut mu, mut v) = predictive(&g1, xd, None)?;
+    let (mut mu, mut v) = predictive(&g1, xd, None).map_err(stage(Stage::Homoscedastic, 0))?;
     let mut kernel = g1.kernel().clone();
     let mut history: Vec<IterationRecord> = Vec::new();
     let mut best: Option<Iterate<B>> = None;
@@ -156,14 +168,21 @@ pub(crate) fn fit<B: LengthScaleKernel>(
             }
         };
         // G2: fresh fit of the z-process on the distinct inputs (data-scaled start, mean of z)
-        let mut g2_params = GpParams::<PaperKernel<B>>::paper(xd, &z)?
+        let mut g2_params = GpParams::<PaperKernel<B>>::paper(xd, &z)
+            .map_err(stage(Stage::Noise, it))?
             .restarts(params.noise_restarts)
             .seed(params.seed.wrapping_add(it as u64));
         if let Some(zn) = g2_noise {
             g2_params = g2_params.noise(Noise::Fixed(zn));
         }
-        let g2 = g2_params.fit(xd, &z)?;
-        let zhat: Vec<f64> = g2.predict(xd)?.mean.into_iter().map(clamp).collect();
+        let g2 = g2_params.fit(xd, &z).map_err(stage(Stage::Noise, it))?;
+        let zhat: Vec<f64> = g2
+            .predict(xd)
+            .map_err(stage(Stage::Noise, it))?
+            .mean
+            .into_iter()
+            .map(clamp)
+            .collect();
         let r_group: Vec<f64> = zhat.iter().map(|z| z.exp()).collect();
         let r_point: Vec<f64> = group_of.iter().map(|&j| r_group[j]).collect();
         // G3: the mean GP with the fixed per-point noise (exact T-point reduction in gp)
@@ -176,7 +195,8 @@ pub(crate) fn fit<B: LengthScaleKernel>(
             .noise(Noise::Fixed(r_point))
             .prior_mean(PriorMean::Zero)
             .seed(params.seed)
-            .fit(x, &yn)?;
+            .fit(x, &yn)
+            .map_err(stage(Stage::Mean, it))?;
         let lml = g3.log_marginal_likelihood() - ln_scale;
         let dz = z_prev.as_ref().map(|p| {
             p.iter()
@@ -192,7 +212,7 @@ pub(crate) fn fit<B: LengthScaleKernel>(
             max_log_noise_change: dz,
             lml_change: dl,
         });
-        (mu, v) = predictive(&g3, xd, Some(&r_group))?;
+        (mu, v) = predictive(&g3, xd, Some(&r_group)).map_err(stage(Stage::Mean, it))?;
         kernel = g3.kernel().clone();
         if !params.keep_best || best.as_ref().is_none_or(|b| lml > b.2) {
             best = Some((g2, g3, lml, it));

@@ -11,7 +11,7 @@ mod fit;
 mod model;
 mod params;
 
-pub use error::{HeteroError, Result};
+pub use error::{HeteroError, Result, Stage};
 pub use estimator::Estimator;
 pub use model::{EmReport, HeteroGp, IterationRecord};
 pub use params::HeteroParams;

@@ -180,10 +180,11 @@ impl HeteroParams {
     ///
     /// # Errors
     /// [`HeteroError::InvalidParameter`], [`HeteroError::TooFewDistinctInputs`],
-    /// [`HeteroError::TooFewReplicates`] (replicate estimator), and the exact GPs' errors
-    /// (NaN/inf or too large values, empty or mismatched data, not positive definite, too many
-    /// restarts, a non-finite LML or hyperparameter of G1, G2, G3 or of the model in original
-    /// units) as [`HeteroError::Gp`].
+    /// [`HeteroError::TooFewReplicates`] (replicate estimator); bad data (NaN/inf or too large
+    /// values, empty or mismatched) and a non-finite model in original units as
+    /// [`HeteroError::Gp`]; an exact GP's failure (not positive definite, too many restarts, a
+    /// non-finite LML or hyperparameter) as [`HeteroError::Stage`], naming G1, G2 or G3 and the
+    /// iteration.
     pub fn fit<B: LengthScaleKernel>(&self, x: MatRef<'_, f64>, y: &[f64]) -> Result<HeteroGp<B>> {
         crate::fit::fit(self, x, y)
     }

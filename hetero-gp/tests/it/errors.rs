@@ -2,7 +2,7 @@
 
 use faer::Mat;
 use splice_gp::GpError;
-use splice_hetero_gp::{Estimator, HeteroError, HeteroGp, HeteroParams};
+use splice_hetero_gp::{Estimator, HeteroError, HeteroGp, HeteroParams, Stage};
 
 use crate::common::column;
 
@@ -171,15 +171,22 @@ fn too_many_restarts_are_rejected() {
     let r: Result<HeteroGp, _> = HeteroParams::default()
         .mean_restarts(1_000_000_000_000)
         .fit(column(&x).as_ref(), &y);
-    assert!(
-        matches!(
-            r,
-            Err(HeteroError::Gp(GpError::TooManyRestarts {
-                requested: 1_000_000_000_000,
-                max: splice_gp::defaults::MAX_RESTARTS,
-            }))
+    match r {
+        Err(
+            ref e @ HeteroError::Stage {
+                stage: Stage::Homoscedastic,
+                iteration: 0,
+                source:
+                    GpError::TooManyRestarts {
+                        requested: 1_000_000_000_000,
+                        max: splice_gp::defaults::MAX_RESTARTS,
+                    },
+            },
+        ) => assert!(
+            e.to_string()
+                .starts_with("homoscedastic start G1: 1000000000000 random restarts"),
+            "{e}"
         ),
-        "{:?}",
-        r.err()
-    );
+        other => panic!("expected TooManyRestarts in G1, got {:?}", other.err()),
+    }
 }
