@@ -125,6 +125,28 @@ pub enum PlanError {
         /// Its upper bound.
         upper: f64,
     },
+    /// The bounds are finite but so far apart that the space's extent ‖upper − lower‖
+    /// overflows, and with it every distance and the motion-check step derived from it.
+    #[error(
+        "the bounds span too much: the extent ‖upper − lower‖ is not finite (coordinate {index} \
+         spans [{lower}, {upper}]); rescale the problem so that the bounds are well below 1e150"
+    )]
+    ExtentNotFinite {
+        /// The coordinate with the widest span.
+        index: usize,
+        /// Its lower bound.
+        lower: f64,
+        /// Its upper bound.
+        upper: f64,
+    },
+    /// A robot problem's `robot.dof` disagrees with the file's `dimension`.
+    #[error("robot.dof = {dof} disagrees with the file's dimension {dimension}")]
+    DofMismatch {
+        /// `robot.dof`.
+        dof: usize,
+        /// `dimension`.
+        dimension: usize,
+    },
     /// The state space has no coordinates.
     #[error("the state space has dimension 0")]
     ZeroDimension,

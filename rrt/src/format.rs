@@ -184,12 +184,15 @@ pub struct ProblemFile {
 }
 
 impl ProblemFile {
-    /// Parses and validates a problem file's text.
+    /// Parses and validates a problem file's text (a leading UTF-8 byte-order mark is skipped).
     ///
     /// # Errors
     /// [`PlanError::Parse`] (not JSON, or a field missing or of the wrong type),
     /// [`PlanError::UnsupportedFormat`], and everything [`validate`](Self::validate) reports.
     pub fn from_json_str(text: &str) -> Result<Self> {
+        // A UTF-8 byte-order mark (editors on Windows write one) is not JSON; skip it, as the
+        // CSV reader does.
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let file: Self = serde_json::from_str(text).map_err(|e| PlanError::Parse {
             line: e.line(),
             column: e.column(),
@@ -200,13 +203,16 @@ impl ProblemFile {
     }
 
     /// Checks what the format promises: format and version, dimension > 0, every vector of the
-    /// right length and finite, non-empty bounds, a resolution in (0, 1], obstacle radii ≥ 0.
+    /// right length and finite, non-empty bounds with a finite extent, `robot.dof` (and the
+    /// robot's limits, if given) matching the dimension, a resolution in (0, 1], obstacle
+    /// radii ≥ 0.
     /// Start and goal *validity* is checked when the problem is built
     /// ([`cspace_problem`](Self::cspace_problem)).
     ///
     /// # Errors
     /// [`PlanError::UnsupportedFormat`], [`PlanError::ZeroDimension`],
     /// [`PlanError::DimensionMismatch`], [`PlanError::NonFinite`], [`PlanError::InvalidBounds`],
+    /// [`PlanError::ExtentNotFinite`], [`PlanError::DofMismatch`],
     /// [`PlanError::InvalidParameter`] (resolution), [`PlanError::InvalidRadius`].
     pub fn validate(&self) -> Result<()> {
         if self.format != FORMAT || self.format_version != FORMAT_VERSION {
@@ -243,6 +249,24 @@ impl ProblemFile {
                     lower: lo,
                     upper: hi,
                 });
+            }
+        }
+        self.space()?;
+        if let Some(robot) = &self.robot {
+            if robot.dof != d {
+                return Err(PlanError::DofMismatch {
+                    dof: robot.dof,
+                    dimension: d,
+                });
+            }
+            for (what, v) in [("robot.lower", &robot.lower), ("robot.upper", &robot.upper)] {
+                if !v.is_empty() && v.len() != d {
+                    return Err(PlanError::DimensionMismatch {
+                        what,
+                        expected: d,
+                        got: v.len(),
+                    });
+                }
             }
         }
         if !(self.resolution.is_finite() && self.resolution > 0.0 && self.resolution <= 1.0) {

@@ -65,7 +65,8 @@ impl RealVectorSpace {
     /// # Errors
     /// [`PlanError::ZeroDimension`], [`PlanError::DimensionMismatch`] (`upper` shorter or longer
     /// than `lower`), [`PlanError::NonFinite`] (a bound is NaN or infinite),
-    /// [`PlanError::InvalidBounds`] (`lower[i] >= upper[i]`).
+    /// [`PlanError::InvalidBounds`] (`lower[i] >= upper[i]`), [`PlanError::ExtentNotFinite`]
+    /// (bounds so far apart that the extent overflows, e.g. ±1e300).
     ///
     /// # Examples
     /// ```
@@ -130,6 +131,16 @@ impl RealVectorSpace {
             .map(|((lo, hi), w)| w * (hi - lo) * (hi - lo))
             .sum::<f64>()
             .sqrt();
+        if !extent.is_finite() {
+            // The first of the widest coordinates.
+            let span = |i: usize| upper[i] - lower[i];
+            let index = (1..d).fold(0, |w, i| if span(i) > span(w) { i } else { w });
+            return Err(PlanError::ExtentNotFinite {
+                index,
+                lower: lower[index],
+                upper: upper[index],
+            });
+        }
         Ok(Self {
             lower,
             upper,

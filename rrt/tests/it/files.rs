@@ -161,3 +161,67 @@ fn bad_files_give_typed_errors() {
         })
     );
 }
+
+#[test]
+fn a_byte_order_mark_is_skipped() {
+    let (name, text) = problem_texts()[0];
+    let f = ProblemFile::from_json_str(&format!("\u{feff}{text}")).unwrap();
+    assert_eq!(f.name, name);
+    // Only one, and only at the start: anywhere else it is not JSON.
+    assert!(matches!(
+        ProblemFile::from_json_str(&format!("\u{feff}\u{feff}{text}")),
+        Err(PlanError::Parse { .. })
+    ));
+}
+
+#[test]
+fn robot_dof_must_agree_with_the_dimension() {
+    let robot = problem_texts()
+        .into_iter()
+        .find(|(n, _)| *n == "robot_panda_sphere_cage")
+        .unwrap()
+        .1;
+    let mut v: serde_json::Value = serde_json::from_str(robot).unwrap();
+    v["robot"]["dof"] = 6.into();
+    let err = ProblemFile::from_json_str(&v.to_string()).unwrap_err();
+    assert_eq!(
+        err,
+        PlanError::DofMismatch {
+            dof: 6,
+            dimension: 7
+        }
+    );
+    assert!(err.to_string().contains("robot.dof = 6"), "{err}");
+    let mut v: serde_json::Value = serde_json::from_str(robot).unwrap();
+    v["robot"]["lower"] = serde_json::json!([0.0]);
+    assert_eq!(
+        ProblemFile::from_json_str(&v.to_string()).err(),
+        Some(PlanError::DimensionMismatch {
+            what: "robot.lower",
+            expected: 7,
+            got: 1
+        })
+    );
+}
+
+#[test]
+fn huge_bounds_are_reported_as_bounds() {
+    // ±1e300: every bound is finite, but the extent ‖upper − lower‖ overflows, and with it the
+    // derived max_step; the error must be about the bounds.
+    let err = edited(|v| {
+        v["bounds"] = serde_json::json!({"lower": [-1e300, -1e300], "upper": [1e300, 1e300]});
+    })
+    .unwrap_err();
+    assert!(
+        matches!(err, PlanError::ExtentNotFinite { index: 0, .. }),
+        "{err:?}"
+    );
+    let text = err.to_string();
+    assert!(
+        text.contains("bounds") && text.contains("extent") && !text.contains("max_step"),
+        "{text}"
+    );
+    // Each span finite, the sum of their squares not: still the bounds.
+    let err = splice_rrt::RealVectorSpace::new(vec![-1e154; 3], vec![1e154; 3]).unwrap_err();
+    assert!(matches!(err, PlanError::ExtentNotFinite { .. }), "{err:?}");
+}
