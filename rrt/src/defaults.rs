@@ -9,6 +9,11 @@ pub const RANGE_AS_EXTENT_FRACTION: f64 = 0.2;
 /// problems that are not narrow are solved within this many.
 pub const PARALLEL_SOLO_ITERATIONS: u64 = 1000;
 
+/// Parallel RRT-Connect: the most workers a planner starts (more are capped to this; `splice
+/// plan` refuses more). Each worker is a thread with its own trees; far more workers than cores
+/// only share the cores, and starting 100 000 of them took seconds, longer than a time limit.
+pub const MAX_PARALLEL_WORKERS: usize = 64;
+
 /// Parallel RRT-Connect: workers by default. A fixed number rather than one per core, so that
 /// the same seed gives the same path on every machine (the winner depends on the worker set).
 pub const PARALLEL_WORKERS: usize = 2;
@@ -47,3 +52,20 @@ pub const SHORTCUT_ATTEMPTS_PER_VERTEX: usize = 3;
 /// Path simplification: shortcut endpoints are at most this fraction of the path's vertices
 /// apart (OMPL's `rangeRatio` = 0.33).
 pub const SHORTCUT_RANGE_RATIO: f64 = 0.33;
+
+/// State checks between two questions to the planner's [`Termination`](crate::Termination)
+/// inside one iteration (a [`Watch`](crate::termination::Watch)): a motion check at a tiny
+/// resolution visits billions of states, and must still stop on time. A [`TimeLimit`] reads the
+/// clock on each such question (about 25 ns, under 1 ns a state check): every 0.1 ms of work
+/// for a robot arm, so even 64 workers sharing 2 cores notice the limit within milliseconds.
+///
+/// [`TimeLimit`]: crate::TimeLimit
+pub const CHECKS_PER_STOP_QUERY: u32 = 32;
+
+/// How far past its budget a planner (and `splice plan`, file reading included) may return: a
+/// documented bound for callers and tests. The planner itself overshoots by one stride of state
+/// checks plus ending its workers and building the answer, a few milliseconds when one state
+/// check takes microseconds; the rest is slack for a loaded machine (the tests assert it on a
+/// 0.2 s limit on a shared 2-core machine). A state check that itself takes longer than this is
+/// not interrupted.
+pub const TIME_LIMIT_MARGIN: std::time::Duration = std::time::Duration::from_millis(300);

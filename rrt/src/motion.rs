@@ -18,6 +18,11 @@ pub struct CheckStats {
 /// Directed: `check_motion(a, b)` assumes `a` valid and does not check it, and checks the states
 /// from `a` toward `b`, ending with `b` itself. The states visited, and therefore the answer, are
 /// those of the motion `a → b`; `b → a` may visit other (rounded) states.
+///
+/// Planners interrupt a long check through the checker they pass (see
+/// [`Watch`](crate::termination::Watch)): a validator must ask `checker` about each state as it
+/// goes and return `false` as soon as the checker says no, and do no long work between two
+/// questions.
 pub trait MotionValidator<S: StateSpace> {
     /// Whether the motion `a → b` is valid; `a` is assumed valid. `scratch` has at least
     /// `space.dimension()` entries.

@@ -121,10 +121,10 @@ impl Path {
 
     /// The sum of the edge lengths.
     pub fn length<S: StateSpace>(&self, space: &S) -> f64 {
+        // A fold from +0.0: `sum` of no edges (a one-state path) would give -0.0.
         self.states()
             .zip(self.states().skip(1))
-            .map(|(a, b)| space.distance(a, b))
-            .sum()
+            .fold(0.0, |l, (a, b)| l + space.distance(a, b))
     }
 
     /// Re-checks the path against the problem: starts at the start and ends at the goal exactly,

@@ -6,6 +6,7 @@ use crate::defaults;
 use crate::error::{Endpoint, PlanError, Result, StateDefect};
 use crate::motion::{CheckStats, DiscreteMotionValidator, MotionValidator};
 use crate::space::StateSpace;
+use crate::termination::{Termination, Watch};
 use crate::validity::ValidityChecker;
 
 /// Everything a planner needs to know about one query. Validated on construction: the start
@@ -35,6 +36,19 @@ impl<V: ValidityChecker + ?Sized, C: Constraint + ?Sized> ValidityChecker
     #[inline]
     fn is_valid(&self, q: &[f64]) -> bool {
         self.constraint.is_satisfied(q) && self.checker.is_valid(q)
+    }
+}
+
+/// A checker that counts its calls on a [`Watch`] and fails every state once the watch fires.
+struct Watched<'a, 'w, V, T: ?Sized> {
+    inner: V,
+    watch: &'a Watch<'w, T>,
+}
+
+impl<V: ValidityChecker, T: Termination + ?Sized> ValidityChecker for Watched<'_, '_, V, T> {
+    #[inline]
+    fn is_valid(&self, q: &[f64]) -> bool {
+        !self.watch.tick() && self.inner.is_valid(q)
     }
 }
 
@@ -219,6 +233,57 @@ impl<S: StateSpace, V: ValidityChecker, C: Constraint, M: MotionValidator<S>> Pr
             scratch,
             stats,
         )
+    }
+}
+
+impl<S: StateSpace, V: ValidityChecker, C: Constraint, M: MotionValidator<S>> Problem<S, V, C, M> {
+    /// [`is_valid`](Self::is_valid) under a [`Watch`]: `false` once the watch has fired.
+    #[inline]
+    pub fn is_valid_watched<T: Termination + ?Sized>(
+        &self,
+        q: &[f64],
+        stats: &mut CheckStats,
+        watch: &Watch<'_, T>,
+    ) -> bool {
+        !watch.tick() && self.is_valid(q, stats)
+    }
+
+    /// [`check_motion`](Self::check_motion) under a [`Watch`]: every state check counts on the
+    /// watch, and once it fires the check fails at once. After a `false`, [`Watch::fired`] tells
+    /// an interrupted check from an invalid motion.
+    #[inline]
+    pub fn check_motion_watched<T: Termination + ?Sized>(
+        &self,
+        a: &[f64],
+        b: &[f64],
+        scratch: &mut [f64],
+        stats: &mut CheckStats,
+        watch: &Watch<'_, T>,
+    ) -> bool {
+        let checker = Watched {
+            inner: self.constrained_checker(),
+            watch,
+        };
+        self.motion
+            .check_motion(&self.space, &checker, a, b, scratch, stats)
+    }
+
+    /// [`check_motion_to_valid`](Self::check_motion_to_valid) under a [`Watch`].
+    #[inline]
+    pub fn check_motion_to_valid_watched<T: Termination + ?Sized>(
+        &self,
+        a: &[f64],
+        b: &[f64],
+        scratch: &mut [f64],
+        stats: &mut CheckStats,
+        watch: &Watch<'_, T>,
+    ) -> bool {
+        let checker = Watched {
+            inner: self.constrained_checker(),
+            watch,
+        };
+        self.motion
+            .check_motion_to_valid(&self.space, &checker, a, b, scratch, stats)
     }
 }
 

@@ -5,6 +5,11 @@
 //! constraint (new states are first passed through [`Constraint::apply`]), new edges with the
 //! problem's motion validator in the direction the path runs. A simplified path is therefore
 //! valid whenever its input was, and never invalid because of the simplifier.
+//!
+//! [`Simplifier::simplify_within`] honours a [`Termination`] the way the planners do: asked
+//! before every attempt (its "iterations" are the attempts made) and, inside long checks, every
+//! [`defaults::CHECKS_PER_STOP_QUERY`] state checks. An interrupted check counts as failed, so
+//! stopping early leaves a valid, less simplified path.
 
 use std::time::{Duration, Instant};
 
@@ -17,6 +22,7 @@ use crate::motion::{CheckStats, MotionValidator};
 use crate::path::Path;
 use crate::problem::Problem;
 use crate::space::StateSpace;
+use crate::termination::{IterationLimit, Termination, Watch};
 use crate::validity::ValidityChecker;
 
 /// Settings of [`Simplifier`].
@@ -61,6 +67,9 @@ pub struct SimplifyReport {
     /// Checks made.
     #[serde(flatten)]
     pub checks: CheckStats,
+    /// The budget ran out before the simplifier finished (the path is valid, only less
+    /// simplified).
+    pub interrupted: bool,
     /// Wall-clock time.
     #[serde(serialize_with = "secs")]
     pub time: Duration,
@@ -98,7 +107,7 @@ impl Simplifier {
     }
 
     /// Vertex reduction and shortcutting for a few rounds, duplicate removal, then the optional
-    /// interpolation.
+    /// interpolation, with no budget (the work is bounded by the rounds and attempts).
     pub fn simplify<S, V, C, M>(
         &mut self,
         problem: &Problem<S, V, C, M>,
@@ -110,28 +119,49 @@ impl Simplifier {
         C: Constraint,
         M: MotionValidator<S>,
     {
+        self.simplify_within(problem, path, IterationLimit(u64::MAX))
+    }
+
+    /// [`simplify`](Self::simplify) within a budget: `stop` is asked before every attempt and
+    /// inside long checks (see the module docs), with `started` the call of this function and
+    /// `iterations` the attempts made. Returns within the budget plus
+    /// [`defaults::TIME_LIMIT_MARGIN`]; [`SimplifyReport::interrupted`] says whether it ran out.
+    pub fn simplify_within<S, V, C, M, T>(
+        &mut self,
+        problem: &Problem<S, V, C, M>,
+        path: &mut Path,
+        stop: T,
+    ) -> SimplifyReport
+    where
+        S: StateSpace,
+        V: ValidityChecker,
+        C: Constraint,
+        M: MotionValidator<S>,
+        T: Termination,
+    {
         let started = Instant::now();
         let mut rep = SimplifyReport {
             length_before: path.length(problem.space()),
             states_before: path.len(),
             ..Default::default()
         };
-        let mut stats = CheckStats::default();
-        self.reduce_vertices(problem, path, &mut stats);
+        let mut run = Run::new(&stop, started);
+        self.reduce_vertices_in(problem, path, &mut run);
         for _ in 0..self.params.rounds {
-            let a = self.shortcut(problem, path, &mut stats);
-            let b = self.reduce_vertices(problem, path, &mut stats);
+            let a = self.shortcut_in(problem, path, &mut run);
+            let b = self.reduce_vertices_in(problem, path, &mut run);
             if !a && !b {
                 break;
             }
         }
         remove_duplicates(path);
         if let Some(step) = self.params.interpolate_to {
-            interpolate(problem, path, step, &mut stats);
+            interpolate_in(problem, path, step, &mut run);
         }
         rep.length_after = path.length(problem.space());
         rep.states_after = path.len();
-        rep.checks = stats;
+        rep.checks = run.stats;
+        rep.interrupted = run.interrupted;
         rep.time = started.elapsed();
         rep
     }
@@ -151,13 +181,44 @@ impl Simplifier {
         C: Constraint,
         M: MotionValidator<S>,
     {
+        let never = IterationLimit(u64::MAX);
+        let mut run = Run::new(&never, Instant::now());
+        let changed = self.reduce_vertices_in(problem, path, &mut run);
+        add_stats(stats, run.stats);
+        changed
+    }
+
+    fn reduce_vertices_in<S, V, C, M, T>(
+        &mut self,
+        problem: &Problem<S, V, C, M>,
+        path: &mut Path,
+        run: &mut Run<'_, T>,
+    ) -> bool
+    where
+        S: StateSpace,
+        V: ValidityChecker,
+        C: Constraint,
+        M: MotionValidator<S>,
+        T: Termination + ?Sized,
+    {
         let d = path.dimension();
         let mut scratch = vec![0.0; d];
         if path.len() < 3 {
             return false;
         }
         let last = path.len() - 1;
-        if problem.check_motion(path.state(0), path.state(last), &mut scratch, stats) {
+        let Some(watch) = run.next() else {
+            return false;
+        };
+        let direct = problem.check_motion_watched(
+            path.state(0),
+            path.state(last),
+            &mut scratch,
+            &mut run.stats,
+            &watch,
+        );
+        run.done(&watch);
+        if direct {
             path.data_mut().drain(d..last * d);
             return true;
         }
@@ -170,6 +231,9 @@ impl Simplifier {
             if n < 3 || empty >= max_empty {
                 break;
             }
+            let Some(watch) = run.next() else {
+                break;
+            };
             let range = 1 + (n as f64 * self.params.range_ratio) as usize;
             let p1 = self.rng.random_range(0..n);
             let p2 = self
@@ -180,7 +244,15 @@ impl Simplifier {
                 empty += 1;
                 continue;
             }
-            if problem.check_motion(path.state(p1), path.state(p2), &mut scratch, stats) {
+            let valid = problem.check_motion_watched(
+                path.state(p1),
+                path.state(p2),
+                &mut scratch,
+                &mut run.stats,
+                &watch,
+            );
+            run.done(&watch);
+            if valid {
                 path.data_mut().drain((p1 + 1) * d..p2 * d);
                 changed = true;
                 empty = 0;
@@ -206,6 +278,26 @@ impl Simplifier {
         C: Constraint,
         M: MotionValidator<S>,
     {
+        let never = IterationLimit(u64::MAX);
+        let mut run = Run::new(&never, Instant::now());
+        let changed = self.shortcut_in(problem, path, &mut run);
+        add_stats(stats, run.stats);
+        changed
+    }
+
+    fn shortcut_in<S, V, C, M, T>(
+        &mut self,
+        problem: &Problem<S, V, C, M>,
+        path: &mut Path,
+        run: &mut Run<'_, T>,
+    ) -> bool
+    where
+        S: StateSpace,
+        V: ValidityChecker,
+        C: Constraint,
+        M: MotionValidator<S>,
+        T: Termination + ?Sized,
+    {
         let space = problem.space();
         let d = path.dimension();
         let (mut pa, mut pb, mut scratch) = (vec![0.0; d], vec![0.0; d], vec![0.0; d]);
@@ -218,6 +310,9 @@ impl Simplifier {
             if n < 3 || empty >= max_empty {
                 break;
             }
+            let Some(watch) = run.next() else {
+                break;
+            };
             let edges = n - 1;
             let range = 1 + (edges as f64 * self.params.range_ratio) as usize;
             let e1 = self.rng.random_range(0..edges);
@@ -248,11 +343,19 @@ impl Simplifier {
                 empty += 1;
                 continue;
             }
-            let ok = problem.is_valid(&pa, stats)
-                && problem.is_valid(&pb, stats)
-                && problem.check_motion(path.state(e1), &pa, &mut scratch, stats)
-                && problem.check_motion(&pa, &pb, &mut scratch, stats)
-                && problem.check_motion(&pb, path.state(e2 + 1), &mut scratch, stats);
+            let stats = &mut run.stats;
+            let ok = problem.is_valid_watched(&pa, stats, &watch)
+                && problem.is_valid_watched(&pb, stats, &watch)
+                && problem.check_motion_watched(path.state(e1), &pa, &mut scratch, stats, &watch)
+                && problem.check_motion_watched(&pa, &pb, &mut scratch, stats, &watch)
+                && problem.check_motion_watched(
+                    &pb,
+                    path.state(e2 + 1),
+                    &mut scratch,
+                    stats,
+                    &watch,
+                );
+            run.done(&watch);
             if !ok {
                 empty += 1;
                 continue;
@@ -303,6 +406,28 @@ where
     C: Constraint,
     M: MotionValidator<S>,
 {
+    let never = IterationLimit(u64::MAX);
+    let mut run = Run::new(&never, Instant::now());
+    let kept = interpolate_in(problem, path, max_step, &mut run);
+    add_stats(stats, run.stats);
+    kept
+}
+
+/// [`interpolate`] within a budget: one attempt per edge; once the budget runs out the remaining
+/// edges are left as they are (and counted as left unsubdivided).
+fn interpolate_in<S, V, C, M, T>(
+    problem: &Problem<S, V, C, M>,
+    path: &mut Path,
+    max_step: f64,
+    run: &mut Run<'_, T>,
+) -> usize
+where
+    S: StateSpace,
+    V: ValidityChecker,
+    C: Constraint,
+    M: MotionValidator<S>,
+    T: Termination + ?Sized,
+{
     if !(max_step.is_finite() && max_step > 0.0) || path.len() < 2 {
         return 0;
     }
@@ -317,13 +442,19 @@ where
         let (a, b) = (path.state(e), path.state(e + 1));
         let k = (space.distance(a, b) / max_step).ceil() as usize;
         piece.clear();
+        let Some(watch) = run.next() else {
+            kept += 1;
+            out.extend_from_slice(b);
+            continue;
+        };
+        let stats = &mut run.stats;
         let mut ok = true;
         let mut prev = a.to_vec();
         for j in 1..k {
             space.interpolate(a, b, j as f64 / k as f64, &mut q);
             if !problem.constraint().apply(&prev, &mut q)
-                || !problem.is_valid(&q, stats)
-                || !problem.check_motion(&prev, &q, &mut scratch, stats)
+                || !problem.is_valid_watched(&q, stats, &watch)
+                || !problem.check_motion_watched(&prev, &q, &mut scratch, stats, &watch)
             {
                 ok = false;
                 break;
@@ -331,9 +462,10 @@ where
             piece.extend_from_slice(&q);
             prev.copy_from_slice(&q);
         }
-        if ok && k > 1 && !problem.check_motion(&prev, b, &mut scratch, stats) {
+        if ok && k > 1 && !problem.check_motion_watched(&prev, b, &mut scratch, stats, &watch) {
             ok = false;
         }
+        run.done(&watch);
         if ok {
             out.extend_from_slice(&piece);
         } else {
@@ -343,4 +475,49 @@ where
     }
     *path.data_mut() = out;
     kept
+}
+
+/// The budget of one simplification: the rule, when it began, the attempts made (the rule's
+/// "iterations"), the checks made, and whether the budget ran out.
+struct Run<'a, T: ?Sized> {
+    stop: &'a T,
+    started: Instant,
+    attempts: u64,
+    stats: CheckStats,
+    interrupted: bool,
+}
+
+impl<'a, T: Termination + ?Sized> Run<'a, T> {
+    fn new(stop: &'a T, started: Instant) -> Self {
+        Self {
+            stop,
+            started,
+            attempts: 0,
+            stats: CheckStats::default(),
+            interrupted: false,
+        }
+    }
+
+    /// The watch of the next attempt, or `None` once the budget has run out.
+    fn next(&mut self) -> Option<Watch<'a, T>> {
+        if !self.interrupted && self.stop.should_stop(self.started, self.attempts) {
+            self.interrupted = true;
+        }
+        if self.interrupted {
+            return None;
+        }
+        let watch = Watch::new(self.stop, self.started, self.attempts);
+        self.attempts += 1;
+        Some(watch)
+    }
+
+    /// Records whether the attempt's checks were interrupted.
+    fn done(&mut self, watch: &Watch<'_, T>) {
+        self.interrupted |= watch.fired();
+    }
+}
+
+fn add_stats(total: &mut CheckStats, more: CheckStats) {
+    total.state_checks += more.state_checks;
+    total.motion_checks += more.motion_checks;
 }

@@ -35,6 +35,8 @@ pub struct ParallelParams {
     /// so worker 0 is exactly the single-threaded [`RrtConnect`] with these settings).
     pub rrt: RrtConnectParams,
     /// Workers (threads); 0: one per available core (then the path depends on the machine).
+    /// At most [`defaults::MAX_PARALLEL_WORKERS`]: more are capped to that (see
+    /// [`ParallelRrtConnect::threads`]).
     pub threads: usize,
     /// Iterations worker 0 makes alone before the others start: problems solved within them
     /// cost no thread start and give exactly the single-threaded planner's path.
@@ -89,7 +91,8 @@ impl<N: NearestNeighbors + Send> ParallelRrtConnect<N> {
         let threads = match params.threads {
             0 => std::thread::available_parallelism().map_or(1, usize::from),
             t => t,
-        };
+        }
+        .min(defaults::MAX_PARALLEL_WORKERS);
         let workers = (0..threads as u64)
             .map(|i| Slot(RrtConnect::with_stream(params.rrt, i)))
             .collect();
@@ -101,7 +104,8 @@ impl<N: NearestNeighbors + Send> ParallelRrtConnect<N> {
         &self.params
     }
 
-    /// Number of workers.
+    /// Number of workers: `params.threads` (or the core count for 0), capped to
+    /// [`defaults::MAX_PARALLEL_WORKERS`].
     pub fn threads(&self) -> usize {
         self.workers.len()
     }
@@ -152,7 +156,9 @@ impl<N: NearestNeighbors + Send> ParallelRrtConnect<N> {
             return Ok(first.finish(problem, &lead));
         }
         let solo = Either(stop.clone(), IterationLimit(self.params.solo_iterations));
-        if first.advance(problem, &mut lead, &solo) || stop.should_stop(started, lead.iterations())
+        if first.advance(problem, &mut lead, &solo)
+            || lead.was_interrupted()
+            || stop.should_stop(started, lead.iterations())
         {
             return Ok(first.finish(problem, &lead));
         }
@@ -216,6 +222,9 @@ struct Best(AtomicU64);
 
 /// Stops a worker once it has made as many iterations as the best connection so far: it can
 /// no longer win.
+/// Asked inside iterations too (a [`Watch`](crate::termination::Watch) passes the completed
+/// count): a worker interrupted in iteration k + 1 with k ≥ best would have needed more
+/// iterations than the best, so interrupting it changes no winner.
 #[derive(Debug, Clone, Copy)]
 struct Race<'a>(&'a AtomicU64);
 

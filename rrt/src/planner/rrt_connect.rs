@@ -14,7 +14,7 @@ use crate::nn::{NearestNeighbors, SoaScan};
 use crate::path::Path;
 use crate::problem::Problem;
 use crate::space::StateSpace;
-use crate::termination::Termination;
+use crate::termination::{Termination, Watch};
 use crate::validity::ValidityChecker;
 
 /// Settings of [`RrtConnect`].
@@ -35,6 +35,12 @@ pub struct RrtConnectParams {
 /// `near → new`, the goal tree checks `new` and then `new → near` (the direction the path runs),
 /// the edge that joins the trees is checked like every other, and on timeout the path to the
 /// start-tree state closest to the goal is returned as an approximate solution.
+///
+/// The termination rule is also asked inside each iteration, every
+/// [`defaults::CHECKS_PER_STOP_QUERY`] state checks (a [`Watch`]), so one long motion check
+/// cannot overrun the budget; an interrupted check counts as failed, so an interrupted solve is
+/// never exact. When the start equals the goal the solution is the start alone, after no
+/// iteration.
 ///
 /// The default nearest-neighbour structure is [`SoaScan`], a linear scan vectorised across
 /// states: RRT-Connect's trees on the shared problems stay small (a median of 7–70 states), and
@@ -187,10 +193,11 @@ impl<N: NearestNeighbors> Default for RrtConnect<N> {
 
 /// One EXTEND step of `tree` toward `target`. `forward`: the tree grows from the start (motions
 /// are checked tree → new), else from the goal (new → tree). `target_is_state`: the target is a
-/// state of the other tree, already valid and on the constraint, so it is not projected.
+/// state of the other tree, already valid and on the constraint, so it is not projected. Every
+/// state check counts on `watch`; once it fires the step is TRAPPED.
 #[allow(clippy::too_many_arguments)]
 #[inline]
-fn grow<N, S, V, C, M>(
+fn grow<N, S, V, C, M, T>(
     tree: &mut Tree<N>,
     problem: &Problem<S, V, C, M>,
     range: f64,
@@ -200,6 +207,7 @@ fn grow<N, S, V, C, M>(
     new: &mut [f64],
     scratch: &mut [f64],
     stats: &mut CheckStats,
+    watch: &Watch<'_, T>,
 ) -> Grow
 where
     N: NearestNeighbors,
@@ -207,6 +215,7 @@ where
     V: ValidityChecker,
     C: Constraint,
     M: MotionValidator<S>,
+    T: Termination + ?Sized,
 {
     let space = problem.space();
     let d = space.dimension();
@@ -234,9 +243,9 @@ where
                 .all(|(a, b)| a.to_bits() == b.to_bits());
     }
     let valid = if forward {
-        problem.check_motion(near, new, scratch, stats)
+        problem.check_motion_watched(near, new, scratch, stats, watch)
     } else {
-        problem.check_motion_to_valid(new, near, scratch, stats)
+        problem.check_motion_to_valid_watched(new, near, scratch, stats, watch)
     };
     if !valid {
         return Grow::Trapped;
@@ -254,6 +263,8 @@ pub(crate) struct Search {
     iterations: u64,
     start_turn: bool,
     joined: Option<(usize, usize)>,
+    /// The termination rule stopped a check inside an iteration.
+    interrupted: bool,
     w: Work,
 }
 
@@ -267,10 +278,16 @@ impl Search {
     pub(crate) fn is_solved(&self) -> bool {
         self.joined.is_some()
     }
+
+    /// Whether the termination rule stopped the search inside an iteration.
+    pub(crate) fn was_interrupted(&self) -> bool {
+        self.interrupted
+    }
 }
 
 impl<N: NearestNeighbors> RrtConnect<N> {
-    /// Starts new trees at the problem's start and goal.
+    /// Starts new trees at the problem's start and goal; if they are the same state, the search
+    /// is solved already (the path is the start alone: no detour).
     pub(crate) fn begin<S, V, C, M>(
         &mut self,
         problem: &Problem<S, V, C, M>,
@@ -295,7 +312,8 @@ impl<N: NearestNeighbors> RrtConnect<N> {
             range,
             iterations: 0,
             start_turn: true,
-            joined: None,
+            joined: (problem.start() == problem.goal()).then_some((0, 0)),
+            interrupted: false,
             w: Work {
                 sample: vec![0.0; d],
                 target: vec![0.0; d],
@@ -306,7 +324,8 @@ impl<N: NearestNeighbors> RrtConnect<N> {
         })
     }
 
-    /// Iterates until the trees join or `stop` says so; returns whether they joined.
+    /// Iterates until the trees join or `stop` says so (between iterations, or inside one through
+    /// a [`Watch`]); returns whether they joined.
     pub(crate) fn advance<S, V, C, M, T>(
         &mut self,
         problem: &Problem<S, V, C, M>,
@@ -328,10 +347,12 @@ impl<N: NearestNeighbors> RrtConnect<N> {
             iterations,
             start_turn,
             joined,
+            interrupted,
             w,
         } = search;
         let [ts, tg] = &mut self.trees;
-        while joined.is_none() && !stop.should_stop(*started, *iterations) {
+        while joined.is_none() && !*interrupted && !stop.should_stop(*started, *iterations) {
+            let watch = Watch::new(stop, *started, *iterations);
             *iterations += 1;
             let (tree, other) = if *start_turn {
                 (&mut *ts, &mut *tg)
@@ -349,6 +370,7 @@ impl<N: NearestNeighbors> RrtConnect<N> {
                 &mut w.new,
                 &mut w.scratch,
                 &mut w.stats,
+                &watch,
             );
             if gs != Grow::Trapped {
                 let added = tree.len() - 1;
@@ -365,6 +387,7 @@ impl<N: NearestNeighbors> RrtConnect<N> {
                         &mut w.new,
                         &mut w.scratch,
                         &mut w.stats,
+                        &watch,
                     );
                 }
                 if gc == Grow::Reached {
@@ -377,6 +400,7 @@ impl<N: NearestNeighbors> RrtConnect<N> {
                     break;
                 }
             }
+            *interrupted = watch.fired();
             *start_turn = !*start_turn;
         }
         joined.is_some()

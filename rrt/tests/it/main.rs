@@ -1,5 +1,6 @@
 //! Integration tests of splice-rrt (one binary).
 
+mod budget;
 mod common;
 mod conformance;
 mod constrained;
@@ -9,3 +10,4 @@ mod parallel;
 mod planning;
 mod regressions;
 mod simplify;
+mod trivial;
