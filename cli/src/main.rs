@@ -35,6 +35,11 @@ fn main() -> std::process::ExitCode {
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,
+        // A plan with no solution within its budget: a result (already printed), not an error.
+        Err(err) if err.is::<plan_cmd::Unsolved>() => {
+            eprintln!("{err}");
+            std::process::ExitCode::from(plan_cmd::EXIT_UNSOLVED)
+        }
         Err(err) => {
             eprintln!("error: {err:#}");
             std::process::ExitCode::FAILURE

@@ -1,4 +1,9 @@
 //! `splice plan FILE.json`: solve a planning problem with RRT-Connect.
+//!
+//! The time limit covers the solve and, with `--simplify`, the simplification (which gets what
+//! the solve left); the command returns within it plus `defaults::TIME_LIMIT_MARGIN`, file
+//! reading included. No solution within the limit is a result, printed like a solution, with
+//! exit status [`EXIT_UNSOLVED`].
 
 use std::path::PathBuf;
 
@@ -23,15 +28,46 @@ pub(crate) enum Motion {
     Exact,
 }
 
+/// The exit status of a plan that found no solution within its time limit (0: solved, 1: bad
+/// input or another error, 2: a bad command line, from clap).
+pub(crate) const EXIT_UNSOLVED: u8 = 3;
+
+/// No solution within the budget: not bad input, so it has an exit status of its own
+/// ([`EXIT_UNSOLVED`]); the report is printed before it.
+#[derive(Debug)]
+pub(crate) struct Unsolved {
+    limit_s: f64,
+    goal_distance: f64,
+}
+
+impl std::fmt::Display for Unsolved {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "no solution within the time limit of {} s (the closest state reached is {:.6} from \
+             the goal); a longer --time-limit or another --seed may find one",
+            self.limit_s, self.goal_distance
+        )
+    }
+}
+
+impl std::error::Error for Unsolved {}
+
 /// Arguments of `splice plan`.
 #[derive(Debug, clap::Args)]
+#[command(
+    after_help = "Exit status: 0 solved; 3 no solution within the time limit (the report \
+    says \"not solved\", JSON \"solved\": false with the approximate path and no length); \
+    1 bad input or another error; 2 a bad command line."
+)]
 pub(crate) struct PlanArgs {
     /// A problem file in the `rrtc-bench-problem` JSON format.
     file: PathBuf,
     /// Seed of the planner (same seed, same path).
     #[arg(long, default_value_t = 1)]
     seed: u64,
-    /// Time limit of the solve, in seconds.
+    /// Time limit of the solve and of --simplify together, in seconds; the command returns
+    /// within it plus 0.3 s.
     #[arg(long, default_value_t = 10.0)]
     time_limit: f64,
     /// Shorten the path (shortcutting and vertex reduction) after solving.
@@ -43,8 +79,9 @@ pub(crate) struct PlanArgs {
     /// How edges are checked.
     #[arg(long, value_enum, default_value_t = Motion::Auto)]
     motion: Motion,
-    /// Racing RRT-Connect searches (one thread each; 0: one per core). The same seed and
-    /// thread count give the same path on any machine; 1 is the plain single-threaded planner.
+    /// Racing RRT-Connect searches (one thread each; 0: one per core, at most 64). The same seed
+    /// and thread count give the same path on any machine; 1 is the plain single-threaded
+    /// planner. At most 64: more workers than cores only share them.
     #[arg(long, default_value_t = defaults::PARALLEL_WORKERS)]
     threads: usize,
 }
@@ -54,8 +91,15 @@ struct Output<'a> {
     problem: &'a str,
     solved: bool,
     time_s: f64,
-    path: Vec<Vec<f64>>,
-    length: f64,
+    /// The solution (solved only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    path: Option<Vec<Vec<f64>>>,
+    /// Its length (solved only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    length: Option<f64>,
+    /// Unsolved: the path from the start to the explored state closest to the goal.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    approximate_path: Option<Vec<Vec<f64>>>,
     motion: Motion,
     threads: usize,
     stats: PlanStats,
@@ -63,12 +107,20 @@ struct Output<'a> {
     simplify: Option<SimplifyReport>,
 }
 
-/// Runs `splice plan`.
+/// Runs `splice plan`; an unsolved plan is printed and then returned as an [`Unsolved`] error.
 pub(crate) fn run(args: &PlanArgs) -> anyhow::Result<()> {
     if !(args.time_limit.is_finite() && args.time_limit > 0.0) {
         bail!(
             "--time-limit must be a positive number of seconds, got {}",
             args.time_limit
+        );
+    }
+    if args.threads > defaults::MAX_PARALLEL_WORKERS {
+        bail!(
+            "--threads must be at most {} (more workers than cores only share them, and \
+             starting thousands takes longer than a time limit), got {}",
+            defaults::MAX_PARALLEL_WORKERS,
+            args.threads
         );
     }
     let text = std::fs::read_to_string(&args.file)
@@ -124,24 +176,29 @@ where
         threads: args.threads,
         solo_iterations,
     });
-    let solution = planner.solve(problem, TimeLimit::seconds(args.time_limit))?;
+    let limit = TimeLimit::seconds(args.time_limit);
+    let solution = planner.solve(problem, limit.clone())?;
     let mut path = solution.path.clone();
     let mut time_s = solution.stats.time.as_secs_f64();
     let simplify = (args.simplify && solution.is_exact()).then(|| {
+        // What the solve left of the budget.
+        let left = limit.limit().saturating_sub(solution.stats.time);
         let rep = Simplifier::new(SimplifyParams {
             seed: args.seed,
             ..Default::default()
         })
-        .simplify(problem, &mut path);
+        .simplify_within(problem, &mut path, TimeLimit::new(left));
         time_s += rep.time.as_secs_f64();
         rep
     });
+    let solved = solution.is_exact();
     let out = Output {
         problem: name,
-        solved: solution.is_exact(),
+        solved,
         time_s,
-        length: path.length(problem.space()),
-        path: path.to_vecs(),
+        length: solved.then(|| path.length(problem.space())),
+        path: solved.then(|| path.to_vecs()),
+        approximate_path: (!solved).then(|| path.to_vecs()),
         motion,
         threads: planner.threads(),
         stats: solution.stats,
@@ -151,6 +208,13 @@ where
         println!("{}", serde_json::to_string(&out)?);
     } else {
         print_table(&out);
+    }
+    if !solved {
+        return Err(Unsolved {
+            limit_s: args.time_limit,
+            goal_distance: solution.stats.goal_distance,
+        }
+        .into());
     }
     Ok(())
 }
@@ -163,7 +227,7 @@ fn print_table(o: &Output<'_>) {
         if o.solved {
             "yes"
         } else {
-            "no (approximate path to the closest state)"
+            "not solved (below: the approximate path to the closest state)"
         }
     );
     println!("time           {:.3} ms", o.time_s * 1e3);
@@ -189,20 +253,31 @@ fn print_table(o: &Output<'_>) {
     }
     if let Some(r) = &o.simplify {
         println!(
-            "simplified     {} -> {} states, length {:.4} -> {:.4}, {:.3} ms",
+            "simplified     {} -> {} states, length {:.4} -> {:.4}, {:.3} ms{}",
             r.states_before,
             r.states_after,
             r.length_before,
             r.length_after,
-            r.time.as_secs_f64() * 1e3
+            r.time.as_secs_f64() * 1e3,
+            if r.interrupted {
+                " (stopped by the time limit)"
+            } else {
+                ""
+            }
         );
     }
-    println!(
-        "path           {} states, length {:.4}",
-        o.path.len(),
-        o.length
-    );
-    for (i, q) in o.path.iter().enumerate() {
+    let path = match (&o.path, &o.length, &o.approximate_path) {
+        (Some(path), Some(length), _) => {
+            println!("path           {} states, length {length:.4}", path.len());
+            path
+        }
+        (_, _, Some(path)) => {
+            println!("approximate    {} states", path.len());
+            path
+        }
+        _ => return,
+    };
+    for (i, q) in path.iter().enumerate() {
         let cells: Vec<String> = q.iter().map(|x| format!("{x:>10.6}")).collect();
         println!("  {i:>4}  {}", cells.join(" "));
     }

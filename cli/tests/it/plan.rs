@@ -131,9 +131,22 @@ fn bad_input_names_what_is_wrong() {
         err.contains("goal state is invalid") && err.contains("obstacle 0"),
         "{err}"
     );
+}
 
-    let out = splice(&["plan", &problem("cspace_2d_open"), "--time-limit", "-1"]);
-    assert!(!out.status.success());
+#[test]
+fn bad_time_limits_are_refused_by_the_program_itself() {
+    // `--time-limit=-1` (with `=`): clap would refuse `--time-limit -1` as an unknown flag
+    // before the program's own check runs.
+    for bad in ["--time-limit=-1", "--time-limit=0", "--time-limit=nan"] {
+        let out = splice(&["plan", &problem("cspace_2d_open"), bad]);
+        assert_eq!(out.status.code(), Some(1), "{bad}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains("--time-limit must be a positive number of seconds"),
+            "{bad}: {err}"
+        );
+        assert!(out.stdout.is_empty(), "{bad}");
+    }
 }
 
 #[test]
@@ -176,4 +189,210 @@ fn exact_motion_is_refused_for_robot_problems() {
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("--motion exact"), "{err}");
+}
+
+/// The exit status of a plan that found no solution within its budget (`splice plan --help`).
+const EXIT_UNSOLVED: i32 = 3;
+
+/// The budget every time-limit test gives, and the margin `splice_rrt::defaults::
+/// TIME_LIMIT_MARGIN` documents (0.3 s, generous for a loaded 2-core machine; this includes the
+/// process start and reading the file). The old code ran for more than 20 s on these inputs.
+const LIMIT_S: f64 = 0.2;
+const MARGIN_S: f64 = 0.3;
+
+/// A copy of problem `name` with `edit` applied, in a scratch folder (removed by the caller).
+fn edited(name: &str, tag: &str, edit: impl FnOnce(&mut serde_json::Value)) -> std::path::PathBuf {
+    let text = std::fs::read_to_string(problem(name)).unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    edit(&mut v);
+    let dir = crate::common::scratch(tag);
+    let file = dir.join(format!("{name}.json"));
+    std::fs::write(&file, v.to_string()).unwrap();
+    file
+}
+
+/// Runs `splice plan FILE --json --time-limit LIMIT_S EXTRA...` and returns the output and the
+/// wall-clock time of the whole process.
+fn timed_plan(file: &std::path::Path, extra: &[&str]) -> (std::process::Output, f64) {
+    let limit = LIMIT_S.to_string();
+    let mut args = vec![
+        "plan",
+        file.to_str().unwrap(),
+        "--json",
+        "--time-limit",
+        &limit,
+    ];
+    args.extend_from_slice(extra);
+    let t = std::time::Instant::now();
+    let out = splice(&args);
+    (out, t.elapsed().as_secs_f64())
+}
+
+fn assert_unsolved_within_budget(out: &std::process::Output, secs: f64, what: &str) {
+    assert!(
+        secs < LIMIT_S + MARGIN_S,
+        "{what}: took {secs:.3} s on a {LIMIT_S} s limit"
+    );
+    assert_eq!(
+        out.status.code(),
+        Some(EXIT_UNSOLVED),
+        "{what}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    // No motion check of these problems can finish within the limit: no success.
+    assert_eq!(v["solved"], false, "{what}");
+    assert!(v.get("length").is_none(), "{what}: {v}");
+}
+
+#[test]
+fn time_limit_holds_on_the_panda_cage_at_resolution_1e_9() {
+    // Each motion check has ~10^8 states at this resolution: one check alone took minutes.
+    let file = edited("robot_panda_sphere_cage", "plan-panda-1e-9", |v| {
+        v["resolution"] = serde_json::json!(1e-9);
+        v["max_step"] = serde_json::Value::Null;
+    });
+    for threads in ["1", "2"] {
+        let (out, secs) = timed_plan(&file, &["--threads", threads]);
+        assert_unsolved_within_budget(&out, secs, &format!("panda, {threads} thread(s)"));
+    }
+    let (out, secs) = timed_plan(&file, &["--simplify"]);
+    assert_unsolved_within_budget(&out, secs, "panda, --simplify");
+    std::fs::remove_dir_all(file.parent().unwrap()).unwrap();
+}
+
+#[test]
+fn time_limit_holds_on_a_cspace_problem_at_resolution_1e_12_discrete() {
+    let file = edited("cspace_7d_open", "plan-cspace-1e-12", |v| {
+        v["resolution"] = serde_json::json!(1e-12);
+        v["max_step"] = serde_json::Value::Null;
+    });
+    for threads in ["1", "2", "64"] {
+        let (out, secs) = timed_plan(&file, &["--motion", "discrete", "--threads", threads]);
+        assert_unsolved_within_budget(&out, secs, &format!("cspace 1e-12, {threads} thread(s)"));
+    }
+    std::fs::remove_dir_all(file.parent().unwrap()).unwrap();
+}
+
+#[test]
+fn thread_counts_above_the_maximum_are_refused() {
+    let t = std::time::Instant::now();
+    let out = splice(&["plan", &problem("cspace_2d_open"), "--threads", "100000"]);
+    assert!(t.elapsed().as_secs_f64() < LIMIT_S + MARGIN_S);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("--threads") && err.contains("at most 64"),
+        "{err}"
+    );
+    assert!(out.stdout.is_empty());
+}
+
+#[test]
+fn start_equal_to_goal_is_the_trivial_path() {
+    for name in ["cspace_2d_cluttered", "robot_panda_sphere_cage"] {
+        let file = edited(name, &format!("plan-start-goal-{name}"), |v| {
+            v["goal"] = v["start"].clone();
+        });
+        for threads in ["1", "2"] {
+            let out = splice(&[
+                "plan",
+                file.to_str().unwrap(),
+                "--json",
+                "--threads",
+                threads,
+            ]);
+            assert!(
+                out.status.success(),
+                "{name}: {}",
+                String::from_utf8_lossy(&out.stderr)
+            );
+            let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+            let start = v["path"][0].clone();
+            assert_eq!(v["solved"], true, "{name}");
+            assert_eq!(v["path"], serde_json::json!([start]), "{name}: no detour");
+            // Exactly 0, and not -0.0 (the sum of no edges).
+            assert_eq!(v["length"].to_string(), "0.0", "{name}");
+            assert_eq!(v["stats"]["iterations"], 0, "{name}");
+        }
+        std::fs::remove_dir_all(file.parent().unwrap()).unwrap();
+    }
+}
+
+#[test]
+fn an_unsolved_plan_has_its_own_exit_status_and_no_length() {
+    let file = edited("cspace_2d_open", "plan-unsolved", |v| {
+        v["resolution"] = serde_json::json!(1e-12);
+    });
+    let limit = LIMIT_S.to_string();
+    let args = [
+        "plan",
+        file.to_str().unwrap(),
+        "--motion",
+        "discrete",
+        "--time-limit",
+        &limit,
+    ];
+    let out = splice(&args);
+    assert_eq!(out.status.code(), Some(EXIT_UNSOLVED));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("solved         not solved"), "{text}");
+    assert!(!text.contains("length"), "{text}");
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("no solution within"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let mut json_args = args.to_vec();
+    json_args.push("--json");
+    let out = splice(&json_args);
+    assert_eq!(out.status.code(), Some(EXIT_UNSOLVED));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["solved"], false);
+    assert!(v.get("length").is_none(), "{v}");
+    assert!(v.get("path").is_none(), "{v}");
+    assert_eq!(v["approximate_path"][0], serde_json::json!([-0.8, -0.8]));
+    std::fs::remove_dir_all(file.parent().unwrap()).unwrap();
+}
+
+#[test]
+fn a_byte_order_mark_is_skipped() {
+    let text = std::fs::read_to_string(problem("cspace_2d_open")).unwrap();
+    let dir = crate::common::scratch("plan-bom");
+    let file = dir.join("bom.json");
+    std::fs::write(&file, format!("\u{feff}{text}")).unwrap();
+    let out = splice(&["plan", file.to_str().unwrap(), "--json"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn huge_bounds_are_reported_as_bounds() {
+    let file = edited("cspace_2d_open", "plan-huge-bounds", |v| {
+        v["bounds"] = serde_json::json!({"lower": [-1e300, -1e300], "upper": [1e300, 1e300]});
+        v["extent"] = serde_json::Value::Null;
+        v["max_step"] = serde_json::Value::Null;
+    });
+    let out = splice(&["plan", file.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("bounds") && err.contains("extent"), "{err}");
+    assert!(!err.contains("max_step"), "{err}");
+    std::fs::remove_dir_all(file.parent().unwrap()).unwrap();
+}
+
+#[test]
+fn robot_dof_must_agree_with_the_dimension() {
+    let file = edited("robot_panda_sphere_cage", "plan-dof", |v| {
+        v["robot"]["dof"] = serde_json::json!(6);
+    });
+    let out = splice(&["plan", file.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("robot.dof") && err.contains('6'), "{err}");
+    std::fs::remove_dir_all(file.parent().unwrap()).unwrap();
 }
