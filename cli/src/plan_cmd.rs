@@ -79,9 +79,9 @@ pub(crate) struct PlanArgs {
     /// How edges are checked.
     #[arg(long, value_enum, default_value_t = Motion::Auto)]
     motion: Motion,
-    /// Racing RRT-Connect searches (one thread each; 0: one per core, at most 64). The same seed
-    /// and thread count give the same path on any machine; 1 is the plain single-threaded
-    /// planner. At most 64: more workers than cores only share them.
+    /// Racing RRT-Connect searches (one thread each; 0: one per core). The same seed and
+    /// thread count give the same path on any machine; 1 is the plain single-threaded planner.
+    /// At most 64: more workers than cores only share them.
     #[arg(long, default_value_t = defaults::PARALLEL_WORKERS)]
     threads: usize,
 }

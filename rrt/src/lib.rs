@@ -37,5 +37,5 @@ pub use problem::{ConstrainedChecker, Problem};
 
 pub use simplify::{Simplifier, SimplifyParams, SimplifyReport};
 pub use space::{RealVectorSpace, StateSpace};
-pub use termination::{CancelFlag, IterationLimit, Termination, TerminationExt, TimeLimit};
+pub use termination::{CancelFlag, IterationLimit, Termination, TerminationExt, TimeLimit, Watch};
 pub use validity::{AlwaysValid, ValidityChecker};
