@@ -15,8 +15,9 @@ use splice_rrt::{
 
 const LIMIT: Duration = Duration::from_millis(200);
 
-/// `cspace_7d_open` (copied from `../shared/problems/`) at resolution 1e-12: the longest valid
-/// segment is 1e-12 × its extent 13.2, so a full-range motion check has ~2·10^11 states.
+/// `cspace_7d_open` (the copy under `tests/problems/`, from `../shared/problems/`) at
+/// resolution 1e-12: the longest valid segment is 1e-12 × its extent 5.29, and the range is 0.2 ×
+/// the extent, so a full-range motion check has 2·10^11 states.
 fn tiny_resolution() -> Problem<RealVectorSpace, SphereWorld> {
     let mut f =
         ProblemFile::from_json_str(include_str!("../problems/cspace_7d_open.json")).unwrap();

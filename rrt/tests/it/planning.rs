@@ -63,8 +63,9 @@ fn paths_follow_the_discrete_rule() {
     }
 }
 
-/// The discrete rule may graze a sphere between two checked states (the README's
-/// `min_continuous_clearance` may be negative for that reason), so "valid at 10× finer
+/// The discrete rule may graze a sphere between two checked states (the problems README's
+/// `min_continuous_clearance` may be negative for that reason: `cspace_3d_vampsphere`'s reference
+/// solution, in the copy under `tests/problems/`, has −5e-05), so "valid at 10× finer
 /// resolution" is guaranteed by planning with the exact segment test.
 #[test]
 fn exact_validator_paths_are_valid_at_ten_times_finer_resolution() {
