@@ -10,7 +10,6 @@ pub mod collision;
 pub mod defaults;
 pub mod error;
 pub(crate) mod frame;
-pub mod fusion;
 pub mod ik;
 pub mod joint;
 pub mod kinematics;

@@ -135,6 +135,25 @@ pub enum ProductError {
     },
 }
 
+impl ProductError {
+    /// The index of the offending factor, if one factor is at fault (not for [`Self::NoFactors`]
+    /// and the errors of the summed product).
+    pub fn factor(&self) -> Option<usize> {
+        match *self {
+            Self::ZeroDimension { factor }
+            | Self::DimensionMismatch { factor, .. }
+            | Self::NonFinite { factor, .. }
+            | Self::NotSymmetric { factor, .. }
+            | Self::NotPositiveDefinite { factor }
+            | Self::NotPositiveSemidefinite { factor, .. }
+            | Self::Overflow { factor } => Some(factor),
+            Self::NoFactors | Self::ProductOverflow { .. } | Self::SumNotPositiveDefinite { .. } => {
+                None
+            }
+        }
+    }
+}
+
 /// Where in a demonstration a value sits: a sample index (for data given in memory) or a line of
 /// the CSV file.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

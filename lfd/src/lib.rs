@@ -8,6 +8,7 @@
 pub mod defaults;
 pub mod demo;
 pub mod error;
+pub mod fusion;
 pub mod product;
 
 pub use demo::{Demonstration, ObjectPose, Orientation, Resampled};

@@ -3,7 +3,6 @@
 mod alloc;
 mod chain;
 mod collision;
-mod fusion;
 mod ik;
 mod jacobian;
 mod pinv;

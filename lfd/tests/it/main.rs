@@ -3,6 +3,7 @@
 mod demo_align;
 mod demo_io;
 mod demo_validate;
+mod fusion;
 mod lasa;
 mod product_errors;
 mod product_props;
