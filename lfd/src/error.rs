@@ -315,8 +315,8 @@ pub enum DemoError {
         /// What is wrong.
         reason: &'static str,
     },
-    /// An object's position is empty, or a position or orientation entry is not finite, or a
-    /// quaternion has zero norm.
+    /// An object's position is empty or not finite, or its orientation is not valid in the scene
+    /// format (not finite, both forms given, a quaternion of norm ≠ 1, or not a 3-D position).
     #[error("{demo}: object `{object}`: {reason}")]
     BadObject {
         /// The demonstration.
@@ -324,7 +324,7 @@ pub enum DemoError {
         /// The object.
         object: String,
         /// What is wrong.
-        reason: &'static str,
+        reason: String,
     },
     /// Objects are given both by `obj.` columns and by a sidecar file.
     #[error("{demo}: objects given both by `obj.` columns and by a sidecar `.objects.json`")]

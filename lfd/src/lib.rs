@@ -10,6 +10,6 @@ pub mod demo;
 pub mod error;
 pub mod product;
 
-pub use demo::{Demonstration, ObjectPose, Orientation, Resampled};
+pub use demo::{Demonstration, Resampled, SceneObject};
 pub use error::{DemoError, Location, Part, ProductError};
 pub use product::{Factor, Gaussian, Information, product, product_of};

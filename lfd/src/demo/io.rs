@@ -3,7 +3,7 @@
 //! ```text
 //! demo1.csv              t,q0,q1,…            one row per sample (seconds, radians / metres)
 //! demo1.objects.json     {"objects": [{"name": "cup", "position": [x, y, z],
-//!                                       "orientation": {"rpy": [r, p, y]}}, …]}   (optional)
+//!                                       "rotation_rpy": [r, p, y]}, …]}   (optional)
 //! ```
 //! Instead of the sidecar, objects may be columns `obj.<name>.x`, `obj.<name>.y`, `obj.<name>.z`
 //! (a prefix of the three axes: 1-, 2- or 3-D positions) whose values on the first data row are
@@ -21,7 +21,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use super::{Demonstration, ObjectPose};
+use super::{Demonstration, SceneObject};
 use crate::error::{DemoError, Location, Result};
 
 /// Where [`Demonstration::write`] puts the objects.
@@ -38,7 +38,7 @@ pub enum ObjectStorage {
 #[derive(Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct ObjectsFile {
-    objects: Vec<ObjectPose>,
+    objects: Vec<SceneObject>,
 }
 
 const AXES: [&str; 3] = ["x", "y", "z"];
@@ -200,7 +200,9 @@ impl Demonstration {
             None => object_names
                 .into_iter()
                 .zip(positions)
-                .map(|(name, axes)| ObjectPose::at(name, axes.into_iter().flatten().collect()))
+                .map(|(name, axes)| {
+                    SceneObject::at(&name, &axes.into_iter().flatten().collect::<Vec<_>>())
+                })
                 .collect(),
         };
         let demo = Demonstration {
@@ -230,7 +232,7 @@ impl Demonstration {
             for o in &self.objects {
                 let reason = if o.position.len() > 3 {
                     Some("more than 3 coordinates")
-                } else if o.orientation.is_some() {
+                } else if o.orientation().is_given() {
                     Some("it has an orientation")
                 } else {
                     None

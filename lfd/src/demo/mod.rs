@@ -16,14 +16,14 @@
 //!
 //! # Examples
 //! ```
-//! use splice_lfd::demo::{Demonstration, ObjectPose};
+//! use splice_lfd::demo::{Demonstration, SceneObject};
 //!
 //! let demo = Demonstration::new(
 //!     "demo1",
 //!     vec![0.0, 0.5, 1.0],
 //!     vec!["x".into(), "y".into()],
 //!     vec![vec![0.0, 0.1, 0.3], vec![1.0, 0.9, 0.6]],
-//!     vec![ObjectPose::at("cup", vec![0.3, 0.5])],
+//!     vec![SceneObject::at("cup", &[0.3, 0.5])],
 //! )?;
 //! assert_eq!(demo.channel(1), &[1.0, 0.9, 0.6]);
 //! assert!((demo.duration() - 1.0).abs() < 1e-15);
@@ -36,52 +36,17 @@ pub mod resample;
 
 use std::collections::HashSet;
 
-use serde::{Deserialize, Serialize};
-
 use crate::error::{DemoError, Location, Result};
 
 pub use align::{Alignment, DtwParams, Warp};
 pub use io::{ObjectStorage, read_set};
 pub use resample::{Prepared, Resampled, prepare};
 
-/// An object's orientation at the start of a demonstration.
-///
-/// In the sidecar JSON: `"orientation": {"rpy": [r, p, y]}` (radians, URDF convention
-/// R = Rz(y)·Ry(p)·Rx(r)) or `"orientation": {"quaternion_xyzw": [x, y, z, w]}`. Stored as given
-/// (a quaternion is not renormalised), so a file written back is the file read.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case", deny_unknown_fields)]
-pub enum Orientation {
-    /// Roll, pitch, yaw (radians).
-    Rpy([f64; 3]),
-    /// Unit quaternion, scalar last.
-    QuaternionXyzw([f64; 4]),
-}
-
-/// An object's start pose in one demonstration: its name, its position (any dimension: 3-D for a
-/// robot scene, 2-D for handwriting) and optionally its orientation.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ObjectPose {
-    /// Name, unique within the demonstration; frames are matched across demonstrations by it.
-    pub name: String,
-    /// Position (metres for a robot scene).
-    pub position: Vec<f64>,
-    /// Orientation, if known.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub orientation: Option<Orientation>,
-}
-
-impl ObjectPose {
-    /// An object at a position, orientation unknown.
-    pub fn at(name: impl Into<String>, position: Vec<f64>) -> Self {
-        Self {
-            name: name.into(),
-            position,
-            orientation: None,
-        }
-    }
-}
+/// An object's start pose in one demonstration: the scene format's object
+/// ([`splice_kinematics::scene::SceneObject`]: name, position of any dimension, optional
+/// `rotation_rpy` or `quaternion_xyzw`), so a scene's objects can be copied into a sidecar and
+/// back unchanged.
+pub use splice_kinematics::scene::SceneObject;
 
 /// One validated demonstration (see the module docs for the invariants).
 #[derive(Debug, Clone, PartialEq)]
@@ -90,7 +55,7 @@ pub struct Demonstration {
     times: Vec<f64>,
     channel_names: Vec<String>,
     channels: Vec<Vec<f64>>,
-    objects: Vec<ObjectPose>,
+    objects: Vec<SceneObject>,
 }
 
 impl Demonstration {
@@ -107,7 +72,7 @@ impl Demonstration {
         times: Vec<f64>,
         channel_names: Vec<String>,
         channels: Vec<Vec<f64>>,
-        objects: Vec<ObjectPose>,
+        objects: Vec<SceneObject>,
     ) -> Result<Self> {
         let demo = Self {
             source: source.into(),
@@ -252,12 +217,12 @@ impl Demonstration {
     }
 
     /// The object start poses, in file order.
-    pub fn objects(&self) -> &[ObjectPose] {
+    pub fn objects(&self) -> &[SceneObject] {
         &self.objects
     }
 
     /// The object with this name, if any.
-    pub fn object(&self, name: &str) -> Option<&ObjectPose> {
+    pub fn object(&self, name: &str) -> Option<&SceneObject> {
         self.objects.iter().find(|o| o.name == name)
     }
 
@@ -286,10 +251,10 @@ fn reserved(name: &str) -> bool {
     name.is_empty() || name == "t" || name.starts_with("obj.") || name.trim() != name
 }
 
-fn validate_objects(source: &str, objects: &[ObjectPose]) -> Result<()> {
+fn validate_objects(source: &str, objects: &[SceneObject]) -> Result<()> {
     let mut seen = HashSet::new();
     for o in objects {
-        let bad = |reason| DemoError::BadObject {
+        let bad = |reason: String| DemoError::BadObject {
             demo: source.to_owned(),
             object: o.name.clone(),
             reason,
@@ -308,25 +273,18 @@ fn validate_objects(source: &str, objects: &[ObjectPose]) -> Result<()> {
             });
         }
         if o.position.is_empty() {
-            return Err(bad("empty position"));
+            return Err(bad("empty position".into()));
         }
         if o.position.iter().any(|v| !v.is_finite()) {
-            return Err(bad("position entry not finite"));
+            return Err(bad("position entry not finite".into()));
         }
-        match &o.orientation {
-            Some(Orientation::Rpy(a)) if a.iter().any(|v| !v.is_finite()) => {
-                return Err(bad("orientation entry not finite"));
-            }
-            Some(Orientation::QuaternionXyzw(q)) => {
-                if q.iter().any(|v| !v.is_finite()) {
-                    return Err(bad("orientation entry not finite"));
-                }
-                if q.iter().map(|v| v * v).sum::<f64>() == 0.0 {
-                    return Err(bad("zero quaternion"));
-                }
-            }
-            _ => {}
+        // The scene format's own rule: an orientation needs a 3-D position and must be one
+        // valid rotation (not both forms, finite, a unit quaternion).
+        let orientation = o.orientation();
+        if orientation.is_given() && o.position.len() != 3 {
+            return Err(bad("an orientation needs a 3-D position".into()));
         }
+        orientation.rotation().map_err(bad)?;
     }
     Ok(())
 }
@@ -342,14 +300,14 @@ fn validate_objects(source: &str, objects: &[ObjectPose]) -> Result<()> {
 ///
 /// # Examples
 /// ```
-/// use splice_lfd::demo::{validate_set, Demonstration, ObjectPose};
+/// use splice_lfd::demo::{validate_set, Demonstration, SceneObject};
 /// use splice_lfd::DemoError;
 ///
-/// let make = |name: &str, objects: Vec<ObjectPose>| {
+/// let make = |name: &str, objects: Vec<SceneObject>| {
 ///     Demonstration::new(name, vec![0.0, 1.0], vec!["x".into()], vec![vec![0.0, 1.0]], objects)
 /// };
-/// let a = make("a.csv", vec![ObjectPose::at("cup", vec![0.0]), ObjectPose::at("bowl", vec![1.0])])?;
-/// let b = make("b.csv", vec![ObjectPose::at("cup", vec![0.5])])?;
+/// let a = make("a.csv", vec![SceneObject::at("cup", &[0.0]), SceneObject::at("bowl", &[1.0])])?;
+/// let b = make("b.csv", vec![SceneObject::at("cup", &[0.5])])?;
 /// match validate_set(&[a, b]) {
 ///     Err(DemoError::MissingObject { demo, object, .. }) => {
 ///         assert_eq!((demo.as_str(), object.as_str()), ("b.csv", "bowl"));

@@ -7,7 +7,7 @@
 //! reproduction can be re-timed to the demonstrated speed.
 
 use super::align::{Alignment, Warp, align_set};
-use super::{Demonstration, ObjectPose, validate_set};
+use super::{Demonstration, SceneObject, validate_set};
 use crate::defaults::RESAMPLE_STEPS;
 use crate::error::{DemoError, Result};
 
@@ -27,7 +27,7 @@ pub struct Resampled {
     /// Each channel at the grid points (`channels[c][k]` at `s[k]`).
     pub channels: Vec<Vec<f64>>,
     /// The object start poses, unchanged.
-    pub objects: Vec<ObjectPose>,
+    pub objects: Vec<SceneObject>,
 }
 
 impl Resampled {

@@ -2,7 +2,7 @@
 
 use splice_lfd::DemoError;
 use splice_lfd::demo::align::align_to;
-use splice_lfd::demo::{Alignment, Demonstration, DtwParams, ObjectPose, prepare};
+use splice_lfd::demo::{Alignment, Demonstration, DtwParams, SceneObject, prepare};
 
 use std::f64::consts::PI;
 
@@ -36,7 +36,7 @@ fn sampled(name: &str, n: usize, duration: f64, w: &dyn Fn(f64) -> f64) -> Demon
             values.iter().map(|v| v[0]).collect(),
             values.iter().map(|v| v[1]).collect(),
         ],
-        vec![ObjectPose::at("cup", vec![1.0, 2.0])],
+        vec![SceneObject::at("cup", &[1.0, 2.0])],
     )
     .unwrap()
 }

@@ -1,7 +1,7 @@
 //! Reading and writing the demonstration CSV format; round trips.
 
 use proptest::prelude::*;
-use splice_lfd::demo::{Demonstration, ObjectPose, ObjectStorage, Orientation, io::sidecar_path};
+use splice_lfd::demo::{Demonstration, ObjectStorage, SceneObject, io::sidecar_path};
 use splice_lfd::{DemoError, Location};
 
 use crate::scratch;
@@ -13,11 +13,10 @@ fn sample() -> Demonstration {
         vec!["q0".into(), "q1".into()],
         vec![vec![0.1, -0.2, 1e-300], vec![3.5, 1e21, -0.0]],
         vec![
-            ObjectPose::at("cup", vec![0.4, 0.1, 0.02]),
-            ObjectPose {
-                name: "bowl".into(),
-                position: vec![0.1, 0.5, 0.0],
-                orientation: Some(Orientation::Rpy([0.0, 0.0, std::f64::consts::FRAC_PI_2])),
+            SceneObject::at("cup", &[0.4, 0.1, 0.02]),
+            SceneObject {
+                rotation_rpy: Some([0.0, 0.0, std::f64::consts::FRAC_PI_2]),
+                ..SceneObject::at("bowl", &[0.1, 0.5, 0.0])
             },
         ],
     )
@@ -41,8 +40,8 @@ fn column_round_trip_and_stale_sidecar_removed() {
     let dir = scratch("column_round_trip");
     let path = dir.join("d.csv");
     let mut objects = sample().objects().to_vec();
-    objects[1].orientation = None;
-    objects.push(ObjectPose::at("pen", vec![7.0])); // a 1-D position: obj.pen.x only
+    objects[1].rotation_rpy = None;
+    objects.push(SceneObject::at("pen", &[7.0])); // a 1-D position: obj.pen.x only
     let demo = Demonstration::new(
         "d",
         sample().times().to_vec(),
@@ -86,23 +85,20 @@ fn object_columns_take_the_first_row_and_are_not_channels() {
     let demo = Demonstration::parse("c.csv", csv.as_bytes(), None).unwrap();
     assert_eq!(demo.channel_names(), &["x".to_string(), "y".to_string()]);
     assert_eq!(demo.channel(1), &[9.0, 8.0, 7.0]);
-    assert_eq!(demo.objects(), &[ObjectPose::at("cup", vec![0.5, 0.25])]);
+    assert_eq!(demo.objects(), &[SceneObject::at("cup", &[0.5, 0.25])]);
 }
 
 #[test]
 fn orientation_forms_in_the_sidecar() {
     let json = r#"{"objects": [
-        {"name": "a", "position": [1, 2, 3], "orientation": {"quaternion_xyzw": [0, 0, 0, 1]}},
-        {"name": "b", "position": [1, 2, 3], "orientation": {"rpy": [0.1, 0.2, 0.3]}}]}"#;
+        {"name": "a", "position": [1, 2, 3], "quaternion_xyzw": [0, 0, 0, 1]},
+        {"name": "b", "position": [1, 2, 3], "rotation_rpy": [0.1, 0.2, 0.3]}]}"#;
     let demo = Demonstration::parse("o", b"t,x\n0,0\n1,1\n", Some(json.as_bytes())).unwrap();
     assert_eq!(
-        demo.objects()[0].orientation,
-        Some(Orientation::QuaternionXyzw([0.0, 0.0, 0.0, 1.0]))
+        demo.objects()[0].quaternion_xyzw,
+        Some([0.0, 0.0, 0.0, 1.0])
     );
-    assert_eq!(
-        demo.objects()[1].orientation,
-        Some(Orientation::Rpy([0.1, 0.2, 0.3]))
-    );
+    assert_eq!(demo.objects()[1].rotation_rpy, Some([0.1, 0.2, 0.3]));
 }
 
 #[test]
@@ -228,16 +224,24 @@ fn demo() -> impl Strategy<Value = Demonstration> {
                 let objects = objects
                     .into_iter()
                     .enumerate()
-                    .map(|(k, (position, quat, rpy))| ObjectPose {
-                        name: format!("obj{k}"),
-                        position,
-                        orientation: match (quat, rpy) {
-                            (Some(q), _) if q.iter().any(|v| *v != 0.0) => {
-                                Some(Orientation::QuaternionXyzw(q))
+                    .map(|(k, (mut position, quat, rpy))| {
+                        let mut o = SceneObject::at(&format!("obj{k}"), &[]);
+                        // An orientation needs a 3-D position; a quaternion is normalised here
+                        // (the scene format wants unit norm) and written as is.
+                        match (quat, rpy) {
+                            (Some(q), _) if q.iter().any(|v| v.abs() > 1e-3) => {
+                                position.resize(3, 0.5);
+                                let n = q.iter().map(|v| v * v).sum::<f64>().sqrt();
+                                o.quaternion_xyzw = Some(q.map(|v| v / n));
                             }
-                            (_, Some(r)) => Some(Orientation::Rpy(r)),
-                            _ => None,
-                        },
+                            (_, Some(r)) => {
+                                position.resize(3, 0.5);
+                                o.rotation_rpy = Some(r);
+                            }
+                            _ => {}
+                        }
+                        o.position = position;
+                        o
                     })
                     .collect();
                 Demonstration::new("random", times, names, channels, objects)
@@ -255,7 +259,7 @@ proptest! {
         let back = Demonstration::parse("random", csv.as_bytes(), sidecar.as_deref().map(str::as_bytes)).unwrap();
         prop_assert_eq!(back, demo.clone());
         // without orientations the objects also round-trip as columns
-        if demo.objects().iter().all(|o| o.orientation.is_none()) {
+        if demo.objects().iter().all(|o| !o.orientation().is_given()) {
             let (csv, sidecar) = demo.to_csv(ObjectStorage::Columns).unwrap();
             prop_assert!(sidecar.is_none());
             let back = Demonstration::parse("random", csv.as_bytes(), None).unwrap();
@@ -270,7 +274,7 @@ proptest! {
         let path = dir.join("random.csv");
         demo.write(&path, ObjectStorage::Sidecar).unwrap();
         prop_assert_eq!(Demonstration::read(&path).unwrap().with_source("random"), demo.clone());
-        if demo.objects().iter().all(|o| o.orientation.is_none()) {
+        if demo.objects().iter().all(|o| !o.orientation().is_given()) {
             demo.write(&path, ObjectStorage::Columns).unwrap();
             prop_assert_eq!(Demonstration::read(&path).unwrap().with_source("random"), demo);
         }
@@ -295,4 +299,53 @@ proptest! {
             prop_assert!(d.len() >= 2 && d.duration() > 0.0);
         }
     }
+}
+
+/// The sidecar's objects are a scene's objects: a scene's objects copied into a demonstration
+/// are written as the scene writes them and read back by the scene reader unchanged.
+#[test]
+fn scene_objects_copy_into_a_sidecar_and_back() {
+    let scene = splice_kinematics::Scene::from_json_str(
+        r#"{"objects": [{"name": "cup", "position": [0.4, 0.1, 0.05], "rotation_rpy": [0, 0, 0.3]},
+                        {"name": "trash", "position": [0.2, -0.3, 0.0],
+                         "quaternion_xyzw": [0, 0, 0.6, 0.8]}]}"#,
+    )
+    .unwrap();
+    let demo = Demonstration::new(
+        "d",
+        vec![0.0, 1.0],
+        vec!["q0".into()],
+        vec![vec![0.0, 1.0]],
+        scene.objects.clone(),
+    )
+    .unwrap();
+    let (_, sidecar) = demo.to_csv(ObjectStorage::Sidecar).unwrap();
+    let back = splice_kinematics::Scene::from_json_str(&sidecar.unwrap()).unwrap();
+    assert_eq!(back.objects, scene.objects);
+}
+
+#[test]
+fn sidecar_orientation_is_checked_as_in_a_scene() {
+    let parse = |json: &str| {
+        Demonstration::parse("o", b"t,x\n0,0\n1,1\n", Some(json.as_bytes())).unwrap_err()
+    };
+    let e = parse(
+        r#"{"objects": [{"name": "a", "position": [1, 2, 3], "quaternion_xyzw": [0, 0, 0, 2]}]}"#,
+    );
+    assert!(
+        matches!(&e, DemoError::BadObject { object, reason, .. } if object == "a" && reason.contains("norm")),
+        "{e}"
+    );
+    let e = parse(r#"{"objects": [{"name": "b", "position": [1, 2], "rotation_rpy": [0, 0, 1]}]}"#);
+    assert!(
+        matches!(&e, DemoError::BadObject { object, .. } if object == "b"),
+        "{e}"
+    );
+    let e = parse(
+        r#"{"objects": [{"name": "c", "position": [1, 2, 3], "orientation": {"rpy": [0, 0, 1]}}]}"#,
+    );
+    assert!(
+        matches!(e, DemoError::Json { .. }),
+        "the old form is gone: {e}"
+    );
 }

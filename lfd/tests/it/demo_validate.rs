@@ -1,9 +1,9 @@
 //! Validation of one demonstration in memory and of a set of them.
 
-use splice_lfd::demo::{Demonstration, ObjectPose, validate_set};
+use splice_lfd::demo::{Demonstration, SceneObject, validate_set};
 use splice_lfd::{DemoError, Location};
 
-fn demo(name: &str, channels: &[&str], objects: Vec<ObjectPose>) -> Demonstration {
+fn demo(name: &str, channels: &[&str], objects: Vec<SceneObject>) -> Demonstration {
     let n = 3;
     Demonstration::new(
         name,
@@ -83,7 +83,7 @@ fn in_memory_errors_name_sample_and_channel() {
             "{bad:?}: {e:?}"
         );
     }
-    let cup = || ObjectPose::at("cup", vec![0.0]);
+    let cup = || SceneObject::at("cup", &[0.0]);
     let e = new(
         vec![0.0, 1.0],
         vec!["x"],
@@ -98,14 +98,14 @@ fn in_memory_errors_name_sample_and_channel() {
         vec![0.0, 1.0],
         vec!["x"],
         vec![vec![0.0; 2]],
-        vec![ObjectPose::at("cup", vec![])],
+        vec![SceneObject::at("cup", &[])],
     );
     assert!(matches!(e, DemoError::BadObject { .. }), "{e:?}");
     let e = new(
         vec![0.0, 1.0],
         vec!["x"],
         vec![vec![0.0; 2]],
-        vec![ObjectPose::at("cup", vec![f64::NAN])],
+        vec![SceneObject::at("cup", &[f64::NAN])],
     );
     assert!(matches!(e, DemoError::BadObject { .. }), "{e:?}");
 }
@@ -129,13 +129,13 @@ fn set_needs_same_channels_in_same_order() {
 fn set_error_says_which_demo_lacks_which_object() {
     let both = || {
         vec![
-            ObjectPose::at("cup", vec![0.0, 0.0]),
-            ObjectPose::at("bowl", vec![1.0, 0.0]),
+            SceneObject::at("cup", &[0.0, 0.0]),
+            SceneObject::at("bowl", &[1.0, 0.0]),
         ]
     };
     let a = demo("a.csv", &["x"], both());
     let b = demo("b.csv", &["x"], both());
-    let c = demo("c.csv", &["x"], vec![ObjectPose::at("cup", vec![0.5, 0.0])]);
+    let c = demo("c.csv", &["x"], vec![SceneObject::at("cup", &[0.5, 0.0])]);
     let e = validate_set(&[a.clone(), b.clone(), c.clone()]).unwrap_err();
     assert!(
         matches!(&e, DemoError::MissingObject { demo, object, present_in }
@@ -156,8 +156,8 @@ fn set_error_says_which_demo_lacks_which_object() {
         "d.csv",
         &["x"],
         vec![
-            ObjectPose::at("cup", vec![0.0]),
-            ObjectPose::at("bowl", vec![1.0, 0.0]),
+            SceneObject::at("cup", &[0.0]),
+            SceneObject::at("bowl", &[1.0, 0.0]),
         ],
     );
     let e = validate_set(&[a.clone(), flat]).unwrap_err();
@@ -200,7 +200,7 @@ fn a_duration_beyond_f64_is_rejected() {
 #[test]
 fn read_set_names_the_file_that_lacks_an_object() {
     let dir = crate::scratch("read_set");
-    let a = demo("a", &["x"], vec![ObjectPose::at("cup", vec![0.0, 0.0])]);
+    let a = demo("a", &["x"], vec![SceneObject::at("cup", &[0.0, 0.0])]);
     let b = demo("b", &["x"], vec![]);
     a.write(dir.join("a.csv"), Default::default()).unwrap();
     b.write(dir.join("b.csv"), Default::default()).unwrap();
