@@ -22,3 +22,49 @@ pub const DTW_MAX_SAMPLES: usize = 2000;
 /// Per-channel standard deviation below which a channel counts as constant when z-scoring for
 /// DTW; such a channel is only centred (divided by 1), so it adds nothing to the alignment cost.
 pub const DTW_MIN_STD: f64 = 1e-12;
+
+// ---- The synthetic demonstrator (`synth`) -------------------------------------------------
+
+/// Synth: recording rate of the synthetic joint sensors (Hz).
+pub const SYNTH_RATE_HZ: f64 = 50.0;
+/// Synth: distance of the pre-grasp (and pre-place) point from the grasp point, along the
+/// approach direction (m).
+pub const SYNTH_APPROACH_DISTANCE: f64 = 0.08;
+/// Synth: how far the object is lifted straight up after the grasp (m).
+pub const SYNTH_LIFT_HEIGHT: f64 = 0.12;
+/// Synth: the carry via-point lies this much above the midpoint of lift and pre-pour (m).
+pub const SYNTH_CARRY_RAISE: f64 = 0.05;
+/// Synth: how long the hand rests at the grasp (s), closing the gripper.
+pub const SYNTH_GRASP_DWELL: f64 = 1.5;
+/// Synth: how long the cup is held tilted over the trash (s), or the object at the target
+/// while releasing (s).
+pub const SYNTH_RELEASE_DWELL: f64 = 1.5;
+/// Synth: tilt of the cup when emptying it (rad, about 105°).
+pub const SYNTH_POUR_TILT: f64 = 1.83;
+/// Synth: nominal duration of a reaching or carrying segment (s); short approach segments take
+/// [`SYNTH_SHORT_SEGMENT`].
+pub const SYNTH_SEGMENT: f64 = 1.6;
+/// Synth: nominal duration of a short segment (approach, lift, tilt, retreat) (s).
+pub const SYNTH_SHORT_SEGMENT: f64 = 1.0;
+/// Synth: half-width of the uniform range of object positions about the nominal scene (m, per
+/// axis x, y, z).
+pub const SYNTH_OBJECT_RANGE: [f64; 3] = [0.05, 0.05, 0.0];
+/// Synth: standard deviation of the start-pose jitter (rad, per joint).
+pub const SYNTH_START_JITTER: f64 = 0.05;
+/// Synth: via-point jitter (std, m) where the hand must be precise: grasp, pour, place.
+pub const SYNTH_PRECISE_JITTER: f64 = 0.0002;
+/// Synth: via-point jitter (std, m) near an object: pre-grasp, lift, pre-place, retreat.
+pub const SYNTH_NEAR_JITTER: f64 = 0.004;
+/// Synth: via-point jitter (std, m) in the free transfer (the carry via-point).
+pub const SYNTH_TRANSFER_JITTER: f64 = 0.03;
+/// Synth: relative standard deviation of each segment's duration.
+pub const SYNTH_SEGMENT_TIME_STD: f64 = 0.12;
+/// Synth: relative standard deviation of the whole demonstration's speed.
+pub const SYNTH_TOTAL_TIME_STD: f64 = 0.1;
+/// Synth: smallest factor a random time variation may scale a duration by.
+pub const SYNTH_MIN_TIME_FACTOR: f64 = 0.5;
+/// Synth: standard deviation of the joint sensors' noise (rad).
+pub const SYNTH_SENSOR_NOISE: f64 = 0.0005;
+/// Synth: how often a jittered via-point the arm cannot reach is redrawn before the nominal one
+/// is used.
+pub const SYNTH_JITTER_REDRAWS: usize = 8;

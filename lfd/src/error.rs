@@ -403,5 +403,61 @@ pub enum DemoError {
     },
 }
 
+/// Why the synthetic demonstrator ([`crate::synth`]) could not make demonstrations.
+#[non_exhaustive]
+#[derive(Debug, thiserror::Error)]
+pub enum SynthError {
+    /// A parameter is out of its range.
+    #[error("synthetic demonstrator: {name} = {value} {reason}")]
+    InvalidParameter {
+        /// The parameter (field path in [`crate::synth::SynthParams`], or `count`).
+        name: &'static str,
+        /// Its value (the first bad entry of a vector).
+        value: f64,
+        /// What it must be.
+        reason: &'static str,
+    },
+    /// The embodiment's start configuration does not fit the robot (length, finiteness, limits).
+    #[error("synthetic demonstrator: start configuration: {source}")]
+    StartPose {
+        /// The kinematics' reason.
+        source: splice_kinematics::KinError,
+    },
+    /// No joint configuration reaches a via-point: the object is out of reach (or the pose
+    /// asked for there is not achievable by this robot).
+    #[error(
+        "demonstration {demo}: the {via_point} via-point for object `{object}` at {target:?} is out of reach (best IK: position error {pos_err} m, tilt error {rot_err} rad)"
+    )]
+    Unreachable {
+        /// Index of the demonstration being made (0-based).
+        demo: usize,
+        /// The via-point.
+        via_point: crate::synth::ViaPoint,
+        /// The object the via-point is defined by.
+        object: &'static str,
+        /// The tool position asked for (robot base frame, m).
+        target: [f64; 3],
+        /// Position residual of the best IK attempt (m).
+        pos_err: f64,
+        /// Orientation residual of the best IK attempt (rad).
+        rot_err: f64,
+    },
+    /// While carrying, the path between two via-points could not be kept upright.
+    #[error(
+        "demonstration {demo}: cannot keep the object upright at t = {time} s after the {after} via-point"
+    )]
+    UprightLost {
+        /// Index of the demonstration being made (0-based).
+        demo: usize,
+        /// The via-point the segment starts at.
+        after: crate::synth::ViaPoint,
+        /// Time in the demonstration (s).
+        time: f64,
+    },
+    /// Building the demonstration failed (not expected for valid parameters).
+    #[error(transparent)]
+    Demo(#[from] DemoError),
+}
+
 /// Result of the demonstration functions.
 pub type Result<T, E = DemoError> = std::result::Result<T, E>;

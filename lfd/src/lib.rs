@@ -9,7 +9,8 @@ pub mod defaults;
 pub mod demo;
 pub mod error;
 pub mod product;
+pub mod synth;
 
 pub use demo::{Demonstration, Resampled, SceneObject};
-pub use error::{DemoError, Location, Part, ProductError};
+pub use error::{DemoError, Location, Part, ProductError, SynthError};
 pub use product::{Factor, Gaussian, Information, product, product_of};
