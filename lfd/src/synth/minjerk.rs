@@ -19,11 +19,12 @@ mod tests {
 
     #[test]
     fn endpoints_midpoint_and_monotone() {
-        assert_eq!(min_jerk(0.0), 0.0);
-        assert_eq!(min_jerk(1.0), 1.0);
+        // exact at the ends (bit for bit), clamped outside
+        assert_eq!(min_jerk(0.0).to_bits(), 0f64.to_bits());
+        assert_eq!(min_jerk(1.0).to_bits(), 1f64.to_bits());
         assert!((min_jerk(0.5) - 0.5).abs() < 1e-15);
-        assert_eq!(min_jerk(-1.0), 0.0);
-        assert_eq!(min_jerk(2.0), 1.0);
+        assert_eq!(min_jerk(-1.0).to_bits(), 0f64.to_bits());
+        assert_eq!(min_jerk(2.0).to_bits(), 1f64.to_bits());
         let mut last = 0.0;
         for k in 1..=100 {
             let s = min_jerk(k as f64 / 100.0);

@@ -6,6 +6,7 @@ mod demo_validate;
 mod lasa;
 mod product_errors;
 mod product_props;
+mod synth;
 
 use std::path::PathBuf;
 
