@@ -14,7 +14,8 @@
 //! # Human-like variation
 //! Everything below is drawn from one seed ([`Variation`] holds the sizes, the defaults are in
 //! [`crate::defaults`]):
-//! - the objects lie anywhere in a box about their nominal positions (±5 cm in x and y);
+//! - the objects lie anywhere (uniformly) in a box about their nominal positions (±5 cm in x and
+//!   y; ±3 cm for the Katana, whose reach with the tool horizontal is a narrow shell);
 //! - the start pose is jittered (0.05 rad per joint);
 //! - every via-point's position is jittered, *little where a human is precise* (grasp, pour,
 //!   place: 0.2 mm), more near objects (pre-grasp, lift: 4 mm) and *a lot in the free transfer*

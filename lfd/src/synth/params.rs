@@ -193,8 +193,8 @@ impl Default for Variation {
 }
 
 impl Variation {
-    /// No variation at all except the object positions' range set to zero too: every
-    /// demonstration is the nominal one (useful to look at the plan itself).
+    /// No variation at all, object positions included: every demonstration is the nominal one
+    /// (useful to look at the plan itself).
     pub fn none() -> Self {
         Self {
             object_range: [0.0; 3],

@@ -305,7 +305,8 @@ pub(crate) fn plan(
         carried_upright: false,
     }];
     let ik = DlsIk::default();
-    let mut previous = t.grasp; // only read for Precision::Inherited, which never comes first
+    // The last via-point's position, for a via-point that inherits it (the pour: tilting in place).
+    let mut previous = p0;
     for step in recipe(params) {
         let nominal = match step.via_point {
             ViaPoint::Start => p0,

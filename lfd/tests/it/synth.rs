@@ -461,3 +461,47 @@ fn a_users_robot_works_too() {
         assert!((p.x - target[0]).abs() < 2e-3 && (p.y - target[1]).abs() < 2e-3);
     }
 }
+
+/// Noise-free recording: the path rests exactly at the grasp during its dwell, and between the
+/// start and the pre-grasp it follows the minimum-jerk profile (half way at half time; a
+/// quarter of the time in, s(¼) = 10/64 − 15/256 + 6/1024 = 0.103515625).
+#[test]
+fn recording_rests_at_dwells_and_follows_minimum_jerk_between_via_points() {
+    for (robot, params, _) in robots() {
+        let quiet = SynthParams {
+            variation: Variation::none(),
+            rate_hz: 200.0,
+            ..params
+        };
+        let g = &generate_detailed(&robot, &quiet, 1, 0).unwrap()[0];
+        let d = &g.demonstration;
+        let grasp = g.plan.point(ViaPoint::Grasp).unwrap();
+        let mut resting = 0;
+        for (k, &t) in d.times().iter().enumerate() {
+            if t >= grasp.arrive && t <= grasp.leave {
+                assert_eq!(q_at(d, k), grasp.q);
+                resting += 1;
+            }
+        }
+        assert!(resting as f64 >= 0.9 * quiet.geometry.grasp_dwell * quiet.rate_hz);
+        let (start, pre) = (&g.plan.points[0], g.plan.point(ViaPoint::PreGrasp).unwrap());
+        assert_eq!(start.via_point, ViaPoint::Start);
+        // The sample nearest to a fraction of the first segment: its phase is s(τ) of its own τ
+        // (near the fraction's), and every joint sits at start + s(τ)·(pre-grasp − start).
+        for (frac, s) in [(0.5, 0.5), (0.25, 0.103515625)] {
+            let t = pre.arrive * frac;
+            let k = (t * quiet.rate_hz).round() as usize;
+            let tau = d.times()[k] / pre.arrive;
+            let s_k = 10.0 * tau.powi(3) - 15.0 * tau.powi(4) + 6.0 * tau.powi(5);
+            assert!((s_k - s).abs() < 0.02, "{s_k} vs {s}");
+            for (j, q) in q_at(d, k).iter().enumerate() {
+                let want = start.q[j] + s_k * (pre.q[j] - start.q[j]);
+                assert!(
+                    (q - want).abs() < 1e-12,
+                    "{}: joint {j} {q} vs {want}",
+                    robot.name
+                );
+            }
+        }
+    }
+}
