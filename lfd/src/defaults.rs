@@ -68,3 +68,22 @@ pub const SYNTH_SENSOR_NOISE: f64 = 0.0005;
 /// Synth: how often a jittered via-point the arm cannot reach is redrawn before the nominal one
 /// is used.
 pub const SYNTH_JITTER_REDRAWS: usize = 8;
+/// Synth: the Katana's start configuration (rad): arm raised, tool x (approach) horizontal,
+/// tool z up (tilt coordinates e = q2 + q3 − q4 = 0, q5 = 0).
+pub const SYNTH_KATANA_START: [f64; 5] = [0.0, 1.6, -1.2, 0.4, 0.0];
+/// Synth: the Katana's nominal cup/object and trash/target positions (m, base frame), about 0.5 m
+/// from its axis, inside the shell it reaches with the tool horizontal.
+pub const SYNTH_KATANA_NOMINAL: [[f64; 3]; 2] = [[0.48, 0.18, 0.0], [0.48, -0.18, 0.0]];
+/// Synth: half-width of the Katana's object box (m per axis): its reachable shell is narrow.
+pub const SYNTH_KATANA_OBJECT_RANGE: [f64; 3] = [0.03, 0.03, 0.0];
+/// Synth: the Panda's nominal cup/object and trash/target positions (m, base frame).
+pub const SYNTH_PANDA_NOMINAL: [[f64; 3]; 2] = [[0.50, 0.20, 0.0], [0.45, -0.25, 0.0]];
+/// Synth: side grasp (Katana-sized): tool origin relative to the object's base at the grasp (m).
+pub const SYNTH_SIDE_GRASP_OFFSET: [f64; 3] = [0.0, 0.0, 0.10];
+/// Synth: side grasp: tool origin relative to the trash's base while emptying (m).
+pub const SYNTH_SIDE_EMPTY_OFFSET: [f64; 3] = [0.0, 0.0, 0.22];
+/// Synth: top grasp with a flange tool frame (Panda-sized): flange relative to the object's base
+/// at the grasp (m; the fingers reach down to it).
+pub const SYNTH_TOP_GRASP_OFFSET: [f64; 3] = [0.0, 0.0, 0.15];
+/// Synth: top grasp: flange relative to the trash's base while emptying (m).
+pub const SYNTH_TOP_EMPTY_OFFSET: [f64; 3] = [0.0, 0.0, 0.32];

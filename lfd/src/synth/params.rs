@@ -57,7 +57,7 @@ impl Embodiment {
     /// grasp point ([`Approach::Down`]) rather than along the radius.
     pub fn katana() -> Self {
         Self {
-            start: vec![0.0, 1.6, -1.2, 0.4, 0.0],
+            start: d::SYNTH_KATANA_START.to_vec(),
             approach: Approach::Down,
             tilt_axis: [1.0, 0.0, 0.0],
         }
@@ -108,11 +108,11 @@ impl Geometry {
     /// object's base; empty with the tool 22 cm above the trash's base, or place the object on
     /// the target as it was grasped.
     pub fn side_grasp(task: Task) -> Self {
-        let grasp_offset = [0.0, 0.0, 0.10];
+        let grasp_offset = d::SYNTH_SIDE_GRASP_OFFSET;
         Self {
             grasp_offset,
             release_offset: match task {
-                Task::GraspAndEmpty => [0.0, 0.0, 0.22],
+                Task::GraspAndEmpty => d::SYNTH_SIDE_EMPTY_OFFSET,
                 Task::PickAndPlace => grasp_offset,
             },
             ..Self::common()
@@ -123,11 +123,11 @@ impl Geometry {
     /// flange 15 cm above the object's base (fingers reach down to it); empty with the flange
     /// 32 cm above the trash's base, or place the object on the target as it was grasped.
     pub fn top_grasp(task: Task) -> Self {
-        let grasp_offset = [0.0, 0.0, 0.15];
+        let grasp_offset = d::SYNTH_TOP_GRASP_OFFSET;
         Self {
             grasp_offset,
             release_offset: match task {
-                Task::GraspAndEmpty => [0.0, 0.0, 0.32],
+                Task::GraspAndEmpty => d::SYNTH_TOP_EMPTY_OFFSET,
                 Task::PickAndPlace => grasp_offset,
             },
             ..Self::common()
@@ -209,9 +209,6 @@ impl Variation {
     }
 }
 
-/// Half-width of the Katana's object box (m per axis): its reachable shell is narrow.
-pub const KATANA_OBJECT_RANGE: [f64; 3] = [0.03, 0.03, 0.0];
-
 /// Everything [`super::generate`] needs besides the robot and the seed.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SynthParams {
@@ -236,11 +233,11 @@ impl SynthParams {
     pub fn katana(task: Task) -> Self {
         Self {
             task,
-            nominal: [[0.48, 0.18, 0.0], [0.48, -0.18, 0.0]],
+            nominal: d::SYNTH_KATANA_NOMINAL,
             embodiment: Embodiment::katana(),
             geometry: Geometry::side_grasp(task),
             variation: Variation {
-                object_range: KATANA_OBJECT_RANGE,
+                object_range: d::SYNTH_KATANA_OBJECT_RANGE,
                 ..Variation::default()
             },
             rate_hz: d::SYNTH_RATE_HZ,
@@ -251,7 +248,7 @@ impl SynthParams {
     pub fn panda(task: Task) -> Self {
         Self {
             task,
-            nominal: [[0.50, 0.20, 0.0], [0.45, -0.25, 0.0]],
+            nominal: d::SYNTH_PANDA_NOMINAL,
             embodiment: Embodiment::panda(),
             geometry: Geometry::top_grasp(task),
             variation: Variation::default(),
