@@ -505,3 +505,19 @@ fn recording_rests_at_dwells_and_follows_minimum_jerk_between_via_points() {
         }
     }
 }
+
+/// A jittered via-point the arm cannot reach is redrawn, then the nominal one is used: even a
+/// 1 m transfer jitter on the Katana (whose reach with the tool horizontal is a thin shell)
+/// gives demonstrations, with the carry point wherever it could be reached.
+#[test]
+fn unreachable_jitter_is_redrawn_not_an_error() {
+    let robot = Robot::katana();
+    let mut params = SynthParams::katana(Task::GraspAndEmpty);
+    params.variation.transfer_jitter = 1.0;
+    let set = generate_detailed(&robot, &params, 3, 2).unwrap();
+    for g in &set {
+        let carry = g.plan.point(ViaPoint::Carry).unwrap();
+        let p = robot.chain.forward(&carry.q).unwrap().translation.vector;
+        assert!((p - Vector3::from(carry.target)).norm() < 1e-6);
+    }
+}
