@@ -22,3 +22,68 @@ pub const DTW_MAX_SAMPLES: usize = 2000;
 /// Per-channel standard deviation below which a channel counts as constant when z-scoring for
 /// DTW; such a channel is only centred (divided by 1), so it adds nothing to the alignment cost.
 pub const DTW_MIN_STD: f64 = 1e-12;
+
+// ---- The synthetic demonstrator (`synth`) -------------------------------------------------
+
+/// Synth: recording rate of the synthetic joint sensors (Hz).
+pub const SYNTH_RATE_HZ: f64 = 50.0;
+/// Synth: distance of the pre-grasp (and pre-place) point from the grasp point, along the
+/// approach direction (m).
+pub const SYNTH_APPROACH_DISTANCE: f64 = 0.08;
+/// Synth: how far the object is lifted straight up after the grasp (m).
+pub const SYNTH_LIFT_HEIGHT: f64 = 0.12;
+/// Synth: the carry via-point lies this much above the midpoint of lift and pre-pour (m).
+pub const SYNTH_CARRY_RAISE: f64 = 0.05;
+/// Synth: how long the hand rests at the grasp (s), closing the gripper.
+pub const SYNTH_GRASP_DWELL: f64 = 1.5;
+/// Synth: how long the cup is held tilted over the trash (s), or the object at the target
+/// while releasing (s).
+pub const SYNTH_RELEASE_DWELL: f64 = 1.5;
+/// Synth: tilt of the cup when emptying it (rad, about 105°).
+pub const SYNTH_POUR_TILT: f64 = 1.83;
+/// Synth: nominal duration of a reaching or carrying segment (s); short approach segments take
+/// [`SYNTH_SHORT_SEGMENT`].
+pub const SYNTH_SEGMENT: f64 = 1.6;
+/// Synth: nominal duration of a short segment (approach, lift, tilt, retreat) (s).
+pub const SYNTH_SHORT_SEGMENT: f64 = 1.0;
+/// Synth: half-width of the uniform range of object positions about the nominal scene (m, per
+/// axis x, y, z).
+pub const SYNTH_OBJECT_RANGE: [f64; 3] = [0.05, 0.05, 0.0];
+/// Synth: standard deviation of the start-pose jitter (rad, per joint).
+pub const SYNTH_START_JITTER: f64 = 0.05;
+/// Synth: via-point jitter (std, m) where the hand must be precise: grasp, pour, place.
+pub const SYNTH_PRECISE_JITTER: f64 = 0.0002;
+/// Synth: via-point jitter (std, m) near an object: pre-grasp, lift, pre-place, retreat.
+pub const SYNTH_NEAR_JITTER: f64 = 0.004;
+/// Synth: via-point jitter (std, m) in the free transfer (the carry via-point).
+pub const SYNTH_TRANSFER_JITTER: f64 = 0.03;
+/// Synth: relative standard deviation of each segment's duration.
+pub const SYNTH_SEGMENT_TIME_STD: f64 = 0.12;
+/// Synth: relative standard deviation of the whole demonstration's speed.
+pub const SYNTH_TOTAL_TIME_STD: f64 = 0.1;
+/// Synth: smallest factor a random time variation may scale a duration by.
+pub const SYNTH_MIN_TIME_FACTOR: f64 = 0.5;
+/// Synth: standard deviation of the joint sensors' noise (rad).
+pub const SYNTH_SENSOR_NOISE: f64 = 0.0005;
+/// Synth: how often a jittered via-point the arm cannot reach is redrawn before the nominal one
+/// is used.
+pub const SYNTH_JITTER_REDRAWS: usize = 8;
+/// Synth: the Katana's start configuration (rad): arm raised, tool x (approach) horizontal,
+/// tool z up (tilt coordinates e = q2 + q3 − q4 = 0, q5 = 0).
+pub const SYNTH_KATANA_START: [f64; 5] = [0.0, 1.6, -1.2, 0.4, 0.0];
+/// Synth: the Katana's nominal cup/object and trash/target positions (m, base frame), about 0.5 m
+/// from its axis, inside the shell it reaches with the tool horizontal.
+pub const SYNTH_KATANA_NOMINAL: [[f64; 3]; 2] = [[0.48, 0.18, 0.0], [0.48, -0.18, 0.0]];
+/// Synth: half-width of the Katana's object box (m per axis): its reachable shell is narrow.
+pub const SYNTH_KATANA_OBJECT_RANGE: [f64; 3] = [0.03, 0.03, 0.0];
+/// Synth: the Panda's nominal cup/object and trash/target positions (m, base frame).
+pub const SYNTH_PANDA_NOMINAL: [[f64; 3]; 2] = [[0.50, 0.20, 0.0], [0.45, -0.25, 0.0]];
+/// Synth: side grasp (Katana-sized): tool origin relative to the object's base at the grasp (m).
+pub const SYNTH_SIDE_GRASP_OFFSET: [f64; 3] = [0.0, 0.0, 0.10];
+/// Synth: side grasp: tool origin relative to the trash's base while emptying (m).
+pub const SYNTH_SIDE_EMPTY_OFFSET: [f64; 3] = [0.0, 0.0, 0.22];
+/// Synth: top grasp with a flange tool frame (Panda-sized): flange relative to the object's base
+/// at the grasp (m; the fingers reach down to it).
+pub const SYNTH_TOP_GRASP_OFFSET: [f64; 3] = [0.0, 0.0, 0.15];
+/// Synth: top grasp: flange relative to the trash's base while emptying (m).
+pub const SYNTH_TOP_EMPTY_OFFSET: [f64; 3] = [0.0, 0.0, 0.32];

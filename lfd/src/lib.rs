@@ -10,7 +10,8 @@ pub mod demo;
 pub mod error;
 pub mod fusion;
 pub mod product;
+pub mod synth;
 
-pub use demo::{Demonstration, ObjectPose, Orientation, Resampled};
-pub use error::{DemoError, Location, Part, ProductError};
+pub use demo::{Demonstration, Resampled, SceneObject};
+pub use error::{DemoError, Location, Part, ProductError, SynthError};
 pub use product::{Factor, Gaussian, Information, product, product_of};
