@@ -147,9 +147,9 @@ impl ProductError {
             | Self::NotPositiveDefinite { factor }
             | Self::NotPositiveSemidefinite { factor, .. }
             | Self::Overflow { factor } => Some(factor),
-            Self::NoFactors | Self::ProductOverflow { .. } | Self::SumNotPositiveDefinite { .. } => {
-                None
-            }
+            Self::NoFactors
+            | Self::ProductOverflow { .. }
+            | Self::SumNotPositiveDefinite { .. } => None,
         }
     }
 }

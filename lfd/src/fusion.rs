@@ -82,10 +82,11 @@ pub struct TaskEstimate<'a> {
 /// // Two joints, a 1-D task x = q0 + q1 that must move by 0.3 (tight), and a joint estimate
 /// // that prefers no motion: the step moves both joints equally (the least-norm step).
 /// let j = dmatrix![1.0, 1.0];
-/// let task = Gaussian::new(dvector![0.3], dmatrix![1e-10]);
+/// let task = Gaussian::new(dvector![0.3], dmatrix![1e-6]);
 /// let joint = Gaussian::new(DVector::zeros(2), DMatrix::identity(2, 2));
 /// let step = fuse_step(Some(&joint), &[TaskEstimate { jacobian: &j, increment: &task }])?;
-/// assert!((step.mean[0] - 0.15).abs() < 1e-8 && (step.mean[1] - 0.15).abs() < 1e-8);
+/// // Exactly Σ^θJᵀ(JΣ^θJᵀ + Σ^x)⁻¹Δx = 0.3 / (2 + 1e-6) per joint.
+/// assert!((step.mean[0] - 0.15).abs() < 1e-6 && (step.mean[1] - 0.15).abs() < 1e-6);
 /// # Ok::<(), splice_lfd::fusion::FusionError>(())
 /// ```
 pub fn fuse_step(

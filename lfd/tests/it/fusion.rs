@@ -64,7 +64,10 @@ fn fusing_objects_before_or_after_the_projection_agrees() {
     // Method notes §2.3: information terms add, so projecting each object's estimate and fusing
     // in joint space equals fusing the objects in task space and projecting the product.
     let j = panda_j();
-    let joint = Gaussian::new(DVector::from_element(7, 0.01), DMatrix::identity(7, 7) * 0.5);
+    let joint = Gaussian::new(
+        DVector::from_element(7, 0.01),
+        DMatrix::identity(7, 7) * 0.5,
+    );
     let cup = Gaussian::new(
         DVector::from_column_slice(&[0.01, 0.0, 0.0]),
         DMatrix::from_diagonal(&DVector::from_column_slice(&[1e-4, 4e-4, 1e-3])),
