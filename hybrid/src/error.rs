@@ -36,6 +36,44 @@ pub enum HybridError {
         /// Why.
         reason: &'static str,
     },
+    /// A start or goal configuration is outside the joint limits of the problem's robot.
+    #[error(
+        "the {endpoint} configuration is outside the joint limits: joint {joint} (`{name}`) = {value}, limits [{lo}, {hi}]"
+    )]
+    EndpointOutOfLimits {
+        /// `"start"` or `"goal"`.
+        endpoint: &'static str,
+        /// Index of the joint.
+        joint: usize,
+        /// Its name.
+        name: String,
+        /// The value.
+        value: f64,
+        /// Lower limit.
+        lo: f64,
+        /// Upper limit.
+        hi: f64,
+    },
+    /// The robot body a problem names cannot be found or loaded (never replaced by another).
+    #[error("the robot body `{model}` the problem names cannot be loaded: {reason}")]
+    BodyUnavailable {
+        /// The URDF path or model.
+        model: String,
+        /// Why.
+        reason: String,
+    },
+    /// The body found does not have the number of collision spheres the problem states.
+    #[error(
+        "the problem's robot has {expected} collision spheres (`robot.n_spheres`), but the body `{robot}` it resolves to has {got} shapes; name its URDF in `robot.model`"
+    )]
+    BodyMismatch {
+        /// The body's name.
+        robot: String,
+        /// `robot.n_spheres`.
+        expected: usize,
+        /// Shapes of the body.
+        got: usize,
+    },
     /// A start or goal configuration is in collision; names the parts that touch.
     #[error("the {endpoint} configuration is in collision: {contact}")]
     EndpointInCollision {

@@ -1,32 +1,45 @@
-//! Robot planning problems: the shared `rrtc-bench-problem` files of `kind: "robot"`, solved
-//! with a built-in robot's own link geometry.
+//! Robot planning problems: the shared `rrtc-bench-problem` files of `kind: "robot"`, checked
+//! with the body and joint limits the file names ([`crate::robot_body`]).
 //!
-//! The files' validity rule is VAMP's 59-sphere Panda; ours is the `kinematics` crate's link
-//! capsules against the same workspace spheres, so the scene is the same and the body slightly
-//! different (the problems README says so too). The state space is the file's bounds
-//! intersected with the robot's own joint limits.
+//! For the shared Panda files that is VAMP's 59-sphere Panda with VAMP's limits, so "solved"
+//! means valid under the file's own rule. The state space is the file's bounds intersected with
+//! those joint limits.
+
+use std::path::Path;
 
 use nalgebra::Isometry3;
 use splice_kinematics::collision::{ArmCollision, Obstacle};
-use splice_kinematics::{Kinematics, Primitive, Robot};
+use splice_kinematics::{KinError, Kinematics, Primitive};
 use splice_rrt::{
     DiscreteMotionValidator, Problem, ProblemFile, ProblemKind, RealVectorSpace, StateSpace,
 };
 
 use crate::arm_checker::ArmChecker;
 use crate::error::{HybridError, Result};
+use crate::robot_body::robot_body;
 
 /// A robot problem ready for any `rrt` planner.
 pub type RobotProblem = Problem<RealVectorSpace, ArmChecker>;
 
-/// Builds the planning problem of a robot problem file.
+/// Builds the planning problem of a robot problem file; a URDF the file names by a relative
+/// path cannot be resolved (use [`robot_problem_in_dir`]).
 ///
 /// # Errors
-/// [`HybridError::NotARobotProblem`]; [`HybridError::Kinematics`] for an unknown robot name;
-/// [`HybridError::DimensionMismatch`] when the file's dimension is not the robot's dof;
+/// As [`robot_problem_in_dir`].
+pub fn robot_problem(file: &ProblemFile) -> Result<RobotProblem> {
+    robot_problem_in_dir(file, None)
+}
+
+/// Builds the planning problem of a robot problem file read from directory `dir` (where
+/// relative URDF paths of `robot.model` are looked up).
+///
+/// # Errors
+/// [`HybridError::NotARobotProblem`]; everything [`robot_body`] reports;
+/// [`HybridError::DimensionMismatch`] when the file's dimension or `robot.dof` is not the
+/// body's dof; [`HybridError::EndpointOutOfLimits`] naming the joint, value and limits;
 /// [`HybridError::EndpointInCollision`] naming the parts that touch at the start or goal;
 /// [`HybridError::Plan`] for bounds that do not overlap the joint limits.
-pub fn robot_problem(file: &ProblemFile) -> Result<RobotProblem> {
+pub fn robot_problem_in_dir(file: &ProblemFile, dir: Option<&Path>) -> Result<RobotProblem> {
     let spec = match (&file.kind, &file.robot) {
         (ProblemKind::Robot, Some(spec)) => spec,
         _ => {
@@ -35,14 +48,19 @@ pub fn robot_problem(file: &ProblemFile) -> Result<RobotProblem> {
             });
         }
     };
-    let robot = Robot::builtin(&spec.name)?;
+    let robot = robot_body(spec, dir)?;
     let dof = robot.chain.dof();
-    if file.dimension != dof {
-        return Err(HybridError::DimensionMismatch {
-            what: "problem dimension (robot dof)",
-            expected: dof,
-            got: file.dimension,
-        });
+    for (what, got) in [
+        ("problem dimension (robot dof)", file.dimension),
+        ("robot.dof", spec.dof),
+    ] {
+        if got != dof {
+            return Err(HybridError::DimensionMismatch {
+                what,
+                expected: dof,
+                got,
+            });
+        }
     }
     let obstacles: Vec<Obstacle> = file
         .obstacles
@@ -58,6 +76,30 @@ pub fn robot_problem(file: &ProblemFile) -> Result<RobotProblem> {
         .collect();
     let checker = ArmChecker::new(ArmCollision::new(&robot, &obstacles, &[])?, &obstacles);
     for (endpoint, q) in [("start", &file.start), ("goal", &file.goal)] {
+        match robot.chain.check_limits(q) {
+            Err(KinError::OutOfLimits {
+                joint,
+                value,
+                lo,
+                hi,
+            }) => {
+                return Err(HybridError::EndpointOutOfLimits {
+                    endpoint,
+                    joint,
+                    name: robot
+                        .chain
+                        .joint_names()
+                        .get(joint)
+                        .cloned()
+                        .unwrap_or_default(),
+                    value,
+                    lo,
+                    hi,
+                });
+            }
+            Err(e) => return Err(e.into()),
+            Ok(()) => {}
+        }
         if let Some(contact) = checker.explain(q) {
             return Err(HybridError::EndpointInCollision { endpoint, contact });
         }

@@ -7,8 +7,14 @@
 //! [`crate::defaults::MAX_DOF`] / [`crate::defaults::MAX_SHAPES`] entries) and can run from
 //! many threads at once.
 //!
+//! Self-collision pairs are the robot's [`Robot::checked_pairs`] when it has them, else every
+//! pair of non-adjacent bodies minus [`Robot::allowed_pairs`].
+//!
 //! Every pair is first tested with bounding spheres; only overlapping spheres reach parry's exact
-//! test. Attached objects are not checked against the robot's own links (a grasped object touches
+//! test. Two spheres are tested directly and collide only when they overlap (centre distance
+//! strictly below the sum of the radii), as in VAMP, whose spheres define the validity of the
+//! shared robot problems; parry's test, used for every other pair, also counts touching shapes
+//! as colliding (the difference is a contact at exactly zero distance). Attached objects are not checked against the robot's own links (a grasped object touches
 //! the gripper by construction). A pair parry cannot handle counts as a collision (conservative).
 
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
@@ -117,6 +123,13 @@ impl ParryShape {
         }
     }
 
+    fn ball_radius(&self) -> Option<f64> {
+        match self {
+            Self::Ball(b) => Some(b.radius),
+            _ => None,
+        }
+    }
+
     fn as_dyn(&self) -> &dyn Shape {
         match self {
             Self::Cuboid(s) => s,
@@ -125,6 +138,14 @@ impl ParryShape {
             Self::Capsule(s) => s,
         }
     }
+}
+
+/// Whether two spheres overlap: centre distance strictly below the sum of the radii (VAMP's
+/// rule; touching spheres are free).
+#[inline]
+fn balls_overlap(a: &Vector3<f64>, ra: f64, b: &Vector3<f64>, rb: f64) -> bool {
+    let r = ra + rb;
+    (a - b).norm_squared() < r * r
 }
 
 /// A robot-side shape, expressed in its internal body frame.
@@ -240,20 +261,24 @@ impl ArmCollision {
                 radius: o.shape.bounding_radius(),
             });
         }
-        // Self-collision pairs: robot shapes on non-adjacent bodies, minus the allowed pairs.
+        // Self-collision pairs: the robot's checked pairs, or robot shapes on non-adjacent
+        // bodies minus the allowed pairs.
         let group = |b: usize| b.min(dof);
-        let allowed = |a: usize, b: usize| {
-            robot.allowed_pairs.iter().any(|&(x, y)| {
+        let listed = |list: &[(usize, usize)], a: usize, b: usize| {
+            list.iter().any(|&(x, y)| {
                 (group(x), group(y)) == (group(a), group(b))
                     || (group(y), group(x)) == (group(a), group(b))
             })
+        };
+        let checked = |a: usize, b: usize| match &robot.checked_pairs {
+            Some(list) => listed(list, a, b),
+            None => group(a).abs_diff(group(b)) > 1 && !listed(&robot.allowed_pairs, a, b),
         };
         let mut self_pairs = Vec::new();
         let n_link = robot.shapes.len();
         for i in 0..n_link {
             for j in i + 1..n_link {
-                let (a, b) = (shapes[i].body, shapes[j].body);
-                if group(a).abs_diff(group(b)) > 1 && !allowed(a, b) {
+                if checked(shapes[i].body, shapes[j].body) {
                     self_pairs.push((i, j));
                 }
             }
@@ -313,13 +338,16 @@ impl ArmCollision {
                 if prune && (c - o.center).norm_squared() > r * r {
                     continue;
                 }
-                let hit = query::intersection_test(
-                    &iso(i, &frames),
-                    s.shape.as_dyn(),
-                    &o.pose,
-                    o.shape.as_dyn(),
-                )
-                .unwrap_or(true);
+                let hit = match (s.shape.ball_radius(), o.shape.ball_radius()) {
+                    (Some(a), Some(b)) => balls_overlap(&c, a, &o.center, b),
+                    _ => query::intersection_test(
+                        &iso(i, &frames),
+                        s.shape.as_dyn(),
+                        &o.pose,
+                        o.shape.as_dyn(),
+                    )
+                    .unwrap_or(true),
+                };
                 if hit {
                     return Ok(Some(Contact::Obstacle {
                         part: s.part,
@@ -334,13 +362,16 @@ impl ArmCollision {
                 continue;
             }
             let (a, b) = (&self.shapes[i], &self.shapes[j]);
-            let hit = query::intersection_test(
-                &iso(i, &frames),
-                a.shape.as_dyn(),
-                &iso(j, &frames),
-                b.shape.as_dyn(),
-            )
-            .unwrap_or(true);
+            let hit = match (a.shape.ball_radius(), b.shape.ball_radius()) {
+                (Some(ra), Some(rb)) => balls_overlap(&frames[i].p, ra, &frames[j].p, rb),
+                _ => query::intersection_test(
+                    &iso(i, &frames),
+                    a.shape.as_dyn(),
+                    &iso(j, &frames),
+                    b.shape.as_dyn(),
+                )
+                .unwrap_or(true),
+            };
             if hit {
                 return Ok(Some(Contact::SelfCollision {
                     a: a.body,
@@ -393,6 +424,21 @@ impl ArmCollision {
             }
         }
         Ok(best)
+    }
+
+    /// World positions of the robot's link shapes at `q` (each shape's own origin: a sphere's
+    /// centre), in the order of [`Robot::shapes`]. Allocates; for inspection and tests.
+    ///
+    /// # Errors
+    /// [`KinError::DofMismatch`], [`KinError::NonFinite`].
+    pub fn shape_positions(&self, q: &[f64]) -> Result<Vec<[f64; 3]>> {
+        self.robot.chain.validate(q)?;
+        let mut frames = [Frame::IDENTITY; MAX_SHAPES];
+        self.shape_frames(q, &mut frames);
+        Ok(frames[..self.robot.shapes.len()]
+            .iter()
+            .map(|f| [f.p.x, f.p.y, f.p.z])
+            .collect())
     }
 
     #[cfg(test)]

@@ -4,8 +4,9 @@
 /// per-joint data in stack arrays of this size.
 pub const MAX_DOF: usize = 16;
 
-/// Most collision shapes one robot model may carry (links plus attached objects).
-pub const MAX_SHAPES: usize = 48;
+/// Most collision shapes one robot model may carry (links plus attached objects). The spherized
+/// Panda alone carries 59.
+pub const MAX_SHAPES: usize = 96;
 
 /// Finite-difference step used by [`crate::check`] when the caller has no better choice.
 pub const FD_STEP: f64 = 1e-6;

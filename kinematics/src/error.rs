@@ -73,7 +73,7 @@ pub enum KinError {
         max: usize,
     },
     /// The robot name is not one of the built-in robots.
-    #[error("unknown robot `{name}` (built-in robots: katana, panda)")]
+    #[error("unknown robot `{name}` (built-in robots: katana, panda, panda_spherized)")]
     UnknownRobot {
         /// The name that was asked for.
         name: String,
@@ -166,6 +166,23 @@ pub enum KinError {
     UrdfAmbiguousTip {
         /// The leaf links.
         leaves: Vec<String>,
+    },
+    /// Two links or two joints carry the same name.
+    #[error("URDF has two {kind}s named `{name}`; names must be unique")]
+    UrdfDuplicate {
+        /// `"link"` or `"joint"`.
+        kind: &'static str,
+        /// The repeated name.
+        name: String,
+    },
+    /// A value for a joint off the chain ([`crate::urdf::UrdfOptions::branch_joint_values`])
+    /// cannot be used.
+    #[error("URDF joint `{joint}`: cannot hold it at the given value: {reason}")]
+    UrdfBranchJoint {
+        /// Joint name.
+        joint: String,
+        /// Why.
+        reason: &'static str,
     },
     /// The requested tip link is not in the model.
     #[error("URDF has no link `{link}`")]

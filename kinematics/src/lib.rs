@@ -14,6 +14,7 @@ pub mod fusion;
 pub mod ik;
 pub mod joint;
 pub mod kinematics;
+pub mod panda_spherized;
 pub mod pinv;
 pub mod robot;
 pub mod shape;

@@ -44,6 +44,10 @@ pub struct Robot {
     pub shapes: Vec<LinkShape>,
     /// Non-adjacent body pairs that touch in the model and are never checked against each other.
     pub allowed_pairs: Vec<(usize, usize)>,
+    /// When set, exactly these body pairs are checked for self-collision, and adjacency and
+    /// [`Robot::allowed_pairs`] play no part (VAMP's and MoveIt's SRDF-derived lists are of this
+    /// kind); see [`Robot::with_checked_pairs`].
+    pub checked_pairs: Option<Vec<(usize, usize)>>,
 }
 
 /// Katana L34 = L3 + L4 (m): wrist (0.1523) plus tool (0.1505), as in the 6M180 URDF.
@@ -138,7 +142,36 @@ impl Robot {
             chain,
             shapes,
             allowed_pairs,
+            checked_pairs: None,
         })
+    }
+
+    /// The same robot with an explicit list of the body pairs checked for self-collision
+    /// (instead of "non-adjacent bodies minus the allowed pairs"). The tool frame (`dof + 1`)
+    /// counts as body `dof`, as everywhere in self-collision; a pair within one body is refused.
+    ///
+    /// # Errors
+    /// [`KinError::InvalidModel`] for a body index beyond `dof + 1` or a pair within one body.
+    pub fn with_checked_pairs(mut self, pairs: Vec<(usize, usize)>) -> Result<Self> {
+        let dof = self.chain.dof();
+        for (i, &(a, b)) in pairs.iter().enumerate() {
+            if a > dof + 1 || b > dof + 1 {
+                return Err(KinError::InvalidModel {
+                    what: "checked pair",
+                    index: i,
+                    reason: "body index beyond dof + 1",
+                });
+            }
+            if a.min(dof) == b.min(dof) {
+                return Err(KinError::InvalidModel {
+                    what: "checked pair",
+                    index: i,
+                    reason: "both bodies are the same body",
+                });
+            }
+        }
+        self.checked_pairs = Some(pairs);
+        Ok(self)
     }
 
     /// The same robot with every non-adjacent body pair whose shapes touch at `q` added to the
@@ -160,7 +193,7 @@ impl Robot {
         }
     }
 
-    /// A built-in robot by name (`katana` or `panda`, case-insensitive).
+    /// A built-in robot by name (`katana`, `panda` or `panda_spherized`, case-insensitive).
     ///
     /// # Errors
     /// [`KinError::UnknownRobot`].
@@ -168,6 +201,7 @@ impl Robot {
         match name.to_ascii_lowercase().as_str() {
             "katana" | "katana6m180" => Ok(Self::katana()),
             "panda" | "franka" => Ok(Self::panda()),
+            "panda_spherized" | "vamp_panda" => Ok(Self::panda_spherized()),
             _ => Err(KinError::UnknownRobot {
                 name: name.to_owned(),
             }),
@@ -187,6 +221,15 @@ impl Robot {
         match panda_model() {
             Ok(r) => r,
             Err(e) => unreachable!("built-in Panda model is valid: {e}"),
+        }
+    }
+
+    /// The MotionBenchMaker / VAMP Panda: 59 collision spheres, hand and fingers included,
+    /// VAMP's joint limits and self-collision pairs; see [`crate::panda_spherized`].
+    pub fn panda_spherized() -> Self {
+        match crate::panda_spherized::model() {
+            Ok(m) => m.robot,
+            Err(e) => unreachable!("vendored spherized Panda loads: {e}"),
         }
     }
 }

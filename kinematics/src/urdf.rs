@@ -6,10 +6,26 @@
 //! a few hundred lines.
 //!
 //! Supported: `revolute`, `continuous` (unlimited revolute), `prismatic` and `fixed` joints;
-//! `origin` xyz/rpy, `axis` (default x, as the URDF spec says), `limit` lower/upper; collision
-//! `box`, `cylinder`, `sphere` and `capsule` (length = segment length, axis z). A `mesh`
-//! collision is skipped with a [`UrdfWarning`]; each link on the chain left without any
-//! collision shape is named in a warning too. `floating` and `planar` joints are errors.
+//! `origin` xyz/rpy, `axis` (default x, as the URDF spec says), `limit` lower/upper.
+//! `floating` and `planar` joints are errors, and so are two links or two joints with one name.
+//!
+//! # Collision geometry
+//! Every `<collision>` of a link becomes a [`LinkShape`] of the robot body the link belongs to,
+//! at the collision's `<origin>` (xyz/rpy in the link frame): `<sphere radius>`, `<box size>`
+//! (full edge lengths), `<cylinder radius length>` (axis z, centred) and, as an extension of
+//! URDF, `<capsule radius length>` (axis z, `length` = the segment between the two cap centres).
+//! A `mesh` is skipped with a [`UrdfWarning`]; each attached link left without any collision
+//! shape is named in a warning too.
+//!
+//! # Which links form the robot
+//! The chain runs from [`UrdfOptions::base_link`] (default: the tree's root) to
+//! [`UrdfOptions::tip_link`] (default: the only leaf). Links joined to the chain by fixed joints
+//! belong to the last actuated body before them, with the fixed joints' origins composed. Side
+//! branches hanging off the chain (the two fingers of a hand, a grasp-target frame) are rigidly
+//! attached to the chain link they hang from: fixed joints as they are, movable joints held at
+//! the value given in [`UrdfOptions::branch_joint_values`], else at 0 with a
+//! [`UrdfWarning::BranchJointHeld`]. Links above the base are not part of the robot.
+//! `<mimic>` is not modelled (each joint moves on its own); it is reported as a warning.
 
 use std::collections::HashMap;
 use std::path::Path;
@@ -23,11 +39,16 @@ use crate::joint::{Joint, JointKind, JointLimit};
 use crate::robot::Robot;
 use crate::shape::{LinkShape, Primitive};
 
-/// Options of [`parse_urdf`].
+/// Options of [`parse_urdf`]; see the module docs for how they shape the robot.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct UrdfOptions {
     /// Link at which the chain ends; needed when the tree branches (e.g. gripper fingers).
     pub tip_link: Option<String>,
+    /// Link at which the chain starts (default: the root of the tree).
+    pub base_link: Option<String>,
+    /// Values (rad or m) at which movable joints off the chain are held, by joint name.
+    /// Joints off the chain that are not listed are held at 0.
+    pub branch_joint_values: Vec<(String, f64)>,
 }
 
 /// Something the loader skipped but the caller should know about.
@@ -44,6 +65,19 @@ pub enum UrdfWarning {
     NoCollisionShape {
         /// Link name.
         link: String,
+    },
+    /// A joint's `<mimic>` is not modelled: the joint moves (or is held) on its own.
+    MimicIgnored {
+        /// The joint carrying the `<mimic>`.
+        joint: String,
+        /// The joint it mimics.
+        mimicked: String,
+    },
+    /// A movable joint off the chain had no value in [`UrdfOptions::branch_joint_values`] and
+    /// is held at 0.
+    BranchJointHeld {
+        /// Joint name.
+        joint: String,
     },
 }
 
@@ -62,6 +96,14 @@ impl std::fmt::Display for UrdfWarning {
                     "link `{link}` has no collision shape; it is not collision-checked"
                 )
             }
+            UrdfWarning::MimicIgnored { joint, mimicked } => write!(
+                f,
+                "joint `{joint}`: <mimic joint=\"{mimicked}\"> is ignored; the joint moves on its own"
+            ),
+            UrdfWarning::BranchJointHeld { joint } => write!(
+                f,
+                "joint `{joint}` is off the chain and is held at 0 (set its value with the branch joint values)"
+            ),
         }
     }
 }
@@ -69,10 +111,23 @@ impl std::fmt::Display for UrdfWarning {
 /// A loaded robot and the loader's warnings.
 #[derive(Debug, Clone, PartialEq)]
 pub struct UrdfModel {
-    /// The robot (chain from the root link to the tip, with collision shapes).
+    /// The robot (chain from the base link to the tip, with collision shapes).
     pub robot: Robot,
+    /// Every link that is part of the robot and the body it belongs to (chain links in chain
+    /// order, each followed by the side branches hanging from it); see [`LinkShape::body`].
+    pub link_bodies: Vec<(String, usize)>,
     /// Warnings, in document order.
     pub warnings: Vec<UrdfWarning>,
+}
+
+impl UrdfModel {
+    /// The body a link belongs to, if the link is part of the robot.
+    pub fn body_of(&self, link: &str) -> Option<usize> {
+        self.link_bodies
+            .iter()
+            .find(|(l, _)| l == link)
+            .map(|&(_, b)| b)
+    }
 }
 
 /// Reads and parses a URDF file.
@@ -90,6 +145,8 @@ pub fn load_urdf(path: &Path, options: &UrdfOptions) -> Result<UrdfModel> {
 struct RawJoint {
     joint: Joint,
     parent: String,
+    /// The joint named by `<mimic joint>`, if any.
+    mimic: Option<String>,
 }
 
 fn attr<'a>(node: &Node<'a, '_>, element: &str, name: &'static str) -> Result<&'a str> {
@@ -283,7 +340,8 @@ fn joint(node: &Node<'_, '_>) -> Result<RawJoint> {
     let parent = link_of("parent")?;
     let child_link = link_of("child")?;
     let origin = origin(node, &el)?;
-    let axis = match child(node, "axis") {
+    // A fixed joint's axis is meaningless (URDF ignores it; VAMP's Panda writes `0 0 0`).
+    let axis = match child(node, "axis").filter(|_| kind != JointKind::Fixed) {
         Some(a) => {
             let p = format!("{el}/axis");
             let v = nalgebra::Vector3::from(triple(&p, "xyz", attr(&a, &p, "xyz")?)?);
@@ -325,6 +383,7 @@ fn joint(node: &Node<'_, '_>) -> Result<RawJoint> {
         }
         JointLimit::new(lo, hi)
     };
+    let mimic = child(node, "mimic").map(|m| m.attribute("joint").unwrap_or("").to_owned());
     Ok(RawJoint {
         joint: Joint {
             name: name.to_owned(),
@@ -335,16 +394,18 @@ fn joint(node: &Node<'_, '_>) -> Result<RawJoint> {
             child_link,
         },
         parent,
+        mimic,
     })
 }
 
-/// Parses URDF text into a [`Robot`] (chain from the root link to the tip link).
+/// Parses URDF text into a [`Robot`] (chain from the base link to the tip link).
 ///
 /// # Errors
 /// [`KinError::UrdfXml`] for malformed XML; [`KinError::UrdfMissing`] /
-/// [`KinError::UrdfBadValue`] naming the element; [`KinError::UrdfUnsupportedJoint`],
-/// [`KinError::UrdfUnknownLink`], [`KinError::UrdfNotATree`], [`KinError::UrdfAmbiguousTip`],
-/// [`KinError::UrdfNoSuchLink`]; chain-building errors.
+/// [`KinError::UrdfBadValue`] naming the element; [`KinError::UrdfDuplicate`],
+/// [`KinError::UrdfUnsupportedJoint`], [`KinError::UrdfUnknownLink`], [`KinError::UrdfNotATree`],
+/// [`KinError::UrdfAmbiguousTip`], [`KinError::UrdfNoSuchLink`], [`KinError::UrdfBranchJoint`];
+/// chain-building errors.
 ///
 /// # Examples
 /// ```
@@ -383,6 +444,12 @@ pub fn parse_urdf(text: &str, options: &UrdfOptions) -> Result<UrdfModel> {
                         element: "link".to_owned(),
                         missing: "name",
                     })?;
+                if link_index.contains_key(name) {
+                    return Err(KinError::UrdfDuplicate {
+                        kind: "link",
+                        name: name.to_owned(),
+                    });
+                }
                 let mut shapes = Vec::new();
                 for (i, c) in node
                     .children()
@@ -400,13 +467,28 @@ pub fn parse_urdf(text: &str, options: &UrdfOptions) -> Result<UrdfModel> {
                 link_index.insert(name.to_owned(), links.len());
                 links.push((name.to_owned(), shapes));
             }
-            "joint" => joints.push(joint(&node)?),
+            "joint" => {
+                let j = joint(&node)?;
+                if joints.iter().any(|k| k.joint.name == j.joint.name) {
+                    return Err(KinError::UrdfDuplicate {
+                        kind: "joint",
+                        name: j.joint.name,
+                    });
+                }
+                if let Some(mimicked) = &j.mimic {
+                    warnings.push(UrdfWarning::MimicIgnored {
+                        joint: j.joint.name.clone(),
+                        mimicked: mimicked.clone(),
+                    });
+                }
+                joints.push(j);
+            }
             _ => {}
         }
     }
     // Tree structure.
     let mut parent_joint: HashMap<&str, usize> = HashMap::new();
-    let mut has_children: HashMap<&str, bool> = HashMap::new();
+    let mut child_joints: HashMap<&str, Vec<usize>> = HashMap::new();
     for (ji, j) in joints.iter().enumerate() {
         for l in [&j.parent, &j.joint.child_link] {
             if !link_index.contains_key(l.as_str()) {
@@ -424,14 +506,14 @@ pub fn parse_urdf(text: &str, options: &UrdfOptions) -> Result<UrdfModel> {
                 link: j.joint.child_link.clone(),
             });
         }
-        has_children.insert(j.parent.as_str(), true);
+        child_joints.entry(j.parent.as_str()).or_default().push(ji);
     }
     let roots: Vec<&str> = links
         .iter()
         .map(|(n, _)| n.as_str())
         .filter(|n| !parent_joint.contains_key(n))
         .collect();
-    let [base] = roots.as_slice() else {
+    let [tree_root] = roots.as_slice() else {
         return Err(KinError::UrdfNotATree {
             link: roots.get(1).map_or_else(
                 || links.first().map_or(String::new(), |l| l.0.clone()),
@@ -439,18 +521,22 @@ pub fn parse_urdf(text: &str, options: &UrdfOptions) -> Result<UrdfModel> {
             ),
         });
     };
-    let tip = match &options.tip_link {
-        Some(t) => {
-            if !link_index.contains_key(t.as_str()) {
-                return Err(KinError::UrdfNoSuchLink { link: t.clone() });
+    let named = |l: &Option<String>| -> Result<Option<String>> {
+        match l {
+            Some(t) if !link_index.contains_key(t.as_str()) => {
+                Err(KinError::UrdfNoSuchLink { link: t.clone() })
             }
-            t.clone()
+            other => Ok(other.clone()),
         }
+    };
+    let base = named(&options.base_link)?.unwrap_or_else(|| (*tree_root).to_owned());
+    let tip = match named(&options.tip_link)? {
+        Some(t) => t,
         None => {
             let leaves: Vec<String> = links
                 .iter()
                 .map(|(n, _)| n.clone())
-                .filter(|n| !has_children.contains_key(n.as_str()))
+                .filter(|n| !child_joints.contains_key(n.as_str()))
                 .collect();
             match leaves.as_slice() {
                 [one] => one.clone(),
@@ -458,10 +544,16 @@ pub fn parse_urdf(text: &str, options: &UrdfOptions) -> Result<UrdfModel> {
             }
         }
     };
-    // Path from the tip up to the root.
+    // Path from the tip up to the base.
     let mut path = Vec::new();
     let mut cur = tip.as_str();
-    while let Some(&ji) = parent_joint.get(cur) {
+    while cur != base {
+        let Some(&ji) = parent_joint.get(cur) else {
+            // Reached the root without meeting the base: the tip is not below the base.
+            return Err(KinError::UrdfNotATree {
+                link: cur.to_owned(),
+            });
+        };
         if path.len() > joints.len() {
             return Err(KinError::UrdfNotATree {
                 link: cur.to_owned(),
@@ -470,36 +562,33 @@ pub fn parse_urdf(text: &str, options: &UrdfOptions) -> Result<UrdfModel> {
         path.push(ji);
         cur = joints[ji].parent.as_str();
     }
-    if cur != *base {
-        return Err(KinError::UrdfNotATree {
-            link: cur.to_owned(),
-        });
-    }
     path.reverse();
     let chain_joints: Vec<Joint> = path.iter().map(|&ji| joints[ji].joint.clone()).collect();
-    let chain = SerialChain::from_joints(base, &chain_joints, Pose::identity(), &tip)?;
+    let chain = SerialChain::from_joints(&base, &chain_joints, Pose::identity(), &tip)?;
+    for (name, _) in &options.branch_joint_values {
+        let on_branch = joints
+            .iter()
+            .position(|j| &j.joint.name == name)
+            .is_some_and(|ji| !path.contains(&ji));
+        if !on_branch {
+            return Err(KinError::UrdfBranchJoint {
+                joint: name.clone(),
+                reason: "no joint of that name hangs off the chain",
+            });
+        }
+    }
     // Shapes: each link on the path belongs to the last actuated body before it, at the offset
-    // of the fixed joints in between.
-    let mut shapes = Vec::new();
+    // of the fixed joints in between; side branches follow the chain link they hang from.
+    let mut attach = Attach {
+        links: &links,
+        link_index: &link_index,
+        shapes: Vec::new(),
+        link_bodies: Vec::new(),
+        warnings: &mut warnings,
+    };
+    let mut chain_links = vec![(base.as_str(), 0usize, Pose::identity())];
     let mut body = 0usize;
     let mut offset = Pose::identity();
-    let mut visit = |link: &str, body: usize, offset: &Pose, warnings: &mut Vec<UrdfWarning>| {
-        let li = link_index.get(link).copied().unwrap_or(0);
-        let (_, ls) = &links[li];
-        if ls.is_empty() {
-            warnings.push(UrdfWarning::NoCollisionShape {
-                link: link.to_owned(),
-            });
-        }
-        for (p, pose) in ls {
-            shapes.push(LinkShape {
-                body,
-                shape: *p,
-                pose: offset * pose,
-            });
-        }
-    };
-    visit(base, 0, &offset, &mut warnings);
     for j in &chain_joints {
         if j.kind == JointKind::Fixed {
             offset *= j.origin;
@@ -507,8 +596,117 @@ pub fn parse_urdf(text: &str, options: &UrdfOptions) -> Result<UrdfModel> {
             body += 1;
             offset = Pose::identity();
         }
-        visit(&j.child_link, body, &offset, &mut warnings);
+        chain_links.push((j.child_link.as_str(), body, offset));
     }
+    let on_chain = |l: &str| chain_links.iter().any(|(c, _, _)| *c == l);
+    for &(link, body, offset) in &chain_links {
+        attach.link(link, body, &offset);
+        // Depth-first over the side branches hanging from this chain link, in document order.
+        let mut stack: Vec<(usize, Pose)> = child_joints
+            .get(link)
+            .into_iter()
+            .flatten()
+            .rev()
+            .filter(|&&ji| !on_chain(&joints[ji].joint.child_link))
+            .map(|&ji| (ji, offset))
+            .collect();
+        while let Some((ji, at)) = stack.pop() {
+            let j = &joints[ji];
+            let pose = at * held_motion(j, options, attach.warnings)?;
+            attach.link(&j.joint.child_link, body, &pose);
+            if let Some(children) = child_joints.get(j.joint.child_link.as_str()) {
+                stack.extend(children.iter().rev().map(|&c| (c, pose)));
+            }
+        }
+    }
+    let Attach {
+        shapes,
+        link_bodies,
+        ..
+    } = attach;
     let robot = Robot::new(&robot_name, chain, shapes, Vec::new())?;
-    Ok(UrdfModel { robot, warnings })
+    Ok(UrdfModel {
+        robot,
+        link_bodies,
+        warnings,
+    })
+}
+
+/// Collects the shapes of the links that make up the robot.
+struct Attach<'a> {
+    links: &'a [(String, Vec<(Primitive, Pose)>)],
+    link_index: &'a HashMap<String, usize>,
+    shapes: Vec<LinkShape>,
+    link_bodies: Vec<(String, usize)>,
+    warnings: &'a mut Vec<UrdfWarning>,
+}
+
+impl Attach<'_> {
+    /// Adds `link`'s shapes to `body`, at `offset` (link frame in the body's link frame).
+    fn link(&mut self, link: &str, body: usize, offset: &Pose) {
+        let Some(&li) = self.link_index.get(link) else {
+            return;
+        };
+        let (_, ls) = &self.links[li];
+        if ls.is_empty() {
+            self.warnings.push(UrdfWarning::NoCollisionShape {
+                link: link.to_owned(),
+            });
+        }
+        for (p, pose) in ls {
+            self.shapes.push(LinkShape {
+                body,
+                shape: *p,
+                pose: offset * pose,
+            });
+        }
+        self.link_bodies.push((link.to_owned(), body));
+    }
+}
+
+/// The pose of an off-chain joint's child in its parent's frame, the joint held at its value
+/// (fixed joints: their origin).
+fn held_motion(
+    j: &RawJoint,
+    options: &UrdfOptions,
+    warnings: &mut Vec<UrdfWarning>,
+) -> Result<Pose> {
+    let joint = &j.joint;
+    if joint.kind == JointKind::Fixed {
+        return Ok(joint.origin);
+    }
+    let value = match options
+        .branch_joint_values
+        .iter()
+        .find(|(n, _)| *n == joint.name)
+    {
+        Some(&(_, v)) => v,
+        None => {
+            warnings.push(UrdfWarning::BranchJointHeld {
+                joint: joint.name.clone(),
+            });
+            0.0
+        }
+    };
+    if !value.is_finite() {
+        return Err(KinError::UrdfBranchJoint {
+            joint: joint.name.clone(),
+            reason: "the value is not finite",
+        });
+    }
+    if value < joint.limit.lo || value > joint.limit.hi {
+        return Err(KinError::UrdfBranchJoint {
+            joint: joint.name.clone(),
+            reason: "the value is outside the joint's limits",
+        });
+    }
+    let motion = match joint.kind {
+        JointKind::Revolute => Pose::rotation(joint.axis.into_inner() * value),
+        _ => Pose::translation(
+            joint.axis.x * value,
+            joint.axis.y * value,
+            joint.axis.z * value,
+        ),
+    };
+    Ok(joint.origin * motion)
 }

@@ -3,3 +3,4 @@
 mod robot_problem;
 mod subspace;
 mod upright;
+mod vamp_labels;

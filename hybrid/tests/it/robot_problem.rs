@@ -1,4 +1,5 @@
-use splice_hybrid::{HybridError, robot_problem};
+use splice_hybrid::{HybridError, robot_problem, robot_problem_in_dir};
+use splice_kinematics::KinError;
 use splice_rrt::{
     IterationLimit, Planner, ProblemFile, RrtConnect, RrtConnectParams, StateSpace, ValidityChecker,
 };
@@ -82,28 +83,139 @@ fn start_in_collision_names_the_link_and_the_obstacle() {
 
 #[test]
 fn refuses_unknown_robots_wrong_dimensions_and_cspace_files() {
-    let mut file = cage();
-    file.robot.as_mut().unwrap().name = "r2d2".into();
-    assert!(matches!(
-        robot_problem(&file),
-        Err(HybridError::Kinematics(_))
-    ));
+    // Without a URDF in `robot.model` the body is the built-in robot of that name.
+    let builtin = |name: &str| {
+        let mut file = cage();
+        let spec = file.robot.as_mut().unwrap();
+        spec.name = name.into();
+        spec.model = String::new();
+        spec.n_spheres = None;
+        spec.lower.clear();
+        spec.upper.clear();
+        file
+    };
+    let r = robot_problem(&builtin("r2d2"));
+    assert!(
+        matches!(&r, Err(HybridError::Kinematics(KinError::UnknownRobot { name })) if name == "r2d2"),
+        "{r:?}"
+    );
+    let r = robot_problem(&builtin("katana"));
+    assert!(
+        matches!(
+            r,
+            Err(HybridError::DimensionMismatch {
+                expected: 5,
+                got: 7,
+                ..
+            })
+        ),
+        "{r:?}"
+    );
 
     let mut file = cage();
-    file.robot.as_mut().unwrap().name = "katana".into();
-    assert!(matches!(
-        robot_problem(&file),
-        Err(HybridError::DimensionMismatch {
-            expected: 5,
-            got: 7,
-            ..
-        })
-    ));
+    file.robot.as_mut().unwrap().dof = 6;
+    let r = robot_problem(&file);
+    assert!(
+        matches!(
+            r,
+            Err(HybridError::DimensionMismatch {
+                what: "robot.dof",
+                expected: 7,
+                got: 6
+            })
+        ),
+        "{r:?}"
+    );
 
     let mut file = cage();
     file.kind = splice_rrt::ProblemKind::Cspace;
-    assert!(matches!(
-        robot_problem(&file),
-        Err(HybridError::NotARobotProblem { .. })
-    ));
+    let r = robot_problem(&file);
+    assert!(
+        matches!(r, Err(HybridError::NotARobotProblem { .. })),
+        "{r:?}"
+    );
+}
+
+#[test]
+fn a_named_body_is_never_replaced_by_another() {
+    // The file says 59 spheres but names no URDF: the built-in Panda's capsules are refused.
+    let mut file = cage();
+    file.robot.as_mut().unwrap().model = "the Panda".into();
+    let r = robot_problem(&file);
+    assert!(
+        matches!(r, Err(HybridError::BodyMismatch { expected: 59, .. })),
+        "{r:?}"
+    );
+    // A URDF named by a relative path needs the file's directory, and must exist there.
+    let mut file = cage();
+    file.robot.as_mut().unwrap().model = "body from (robots/missing.urdf)".into();
+    let r = robot_problem(&file);
+    assert!(
+        matches!(&r, Err(HybridError::BodyUnavailable { model, .. }) if model == "robots/missing.urdf"),
+        "{r:?}"
+    );
+    let dir = std::env::temp_dir();
+    let r = robot_problem_in_dir(&file, Some(&dir));
+    assert!(
+        matches!(&r, Err(HybridError::BodyUnavailable { reason, .. }) if reason.contains("cannot read")),
+        "{r:?}"
+    );
+}
+
+#[test]
+fn a_urdf_next_to_the_problem_is_loaded() {
+    // Seven revolute joints and no collision shapes: every configuration in limits is valid.
+    let mut urdf = String::from(r#"<robot name="seven"><link name="l0"/>"#);
+    for i in 1..=7 {
+        urdf += &format!(
+            r#"<link name="l{i}"/><joint name="j{i}" type="revolute"><parent link="l{}"/>
+               <child link="l{i}"/><origin xyz="0 0 0.1"/><axis xyz="0 0 1"/>
+               <limit lower="-4" upper="4"/></joint>"#,
+            i - 1
+        );
+    }
+    urdf += "</robot>";
+    let dir = std::env::temp_dir().join(format!("splice-hybrid-urdf-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("seven.urdf"), urdf).unwrap();
+    let mut file = cage();
+    let spec = file.robot.as_mut().unwrap();
+    spec.model = "seven.urdf".into();
+    spec.n_spheres = None;
+    spec.lower.clear();
+    spec.upper.clear();
+    let problem = robot_problem_in_dir(&file, Some(&dir)).unwrap();
+    assert_eq!(problem.checker().collision().robot().name, "seven");
+    // The configuration that hits the cage's spheres with the Panda is valid for this body.
+    assert!(
+        problem
+            .checker()
+            .is_valid(&[0.0, 1.0, 0.0, -1.2, 0.0, 2.0, 0.785])
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn an_endpoint_outside_the_limits_is_reported_as_such() {
+    let mut file = cage();
+    // Joint 4 of the file's limits is [-3.1416, 0.0873].
+    file.goal[3] = 0.5;
+    let r = robot_problem(&file);
+    match r {
+        Err(HybridError::EndpointOutOfLimits {
+            endpoint,
+            joint,
+            name,
+            value,
+            lo,
+            hi,
+        }) => {
+            assert_eq!(
+                (endpoint, joint, name.as_str()),
+                ("goal", 3, "panda_joint4")
+            );
+            assert_eq!((value, lo, hi), (0.5, -3.1416, 0.0873));
+        }
+        other => panic!("expected the goal outside the limits, got {other:?}"),
+    }
 }

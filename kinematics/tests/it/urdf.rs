@@ -191,6 +191,7 @@ fn malformed_urdf_names_the_element() {
         branching,
         &UrdfOptions {
             tip_link: Some("c".into()),
+            ..UrdfOptions::default()
         },
     )
     .unwrap();
@@ -202,7 +203,8 @@ fn malformed_urdf_names_the_element() {
         parse_urdf(
             branching,
             &UrdfOptions {
-                tip_link: Some("nope".into())
+                tip_link: Some("nope".into()),
+                ..UrdfOptions::default()
             }
         ),
         Err(KinError::UrdfNoSuchLink { .. })
