@@ -3,6 +3,7 @@
 use approx::assert_relative_eq;
 use nalgebra::{Isometry3, Vector3};
 use proptest::prelude::*;
+use splice_kinematics::Kinematics;
 use splice_kinematics::collision::{ArmCollision, Attachment, Contact, Obstacle, Part};
 use splice_kinematics::urdf::{UrdfOptions, load_urdf};
 use splice_kinematics::{
@@ -172,19 +173,32 @@ fn bad_input_is_typed_and_not_free() {
 #[test]
 fn shared_across_threads() {
     fn assert_sync<T: Send + Sync>(_: &T) {}
-    let cc = ArmCollision::new(&Robot::panda(), &[sphere("s", 0.5, 0.0, 0.5, 0.1)], &[]).unwrap();
+    let panda = Robot::panda();
+    let ready = splice_kinematics::robot::PANDA_READY;
+    // A small ball at the flange of the ready pose: ready hits it, turned half round it is free.
+    let flange = panda.chain.forward(&ready).unwrap().translation.vector;
+    let ball = sphere("s", flange.x, flange.y, flange.z, 0.02);
+    let cc = ArmCollision::new(&panda, &[ball], &[]).unwrap();
     assert_sync(&cc);
-    let free = |q: &[f64]| cc.is_free(q);
-    let results: Vec<bool> = std::thread::scope(|s| {
-        let hs: Vec<_> = (0..2)
-            .map(|i| {
-                let free = &free;
-                s.spawn(move || free(&[0.1 * i as f64, -0.7, 0.0, -2.3, 0.0, 1.6, 0.8]))
+    let mut turned = ready;
+    turned[0] = 2.8;
+    let configs = [ready, turned];
+    let alone: Vec<bool> = configs.iter().map(|q| cc.is_free(q)).collect();
+    assert_eq!(alone, [false, true]);
+    let threaded: Vec<bool> = std::thread::scope(|s| {
+        let hs: Vec<_> = configs
+            .iter()
+            .map(|q| {
+                let cc = &cc;
+                s.spawn(move || cc.is_free(q))
             })
             .collect();
         hs.into_iter().map(|h| h.join().unwrap()).collect()
     });
-    assert_eq!(results.len(), 2);
+    assert_eq!(
+        threaded, alone,
+        "each thread gets the single-threaded answer"
+    );
 }
 
 fn clutter() -> Vec<Obstacle> {

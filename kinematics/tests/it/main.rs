@@ -10,3 +10,4 @@ mod pinv;
 mod robots;
 mod strategies;
 mod urdf;
+mod urdf_bodies;
