@@ -6,18 +6,30 @@ use anyhow::{Context, Result, bail};
 use clap::Args;
 use serde::Serialize;
 use splice_kinematics::urdf::{UrdfOptions, load_urdf};
-use splice_kinematics::{Kinematics, Pose, Robot};
+use splice_kinematics::{KinError, Kinematics, Pose, Robot};
 
 /// Arguments of `splice fk`.
 #[derive(Debug, Args)]
 #[command(group(clap::ArgGroup::new("model").required(true).args(["robot", "urdf"])))]
 pub(crate) struct FkArgs {
-    /// Built-in robot: katana or panda.
+    /// Built-in robot: katana, panda or panda_spherized.
     #[arg(long)]
     robot: Option<String>,
-    /// URDF file (the chain runs from the root link to the single leaf link).
+    /// URDF file (the chain runs from the root link, or `--base`, to the single leaf link, or
+    /// `--tip`).
     #[arg(long)]
     urdf: Option<PathBuf>,
+    /// With `--urdf`: the link where the chain ends; needed when the tree branches (a hand with
+    /// two fingers). Branches off the chain move with the link they hang from.
+    #[arg(long)]
+    tip: Option<String>,
+    /// With `--urdf`: the link where the chain starts (default: the root link).
+    #[arg(long)]
+    base: Option<String>,
+    /// With `--urdf`: hold a movable joint off the chain at a value, `NAME=VALUE` (rad or m;
+    /// repeatable). Unlisted ones are held at 0.
+    #[arg(long = "hold", value_name = "NAME=VALUE", allow_hyphen_values = true)]
+    hold: Vec<String>,
     /// Joint values, comma separated (rad or m), e.g. `--q 0.1,-0.5,0.3`.
     #[arg(long, allow_hyphen_values = true)]
     q: String,
@@ -71,12 +83,39 @@ fn parse_q(text: &str) -> Result<Vec<f64>> {
         .collect()
 }
 
+fn parse_hold(text: &str) -> Result<(String, f64)> {
+    let (name, value) = text
+        .split_once('=')
+        .with_context(|| format!("--hold `{text}`: expected NAME=VALUE"))?;
+    let value = value
+        .trim()
+        .parse::<f64>()
+        .with_context(|| format!("--hold `{text}`: `{}` is not a number", value.trim()))?;
+    Ok((name.trim().to_owned(), value))
+}
+
 fn load(args: &FkArgs) -> Result<Robot> {
     match (&args.robot, &args.urdf) {
+        (Some(_), None) if args.tip.is_some() || args.base.is_some() || !args.hold.is_empty() => {
+            bail!("--tip, --base and --hold choose links of a URDF: use them with --urdf")
+        }
         (Some(name), None) => Ok(Robot::builtin(name)?),
         (None, Some(path)) => {
-            let model = load_urdf(path, &UrdfOptions::default())
-                .with_context(|| format!("loading {}", path.display()))?;
+            let options = UrdfOptions {
+                tip_link: args.tip.clone(),
+                base_link: args.base.clone(),
+                branch_joint_values: args
+                    .hold
+                    .iter()
+                    .map(|h| parse_hold(h))
+                    .collect::<Result<_>>()?,
+            };
+            let model = load_urdf(path, &options).map_err(|e| {
+                let hint = matches!(e, KinError::UrdfAmbiguousTip { .. })
+                    .then_some(" (give the chain's end with --tip LINK)")
+                    .unwrap_or_default();
+                anyhow::Error::new(e).context(format!("loading {}{hint}", path.display()))
+            })?;
             for w in &model.warnings {
                 eprintln!("warning: {w}");
             }
@@ -94,9 +133,15 @@ pub(crate) fn run(args: &FkArgs) -> Result<()> {
     if args.allow_out_of_limits {
         chain.forward(&q)?;
     } else {
-        chain
-            .check_limits(&q)
-            .context("use --allow-out-of-limits to evaluate it anyway")?;
+        match chain.check_limits(&q) {
+            Ok(()) => {}
+            // Only a value outside its limits can be evaluated anyway; a wrong joint count or a
+            // NaN cannot, so they get no hint.
+            Err(e @ KinError::OutOfLimits { .. }) => {
+                return Err(e).context("use --allow-out-of-limits to evaluate it anyway");
+            }
+            Err(e) => return Err(e.into()),
+        }
     }
     let tool = chain.forward(&q)?;
     let names = chain.link_names();
