@@ -37,8 +37,44 @@ fn off_subspace_and_bad_shapes_are_errors() {
         s.to_reduced(&[0.0; 4]),
         Err(HybridError::DimensionMismatch { .. })
     ));
-    assert!(AffineSubspace::katana_upright(&q_ref[..4], &LIMITS).is_err());
-    assert!(AffineSubspace::new(vec![0.0; 2], vec![1.0; 3], vec![0.0], vec![1.0]).is_err());
-    assert!(AffineSubspace::new(vec![f64::NAN; 2], vec![1.0; 2], vec![0.0], vec![1.0]).is_err());
-    assert!(AffineSubspace::new(vec![0.0; 2], vec![1.0; 2], vec![1.0], vec![0.0]).is_err());
+    let r = AffineSubspace::katana_upright(&q_ref[..4], &LIMITS);
+    assert!(
+        matches!(
+            r,
+            Err(HybridError::DimensionMismatch {
+                what: "q_ref",
+                expected: 5,
+                got: 4
+            })
+        ),
+        "short q_ref: {r:?}"
+    );
+    let r = AffineSubspace::new(vec![0.0; 2], vec![1.0; 3], vec![0.0], vec![1.0]);
+    assert!(
+        matches!(
+            r,
+            Err(HybridError::DimensionMismatch {
+                expected: 2,
+                got: 3,
+                ..
+            })
+        ),
+        "matrix of 3 entries for 2 x 1: {r:?}"
+    );
+    let r = AffineSubspace::new(vec![f64::NAN; 2], vec![1.0; 2], vec![0.0], vec![1.0]);
+    assert!(
+        matches!(
+            r,
+            Err(HybridError::Plan(splice_rrt::PlanError::NonFinite {
+                index: 0,
+                ..
+            }))
+        ),
+        "NaN offset: {r:?}"
+    );
+    let r = AffineSubspace::new(vec![0.0; 2], vec![1.0; 2], vec![1.0], vec![0.0]);
+    assert!(
+        matches!(r, Err(HybridError::Plan(_))),
+        "lower bound above upper: {r:?}"
+    );
 }

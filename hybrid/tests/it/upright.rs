@@ -1,9 +1,9 @@
 use approx::assert_relative_eq;
 use nalgebra::Isometry3;
 use proptest::prelude::*;
-use splice_hybrid::{ArmChecker, TiltFunction, upright_constraint};
+use splice_hybrid::{ArmChecker, HybridError, TiltFunction, upright_constraint};
 use splice_kinematics::collision::{ArmCollision, Obstacle};
-use splice_kinematics::{Kinematics, Primitive, Robot};
+use splice_kinematics::{KinError, Kinematics, Primitive, Robot};
 use splice_rrt::{
     Constraint, EqualityFunction, IterationLimit, Planner, Problem, RrtConnect, RrtConnectParams,
 };
@@ -79,17 +79,39 @@ proptest! {
         prop_assert!(f.tilt(&q) < 1e-9, "tilt {}", f.tilt(&q));
     }
 
-    /// Projection lands within tolerance, upright, from configurations near the manifold.
-    #[test]
-    fn projection_restores_upright(u in proptest::collection::vec(-0.3..0.3f64, 7)) {
-        let panda = Robot::panda();
-        let c = upright_constraint(&panda.chain, &PANDA_START, UP, 1e-3).unwrap();
-        let mut q: Vec<f64> = PANDA_START.iter().zip(&u).map(|(a, b)| a + b).collect();
+}
+
+/// Projection lands within tolerance, upright, from configurations near the manifold, and it
+/// succeeds for nearly all of them (a count, so a projection that always gave up would fail).
+#[test]
+fn projection_restores_upright() {
+    use rand::{Rng, SeedableRng};
+    let panda = Robot::panda();
+    let c = upright_constraint(&panda.chain, &PANDA_START, UP, 1e-3).unwrap();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+    const TRIALS: usize = 200;
+    let mut projected = 0;
+    for _ in 0..TRIALS {
+        let mut q: Vec<f64> = PANDA_START
+            .iter()
+            .map(|a| a + rng.random_range(-0.3..0.3))
+            .collect();
         if c.apply(&PANDA_START, &mut q) {
-            prop_assert!(c.is_satisfied(&q));
-            prop_assert!(c.function().tilt(&q) < 1e-3);
+            projected += 1;
+            assert!(c.is_satisfied(&q), "projected but not satisfied: {q:?}");
+            assert!(
+                c.function().tilt(&q) < 1e-3,
+                "tilt {}",
+                c.function().tilt(&q)
+            );
         }
     }
+    // The code projects all 200 (seed 11); 98 % leaves room for floating-point differences
+    // between platforms, not for a projection that gives up on some of them.
+    assert!(
+        projected >= TRIALS * 98 / 100,
+        "{projected}/{TRIALS} projected"
+    );
 }
 
 #[test]
@@ -98,10 +120,30 @@ fn reference_configuration_has_zero_tilt_and_rejects_bad_up() {
     let f = TiltFunction::new(&panda.chain, &PANDA_START, UP).unwrap();
     assert!(f.tilt(&PANDA_START) < 1e-12);
     assert_relative_eq!(f.tilt(&[f64::NAN; 7]), std::f64::consts::PI);
-    assert!(TiltFunction::new(&panda.chain, &PANDA_START, [0.0; 3]).is_err());
-    assert!(TiltFunction::new(&panda.chain, &PANDA_START, [f64::NAN, 0.0, 1.0]).is_err());
-    assert!(TiltFunction::new(&panda.chain, &[0.0; 3], UP).is_err());
-    assert!(upright_constraint(&panda.chain, &PANDA_START, UP, 0.0).is_err());
+    for up in [[0.0; 3], [f64::NAN, 0.0, 1.0]] {
+        let r = TiltFunction::new(&panda.chain, &PANDA_START, up);
+        assert!(
+            matches!(r, Err(HybridError::Upright { .. })),
+            "up {up:?}: {r:?}"
+        );
+    }
+    let r = TiltFunction::new(&panda.chain, &[0.0; 3], UP);
+    assert!(
+        matches!(
+            r,
+            Err(HybridError::Kinematics(KinError::DofMismatch {
+                expected: 7,
+                got: 3
+            }))
+        ),
+        "short q_ref: {r:?}"
+    );
+    let r = upright_constraint(&panda.chain, &PANDA_START, UP, 0.0);
+    assert!(
+        matches!(r, Err(HybridError::Plan(_))),
+        "zero tolerance: {:?}",
+        r.err()
+    );
 }
 
 /// A Panda carries a cup around a sphere it would otherwise pass through, keeping it upright:
