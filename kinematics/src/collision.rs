@@ -10,7 +10,10 @@
 //! Self-collision pairs are the robot's [`Robot::checked_pairs`] when it has them, else every
 //! pair of non-adjacent bodies minus [`Robot::allowed_pairs`].
 //!
-//! Every pair is first tested with bounding spheres; only overlapping spheres reach parry's exact
+//! Culling is hierarchical: each body's shapes are enclosed by one sphere, so a body far from
+//! an obstacle (or from another body) costs one distance test, however many shapes it carries
+//! (the 59-sphere Panda has 690 sphere pairs to check, nearly all skipped this way). Then every
+//! pair is tested with the shapes' bounding spheres; only overlapping spheres reach parry's exact
 //! test. Two spheres are tested directly and collide only when they overlap (centre distance
 //! strictly below the sum of the radii), as in VAMP, whose spheres define the validity of the
 //! shared robot problems; parry's test, used for every other pair, also counts touching shapes
@@ -148,6 +151,34 @@ fn balls_overlap(a: &Vector3<f64>, ra: f64, b: &Vector3<f64>, rb: f64) -> bool {
     (a - b).norm_squared() < r * r
 }
 
+/// The shapes grouped by body (in order of first appearance), each group with an enclosing
+/// sphere: centred at the mean of the shape origins, radius reaching every shape's bounding
+/// sphere.
+fn body_groups(shapes: &[BodyShape]) -> Vec<BodyGroup> {
+    let mut groups: Vec<BodyGroup> = Vec::new();
+    for (i, s) in shapes.iter().enumerate() {
+        match groups.iter_mut().find(|g| g.body == s.body) {
+            Some(g) => g.shapes.push(i),
+            None => groups.push(BodyGroup {
+                body: s.body,
+                center: Vector3::zeros(),
+                radius: 0.0,
+                shapes: vec![i],
+            }),
+        }
+    }
+    for g in &mut groups {
+        let sum: Vector3<f64> = g.shapes.iter().map(|&i| shapes[i].local.p).sum();
+        g.center = sum / g.shapes.len() as f64;
+        g.radius = g
+            .shapes
+            .iter()
+            .map(|&i| (shapes[i].local.p - g.center).norm() + shapes[i].radius)
+            .fold(0.0, f64::max);
+    }
+    groups
+}
+
 /// A robot-side shape, expressed in its internal body frame.
 #[derive(Debug, Clone)]
 struct BodyShape {
@@ -156,6 +187,23 @@ struct BodyShape {
     local: Frame,
     shape: ParryShape,
     radius: f64,
+}
+
+/// The robot-side shapes of one body and a sphere enclosing them all, in the internal body frame.
+#[derive(Debug, Clone)]
+struct BodyGroup {
+    body: usize,
+    center: Vector3<f64>,
+    radius: f64,
+    shapes: Vec<usize>,
+}
+
+/// The self-collision shape pairs between two body groups (indices into the groups).
+#[derive(Debug, Clone)]
+struct SelfGroup {
+    a: usize,
+    b: usize,
+    pairs: Vec<(usize, usize)>,
 }
 
 #[derive(Debug, Clone)]
@@ -184,7 +232,8 @@ pub struct ArmCollision {
     robot: Robot,
     shapes: Vec<BodyShape>,
     obstacles: Vec<ObstacleShape>,
-    self_pairs: Vec<(usize, usize)>,
+    groups: Vec<BodyGroup>,
+    self_groups: Vec<SelfGroup>,
     names: Vec<String>,
     attachment_names: Vec<String>,
 }
@@ -283,11 +332,26 @@ impl ArmCollision {
                 }
             }
         }
+        let groups = body_groups(&shapes);
+        let group_of = |i: usize| groups.iter().position(|g| g.shapes.contains(&i)).unwrap_or(0);
+        let mut self_groups: Vec<SelfGroup> = Vec::new();
+        for (i, j) in self_pairs {
+            let (a, b) = (group_of(i), group_of(j));
+            match self_groups.iter_mut().find(|g| (g.a, g.b) == (a, b)) {
+                Some(g) => g.pairs.push((i, j)),
+                None => self_groups.push(SelfGroup {
+                    a,
+                    b,
+                    pairs: vec![(i, j)],
+                }),
+            }
+        }
         Ok(Self {
             robot: robot.clone(),
             shapes,
             obstacles: obs,
-            self_pairs,
+            groups,
+            self_groups,
             names: robot.chain.link_names().to_vec(),
             attachment_names: attachments.iter().map(|a| a.name.clone()).collect(),
         })
@@ -308,7 +372,25 @@ impl ArmCollision {
 
     /// Number of self-collision shape pairs checked per query.
     pub fn self_pair_count(&self) -> usize {
-        self.self_pairs.len()
+        self.self_groups.iter().map(|g| g.pairs.len()).sum()
+    }
+
+    /// World frames of the shapes of group `g` into `frames`, once per query.
+    #[inline]
+    fn place(
+        &self,
+        g: usize,
+        bodies: &[Frame; MAX_DOF + 2],
+        frames: &mut [Frame; MAX_SHAPES],
+        placed: &mut [bool; MAX_DOF + 2],
+    ) {
+        if !placed[g] {
+            let grp = &self.groups[g];
+            for &i in &grp.shapes {
+                frames[i] = bodies[grp.body].mul(&self.shapes[i].local);
+            }
+            placed[g] = true;
+        }
     }
 
     /// World frames of all robot-side shapes into `out`.
@@ -322,61 +404,81 @@ impl ArmCollision {
     }
 
     /// Finds a collision, scanning obstacles first, then self-collision pairs; `None` when free.
-    /// `prune` disables the bounding-sphere test (for testing the pruning itself).
+    /// `prune` disables the bounding-sphere tests (for testing the pruning itself).
     fn scan(&self, q: &[f64], prune: bool) -> Result<Option<Contact>> {
         self.robot.chain.validate(q)?;
+        let mut bodies = [Frame::IDENTITY; MAX_DOF + 2];
+        self.robot.chain.body_frames(q, &mut bodies);
+        let mut centres = [Vector3::zeros(); MAX_DOF + 2];
+        for (c, g) in centres.iter_mut().zip(&self.groups) {
+            *c = bodies[g.body].apply(&g.center);
+        }
+        let mut placed = [false; MAX_DOF + 2];
         let mut frames = [Frame::IDENTITY; MAX_SHAPES];
-        self.shape_frames(q, &mut frames);
         let mut isos: [Option<Isometry3<f64>>; MAX_SHAPES] = [None; MAX_SHAPES];
         let mut iso = |i: usize, frames: &[Frame; MAX_SHAPES]| {
             *isos[i].get_or_insert_with(|| frames[i].to_iso())
         };
-        for (i, s) in self.shapes.iter().enumerate() {
-            let c = frames[i].p;
+        let far = |a: &Vector3<f64>, b: &Vector3<f64>, r: f64| prune && (a - b).norm_squared() > r * r;
+        for (g, grp) in self.groups.iter().enumerate() {
             for (k, o) in self.obstacles.iter().enumerate() {
-                let r = s.radius + o.radius;
-                if prune && (c - o.center).norm_squared() > r * r {
+                if far(&centres[g], &o.center, grp.radius + o.radius) {
                     continue;
                 }
-                let hit = match (s.shape.ball_radius(), o.shape.ball_radius()) {
-                    (Some(a), Some(b)) => balls_overlap(&c, a, &o.center, b),
+                self.place(g, &bodies, &mut frames, &mut placed);
+                for &i in &grp.shapes {
+                    let s = &self.shapes[i];
+                    let c = frames[i].p;
+                    if far(&c, &o.center, s.radius + o.radius) {
+                        continue;
+                    }
+                    let hit = match (s.shape.ball_radius(), o.shape.ball_radius()) {
+                        (Some(a), Some(b)) => balls_overlap(&c, a, &o.center, b),
+                        _ => query::intersection_test(
+                            &iso(i, &frames),
+                            s.shape.as_dyn(),
+                            &o.pose,
+                            o.shape.as_dyn(),
+                        )
+                        .unwrap_or(true),
+                    };
+                    if hit {
+                        return Ok(Some(Contact::Obstacle {
+                            part: s.part,
+                            obstacle: k,
+                        }));
+                    }
+                }
+            }
+        }
+        for sg in &self.self_groups {
+            let (ga, gb) = (&self.groups[sg.a], &self.groups[sg.b]);
+            if far(&centres[sg.a], &centres[sg.b], ga.radius + gb.radius) {
+                continue;
+            }
+            self.place(sg.a, &bodies, &mut frames, &mut placed);
+            self.place(sg.b, &bodies, &mut frames, &mut placed);
+            for &(i, j) in &sg.pairs {
+                let (a, b) = (&self.shapes[i], &self.shapes[j]);
+                if far(&frames[i].p, &frames[j].p, a.radius + b.radius) {
+                    continue;
+                }
+                let hit = match (a.shape.ball_radius(), b.shape.ball_radius()) {
+                    (Some(ra), Some(rb)) => balls_overlap(&frames[i].p, ra, &frames[j].p, rb),
                     _ => query::intersection_test(
                         &iso(i, &frames),
-                        s.shape.as_dyn(),
-                        &o.pose,
-                        o.shape.as_dyn(),
+                        a.shape.as_dyn(),
+                        &iso(j, &frames),
+                        b.shape.as_dyn(),
                     )
                     .unwrap_or(true),
                 };
                 if hit {
-                    return Ok(Some(Contact::Obstacle {
-                        part: s.part,
-                        obstacle: k,
+                    return Ok(Some(Contact::SelfCollision {
+                        a: a.body,
+                        b: b.body,
                     }));
                 }
-            }
-        }
-        for &(i, j) in &self.self_pairs {
-            let r = self.shapes[i].radius + self.shapes[j].radius;
-            if prune && (frames[i].p - frames[j].p).norm_squared() > r * r {
-                continue;
-            }
-            let (a, b) = (&self.shapes[i], &self.shapes[j]);
-            let hit = match (a.shape.ball_radius(), b.shape.ball_radius()) {
-                (Some(ra), Some(rb)) => balls_overlap(&frames[i].p, ra, &frames[j].p, rb),
-                _ => query::intersection_test(
-                    &iso(i, &frames),
-                    a.shape.as_dyn(),
-                    &iso(j, &frames),
-                    b.shape.as_dyn(),
-                )
-                .unwrap_or(true),
-            };
-            if hit {
-                return Ok(Some(Contact::SelfCollision {
-                    a: a.body,
-                    b: b.body,
-                }));
             }
         }
         Ok(None)
@@ -491,7 +593,7 @@ mod tests {
     #[test]
     fn pruning_never_changes_the_answer() {
         let mut rng = ChaCha8Rng::seed_from_u64(3);
-        for robot in [Robot::katana(), Robot::panda()] {
+        for robot in [Robot::katana(), Robot::panda(), Robot::panda_spherized()] {
             let cup = Attachment {
                 name: "cup".into(),
                 shape: Primitive::Cylinder {
