@@ -10,9 +10,10 @@
 //! Self-collision pairs are the robot's [`Robot::checked_pairs`] when it has them, else every
 //! pair of non-adjacent bodies minus [`Robot::allowed_pairs`].
 //!
-//! Culling is hierarchical: each body's shapes are enclosed by one sphere, so a body far from
-//! an obstacle (or from another body) costs one distance test, however many shapes it carries
-//! (the 59-sphere Panda has 690 sphere pairs to check, nearly all skipped this way). Then every
+//! Culling is hierarchical: each body's shapes (in runs of at most six) are enclosed by one
+//! sphere, so a body far from an obstacle (or from another body) costs one distance test however
+//! many shapes it carries (the 59-sphere Panda has 690 sphere pairs to check, most skipped this
+//! way), and only the shapes of groups that pass are placed in the world. Then every
 //! pair is tested with the shapes' bounding spheres; only overlapping spheres reach parry's exact
 //! test. Two spheres are tested directly and collide only when they overlap (centre distance
 //! strictly below the sum of the radii), as in VAMP, whose spheres define the validity of the
@@ -151,13 +152,22 @@ fn balls_overlap(a: &Vector3<f64>, ra: f64, b: &Vector3<f64>, rb: f64) -> bool {
     (a - b).norm_squared() < r * r
 }
 
-/// The shapes grouped by body (in order of first appearance), each group with an enclosing
-/// sphere: centred at the mean of the shape origins, radius reaching every shape's bounding
-/// sphere.
+/// Most shapes in one culling group. A body with more (the spherized Panda's hand carries 18
+/// spheres with its link) is split into consecutive runs, which in a URDF are neighbouring
+/// spheres, so each run's enclosing sphere stays tight.
+const GROUP_SIZE: usize = 6;
+
+/// The shapes grouped by body (in order of first appearance; runs of at most [`GROUP_SIZE`]),
+/// each group with an enclosing sphere: centred at the mean of the shape origins, radius
+/// reaching every shape's bounding sphere.
 fn body_groups(shapes: &[BodyShape]) -> Vec<BodyGroup> {
     let mut groups: Vec<BodyGroup> = Vec::new();
     for (i, s) in shapes.iter().enumerate() {
-        match groups.iter_mut().find(|g| g.body == s.body) {
+        match groups
+            .iter_mut()
+            .rev()
+            .find(|g| g.body == s.body && g.shapes.len() < GROUP_SIZE)
+        {
             Some(g) => g.shapes.push(i),
             None => groups.push(BodyGroup {
                 body: s.body,
@@ -189,7 +199,8 @@ struct BodyShape {
     radius: f64,
 }
 
-/// The robot-side shapes of one body and a sphere enclosing them all, in the internal body frame.
+/// Robot-side shapes of one body (all, or a run of them) and a sphere enclosing them, in the
+/// internal body frame.
 #[derive(Debug, Clone)]
 struct BodyGroup {
     body: usize,
@@ -333,7 +344,12 @@ impl ArmCollision {
             }
         }
         let groups = body_groups(&shapes);
-        let group_of = |i: usize| groups.iter().position(|g| g.shapes.contains(&i)).unwrap_or(0);
+        let group_of = |i: usize| {
+            groups
+                .iter()
+                .position(|g| g.shapes.contains(&i))
+                .unwrap_or(0)
+        };
         let mut self_groups: Vec<SelfGroup> = Vec::new();
         for (i, j) in self_pairs {
             let (a, b) = (group_of(i), group_of(j));
@@ -382,12 +398,21 @@ impl ArmCollision {
         g: usize,
         bodies: &[Frame; MAX_DOF + 2],
         frames: &mut [Frame; MAX_SHAPES],
-        placed: &mut [bool; MAX_DOF + 2],
+        placed: &mut [bool; MAX_SHAPES],
     ) {
         if !placed[g] {
             let grp = &self.groups[g];
+            let body = &bodies[grp.body];
             for &i in &grp.shapes {
-                frames[i] = bodies[grp.body].mul(&self.shapes[i].local);
+                let s = &self.shapes[i];
+                // A sphere's orientation does not matter: its centre is all a test needs.
+                frames[i] = match s.shape {
+                    ParryShape::Ball(_) => Frame {
+                        r: Frame::IDENTITY.r,
+                        p: body.apply(&s.local.p),
+                    },
+                    _ => body.mul(&s.local),
+                };
             }
             placed[g] = true;
         }
@@ -409,17 +434,18 @@ impl ArmCollision {
         self.robot.chain.validate(q)?;
         let mut bodies = [Frame::IDENTITY; MAX_DOF + 2];
         self.robot.chain.body_frames(q, &mut bodies);
-        let mut centres = [Vector3::zeros(); MAX_DOF + 2];
+        let mut centres = [Vector3::zeros(); MAX_SHAPES];
         for (c, g) in centres.iter_mut().zip(&self.groups) {
             *c = bodies[g.body].apply(&g.center);
         }
-        let mut placed = [false; MAX_DOF + 2];
+        let mut placed = [false; MAX_SHAPES];
         let mut frames = [Frame::IDENTITY; MAX_SHAPES];
         let mut isos: [Option<Isometry3<f64>>; MAX_SHAPES] = [None; MAX_SHAPES];
         let mut iso = |i: usize, frames: &[Frame; MAX_SHAPES]| {
             *isos[i].get_or_insert_with(|| frames[i].to_iso())
         };
-        let far = |a: &Vector3<f64>, b: &Vector3<f64>, r: f64| prune && (a - b).norm_squared() > r * r;
+        let far =
+            |a: &Vector3<f64>, b: &Vector3<f64>, r: f64| prune && (a - b).norm_squared() > r * r;
         for (g, grp) in self.groups.iter().enumerate() {
             for (k, o) in self.obstacles.iter().enumerate() {
                 if far(&centres[g], &o.center, grp.radius + o.radius) {
