@@ -83,14 +83,14 @@ pub fn robot_body(spec: &RobotSpec, dir: Option<&Path>) -> Result<Robot> {
                 .robot
         }
     };
-    if let Some(n) = spec.n_spheres {
-        if robot.shapes.len() != n {
-            return Err(HybridError::BodyMismatch {
-                robot: robot.name.clone(),
-                expected: n,
-                got: robot.shapes.len(),
-            });
-        }
+    if let Some(n) = spec.n_spheres
+        && robot.shapes.len() != n
+    {
+        return Err(HybridError::BodyMismatch {
+            robot: robot.name.clone(),
+            expected: n,
+            got: robot.shapes.len(),
+        });
     }
     with_file_limits(robot, spec)
 }

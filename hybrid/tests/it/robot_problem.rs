@@ -214,7 +214,11 @@ fn an_endpoint_outside_the_limits_is_reported_as_such() {
                 (endpoint, joint, name.as_str()),
                 ("goal", 3, "panda_joint4")
             );
-            assert_eq!((value, lo, hi), (0.5, -3.1416, 0.0873));
+            let spec = cage().robot.unwrap();
+            assert_eq!(
+                [value, lo, hi].map(f64::to_bits),
+                [0.5, spec.lower[3], spec.upper[3]].map(f64::to_bits)
+            );
         }
         other => panic!("expected the goal outside the limits, got {other:?}"),
     }

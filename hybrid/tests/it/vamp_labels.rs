@@ -30,9 +30,11 @@ fn the_cage_names_the_spherized_panda_and_gets_it() {
     assert_eq!(robot.name, "panda_spherized");
     assert_eq!(robot.shapes.len(), 59);
     // The file's limits (VAMP's), not libfranka's: joint 4's upper limit is +0.0873.
+    let hi = splice_kinematics::Kinematics::limits(&robot.chain)[3].hi;
     assert_eq!(
-        splice_kinematics::Kinematics::limits(&robot.chain)[3].hi,
-        0.0873
+        hi.to_bits(),
+        0.0873f64.to_bits(),
+        "joint 4 upper limit {hi}"
     );
 }
 
@@ -53,7 +55,12 @@ fn fk_reference_spheres_match_vamp() {
                 panic!("shape {i} is not a sphere");
             };
             // Radii: the URDF's decimals, exactly as the file prints them.
-            assert_eq!(radius, s[3], "reference {k}, sphere {i}: radius");
+            assert_eq!(
+                radius.to_bits(),
+                s[3].to_bits(),
+                "reference {k}, sphere {i}: radius {radius} vs {}",
+                s[3]
+            );
             for d in 0..3 {
                 let e = (p[d] - s[d]).abs();
                 worst = worst.max(e);
