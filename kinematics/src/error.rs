@@ -184,6 +184,16 @@ pub enum KinError {
         /// Why.
         reason: &'static str,
     },
+    /// The tip link does not hang below the base link.
+    #[error(
+        "URDF link `{tip}` is not below the base link `{base}`; choose a tip in the base's subtree"
+    )]
+    UrdfTipNotBelowBase {
+        /// The tip link.
+        tip: String,
+        /// The base link.
+        base: String,
+    },
     /// The requested tip link is not in the model.
     #[error("URDF has no link `{link}`")]
     UrdfNoSuchLink {

@@ -404,7 +404,8 @@ fn joint(node: &Node<'_, '_>) -> Result<RawJoint> {
 /// [`KinError::UrdfXml`] for malformed XML; [`KinError::UrdfMissing`] /
 /// [`KinError::UrdfBadValue`] naming the element; [`KinError::UrdfDuplicate`],
 /// [`KinError::UrdfUnsupportedJoint`], [`KinError::UrdfUnknownLink`], [`KinError::UrdfNotATree`],
-/// [`KinError::UrdfAmbiguousTip`], [`KinError::UrdfNoSuchLink`], [`KinError::UrdfBranchJoint`];
+/// [`KinError::UrdfAmbiguousTip`], [`KinError::UrdfNoSuchLink`], [`KinError::UrdfTipNotBelowBase`],
+/// [`KinError::UrdfBranchJoint`];
 /// chain-building errors.
 ///
 /// # Examples
@@ -549,9 +550,10 @@ pub fn parse_urdf(text: &str, options: &UrdfOptions) -> Result<UrdfModel> {
     let mut cur = tip.as_str();
     while cur != base {
         let Some(&ji) = parent_joint.get(cur) else {
-            // Reached the root without meeting the base: the tip is not below the base.
-            return Err(KinError::UrdfNotATree {
-                link: cur.to_owned(),
+            // Reached the root without meeting the base.
+            return Err(KinError::UrdfTipNotBelowBase {
+                tip: tip.clone(),
+                base: base.clone(),
             });
         };
         if path.len() > joints.len() {

@@ -201,7 +201,13 @@ fn a_base_link_starts_the_chain_below_the_root() {
         },
     )
     .unwrap_err();
-    assert!(matches!(e, KinError::UrdfNotATree { .. }), "{e:?}");
+    assert_eq!(
+        e,
+        KinError::UrdfTipNotBelowBase {
+            tip: "tcp".into(),
+            base: "left".into()
+        }
+    );
 }
 
 #[test]
