@@ -24,7 +24,8 @@
 //! branches hanging off the chain (the two fingers of a hand, a grasp-target frame) are rigidly
 //! attached to the chain link they hang from: fixed joints as they are, movable joints held at
 //! the value given in [`UrdfOptions::branch_joint_values`], else at 0 with a
-//! [`UrdfWarning::BranchJointHeld`]. Links above the base are not part of the robot.
+//! [`UrdfWarning::BranchJointHeld`]. Links below the tip count as such a branch of the tip.
+//! Links above the base are not part of the robot.
 //! `<mimic>` is not modelled (each joint moves on its own); it is reported as a warning.
 
 use std::collections::HashMap;
