@@ -186,7 +186,16 @@ impl Robot {
             let cc = crate::collision::ArmCollision::new(&self, &[], &[])?;
             match cc.first_collision(q)? {
                 Some(crate::collision::Contact::SelfCollision { a, b }) => {
-                    self.allowed_pairs.push((a, b))
+                    // With an explicit list, "allowed" means "no longer checked".
+                    let dof = self.chain.dof();
+                    let key = |x: usize, y: usize| {
+                        let (x, y) = (x.min(dof), y.min(dof));
+                        (x.min(y), x.max(y))
+                    };
+                    match &mut self.checked_pairs {
+                        Some(list) => list.retain(|&(x, y)| key(x, y) != key(a, b)),
+                        None => self.allowed_pairs.push((a, b)),
+                    }
                 }
                 _ => return Ok(self),
             }

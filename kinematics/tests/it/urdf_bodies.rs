@@ -310,6 +310,24 @@ fn checked_pairs_replace_adjacency_and_allowed_pairs() {
         12
     );
     assert!(n_all > 12);
+    // Allowing the pairs that touch at a folded configuration removes them from the list.
+    let folded = [0.0, 1.8, 0.0, -3.0, 0.0, 3.5, 0.0];
+    let touching = ArmCollision::new(&robot, &[], &[])
+        .unwrap()
+        .first_collision(&folded)
+        .unwrap();
+    assert!(
+        matches!(touching, Some(Contact::SelfCollision { .. })),
+        "{touching:?}"
+    );
+    let relaxed = robot.clone().allow_pairs_touching_at(&folded).unwrap();
+    let left = relaxed.checked_pairs.as_ref().unwrap().len();
+    assert!(left < 9, "{left} of 9 pairs left");
+    assert!(
+        ArmCollision::new(&relaxed, &[], &[])
+            .unwrap()
+            .is_free(&folded)
+    );
     assert!(matches!(
         robot.clone().with_checked_pairs(vec![(7, 8)]),
         Err(KinError::InvalidModel {
