@@ -7,8 +7,18 @@
 //! [`crate::defaults::MAX_DOF`] / [`crate::defaults::MAX_SHAPES`] entries) and can run from
 //! many threads at once.
 //!
-//! Every pair is first tested with bounding spheres; only overlapping spheres reach parry's exact
-//! test. Attached objects are not checked against the robot's own links (a grasped object touches
+//! Self-collision pairs are the robot's [`Robot::checked_pairs`] when it has them, else every
+//! pair of non-adjacent bodies minus [`Robot::allowed_pairs`].
+//!
+//! Culling is hierarchical: each body's shapes (in runs of at most six) are enclosed by one
+//! sphere, so a body far from an obstacle (or from another body) costs one distance test however
+//! many shapes it carries (the 59-sphere Panda has 690 sphere pairs to check, most skipped this
+//! way), and only the shapes of groups that pass are placed in the world. Then every
+//! pair is tested with the shapes' bounding spheres; only overlapping spheres reach parry's exact
+//! test. Two spheres are tested directly and collide only when they overlap (centre distance
+//! strictly below the sum of the radii), as in VAMP, whose spheres define the validity of the
+//! shared robot problems; parry's test, used for every other pair, also counts touching shapes
+//! as colliding (the difference is a contact at exactly zero distance). Attached objects are not checked against the robot's own links (a grasped object touches
 //! the gripper by construction). A pair parry cannot handle counts as a collision (conservative).
 
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
@@ -117,6 +127,13 @@ impl ParryShape {
         }
     }
 
+    fn ball_radius(&self) -> Option<f64> {
+        match self {
+            Self::Ball(b) => Some(b.radius),
+            _ => None,
+        }
+    }
+
     fn as_dyn(&self) -> &dyn Shape {
         match self {
             Self::Cuboid(s) => s,
@@ -127,6 +144,51 @@ impl ParryShape {
     }
 }
 
+/// Whether two spheres overlap: centre distance strictly below the sum of the radii (VAMP's
+/// rule; touching spheres are free).
+#[inline]
+fn balls_overlap(a: &Vector3<f64>, ra: f64, b: &Vector3<f64>, rb: f64) -> bool {
+    let r = ra + rb;
+    (a - b).norm_squared() < r * r
+}
+
+/// Most shapes in one culling group. A body with more (the spherized Panda's hand carries 18
+/// spheres with its link) is split into consecutive runs, which in a URDF are neighbouring
+/// spheres, so each run's enclosing sphere stays tight.
+const GROUP_SIZE: usize = 6;
+
+/// The shapes grouped by body (in order of first appearance; runs of at most [`GROUP_SIZE`]),
+/// each group with an enclosing sphere: centred at the mean of the shape origins, radius
+/// reaching every shape's bounding sphere.
+fn body_groups(shapes: &[BodyShape]) -> Vec<BodyGroup> {
+    let mut groups: Vec<BodyGroup> = Vec::new();
+    for (i, s) in shapes.iter().enumerate() {
+        match groups
+            .iter_mut()
+            .rev()
+            .find(|g| g.body == s.body && g.shapes.len() < GROUP_SIZE)
+        {
+            Some(g) => g.shapes.push(i),
+            None => groups.push(BodyGroup {
+                body: s.body,
+                center: Vector3::zeros(),
+                radius: 0.0,
+                shapes: vec![i],
+            }),
+        }
+    }
+    for g in &mut groups {
+        let sum: Vector3<f64> = g.shapes.iter().map(|&i| shapes[i].local.p).sum();
+        g.center = sum / g.shapes.len() as f64;
+        g.radius = g
+            .shapes
+            .iter()
+            .map(|&i| (shapes[i].local.p - g.center).norm() + shapes[i].radius)
+            .fold(0.0, f64::max);
+    }
+    groups
+}
+
 /// A robot-side shape, expressed in its internal body frame.
 #[derive(Debug, Clone)]
 struct BodyShape {
@@ -135,6 +197,24 @@ struct BodyShape {
     local: Frame,
     shape: ParryShape,
     radius: f64,
+}
+
+/// Robot-side shapes of one body (all, or a run of them) and a sphere enclosing them, in the
+/// internal body frame.
+#[derive(Debug, Clone)]
+struct BodyGroup {
+    body: usize,
+    center: Vector3<f64>,
+    radius: f64,
+    shapes: Vec<usize>,
+}
+
+/// The self-collision shape pairs between two body groups (indices into the groups).
+#[derive(Debug, Clone)]
+struct SelfGroup {
+    a: usize,
+    b: usize,
+    pairs: Vec<(usize, usize)>,
 }
 
 #[derive(Debug, Clone)]
@@ -163,7 +243,8 @@ pub struct ArmCollision {
     robot: Robot,
     shapes: Vec<BodyShape>,
     obstacles: Vec<ObstacleShape>,
-    self_pairs: Vec<(usize, usize)>,
+    groups: Vec<BodyGroup>,
+    self_groups: Vec<SelfGroup>,
     names: Vec<String>,
     attachment_names: Vec<String>,
 }
@@ -240,29 +321,53 @@ impl ArmCollision {
                 radius: o.shape.bounding_radius(),
             });
         }
-        // Self-collision pairs: robot shapes on non-adjacent bodies, minus the allowed pairs.
+        // Self-collision pairs: the robot's checked pairs, or robot shapes on non-adjacent
+        // bodies minus the allowed pairs.
         let group = |b: usize| b.min(dof);
-        let allowed = |a: usize, b: usize| {
-            robot.allowed_pairs.iter().any(|&(x, y)| {
+        let listed = |list: &[(usize, usize)], a: usize, b: usize| {
+            list.iter().any(|&(x, y)| {
                 (group(x), group(y)) == (group(a), group(b))
                     || (group(y), group(x)) == (group(a), group(b))
             })
+        };
+        let checked = |a: usize, b: usize| match &robot.checked_pairs {
+            Some(list) => listed(list, a, b),
+            None => group(a).abs_diff(group(b)) > 1 && !listed(&robot.allowed_pairs, a, b),
         };
         let mut self_pairs = Vec::new();
         let n_link = robot.shapes.len();
         for i in 0..n_link {
             for j in i + 1..n_link {
-                let (a, b) = (shapes[i].body, shapes[j].body);
-                if group(a).abs_diff(group(b)) > 1 && !allowed(a, b) {
+                if checked(shapes[i].body, shapes[j].body) {
                     self_pairs.push((i, j));
                 }
+            }
+        }
+        let groups = body_groups(&shapes);
+        let group_of = |i: usize| {
+            groups
+                .iter()
+                .position(|g| g.shapes.contains(&i))
+                .unwrap_or(0)
+        };
+        let mut self_groups: Vec<SelfGroup> = Vec::new();
+        for (i, j) in self_pairs {
+            let (a, b) = (group_of(i), group_of(j));
+            match self_groups.iter_mut().find(|g| (g.a, g.b) == (a, b)) {
+                Some(g) => g.pairs.push((i, j)),
+                None => self_groups.push(SelfGroup {
+                    a,
+                    b,
+                    pairs: vec![(i, j)],
+                }),
             }
         }
         Ok(Self {
             robot: robot.clone(),
             shapes,
             obstacles: obs,
-            self_pairs,
+            groups,
+            self_groups,
             names: robot.chain.link_names().to_vec(),
             attachment_names: attachments.iter().map(|a| a.name.clone()).collect(),
         })
@@ -283,7 +388,34 @@ impl ArmCollision {
 
     /// Number of self-collision shape pairs checked per query.
     pub fn self_pair_count(&self) -> usize {
-        self.self_pairs.len()
+        self.self_groups.iter().map(|g| g.pairs.len()).sum()
+    }
+
+    /// World frames of the shapes of group `g` into `frames`, once per query.
+    #[inline]
+    fn place(
+        &self,
+        g: usize,
+        bodies: &[Frame; MAX_DOF + 2],
+        frames: &mut [Frame; MAX_SHAPES],
+        placed: &mut [bool; MAX_SHAPES],
+    ) {
+        if !placed[g] {
+            let grp = &self.groups[g];
+            let body = &bodies[grp.body];
+            for &i in &grp.shapes {
+                let s = &self.shapes[i];
+                // A sphere's orientation does not matter: its centre is all a test needs.
+                frames[i] = match s.shape {
+                    ParryShape::Ball(_) => Frame {
+                        r: Frame::IDENTITY.r,
+                        p: body.apply(&s.local.p),
+                    },
+                    _ => body.mul(&s.local),
+                };
+            }
+            placed[g] = true;
+        }
     }
 
     /// World frames of all robot-side shapes into `out`.
@@ -297,55 +429,82 @@ impl ArmCollision {
     }
 
     /// Finds a collision, scanning obstacles first, then self-collision pairs; `None` when free.
-    /// `prune` disables the bounding-sphere test (for testing the pruning itself).
+    /// `prune` disables the bounding-sphere tests (for testing the pruning itself).
     fn scan(&self, q: &[f64], prune: bool) -> Result<Option<Contact>> {
         self.robot.chain.validate(q)?;
+        let mut bodies = [Frame::IDENTITY; MAX_DOF + 2];
+        self.robot.chain.body_frames(q, &mut bodies);
+        let mut centres = [Vector3::zeros(); MAX_SHAPES];
+        for (c, g) in centres.iter_mut().zip(&self.groups) {
+            *c = bodies[g.body].apply(&g.center);
+        }
+        let mut placed = [false; MAX_SHAPES];
         let mut frames = [Frame::IDENTITY; MAX_SHAPES];
-        self.shape_frames(q, &mut frames);
         let mut isos: [Option<Isometry3<f64>>; MAX_SHAPES] = [None; MAX_SHAPES];
         let mut iso = |i: usize, frames: &[Frame; MAX_SHAPES]| {
             *isos[i].get_or_insert_with(|| frames[i].to_iso())
         };
-        for (i, s) in self.shapes.iter().enumerate() {
-            let c = frames[i].p;
+        let far =
+            |a: &Vector3<f64>, b: &Vector3<f64>, r: f64| prune && (a - b).norm_squared() > r * r;
+        for (g, grp) in self.groups.iter().enumerate() {
             for (k, o) in self.obstacles.iter().enumerate() {
-                let r = s.radius + o.radius;
-                if prune && (c - o.center).norm_squared() > r * r {
+                if far(&centres[g], &o.center, grp.radius + o.radius) {
                     continue;
                 }
-                let hit = query::intersection_test(
-                    &iso(i, &frames),
-                    s.shape.as_dyn(),
-                    &o.pose,
-                    o.shape.as_dyn(),
-                )
-                .unwrap_or(true);
-                if hit {
-                    return Ok(Some(Contact::Obstacle {
-                        part: s.part,
-                        obstacle: k,
-                    }));
+                self.place(g, &bodies, &mut frames, &mut placed);
+                for &i in &grp.shapes {
+                    let s = &self.shapes[i];
+                    let c = frames[i].p;
+                    if far(&c, &o.center, s.radius + o.radius) {
+                        continue;
+                    }
+                    let hit = match (s.shape.ball_radius(), o.shape.ball_radius()) {
+                        (Some(a), Some(b)) => balls_overlap(&c, a, &o.center, b),
+                        _ => query::intersection_test(
+                            &iso(i, &frames),
+                            s.shape.as_dyn(),
+                            &o.pose,
+                            o.shape.as_dyn(),
+                        )
+                        .unwrap_or(true),
+                    };
+                    if hit {
+                        return Ok(Some(Contact::Obstacle {
+                            part: s.part,
+                            obstacle: k,
+                        }));
+                    }
                 }
             }
         }
-        for &(i, j) in &self.self_pairs {
-            let r = self.shapes[i].radius + self.shapes[j].radius;
-            if prune && (frames[i].p - frames[j].p).norm_squared() > r * r {
+        for sg in &self.self_groups {
+            let (ga, gb) = (&self.groups[sg.a], &self.groups[sg.b]);
+            if far(&centres[sg.a], &centres[sg.b], ga.radius + gb.radius) {
                 continue;
             }
-            let (a, b) = (&self.shapes[i], &self.shapes[j]);
-            let hit = query::intersection_test(
-                &iso(i, &frames),
-                a.shape.as_dyn(),
-                &iso(j, &frames),
-                b.shape.as_dyn(),
-            )
-            .unwrap_or(true);
-            if hit {
-                return Ok(Some(Contact::SelfCollision {
-                    a: a.body,
-                    b: b.body,
-                }));
+            self.place(sg.a, &bodies, &mut frames, &mut placed);
+            self.place(sg.b, &bodies, &mut frames, &mut placed);
+            for &(i, j) in &sg.pairs {
+                let (a, b) = (&self.shapes[i], &self.shapes[j]);
+                if far(&frames[i].p, &frames[j].p, a.radius + b.radius) {
+                    continue;
+                }
+                let hit = match (a.shape.ball_radius(), b.shape.ball_radius()) {
+                    (Some(ra), Some(rb)) => balls_overlap(&frames[i].p, ra, &frames[j].p, rb),
+                    _ => query::intersection_test(
+                        &iso(i, &frames),
+                        a.shape.as_dyn(),
+                        &iso(j, &frames),
+                        b.shape.as_dyn(),
+                    )
+                    .unwrap_or(true),
+                };
+                if hit {
+                    return Ok(Some(Contact::SelfCollision {
+                        a: a.body,
+                        b: b.body,
+                    }));
+                }
             }
         }
         Ok(None)
@@ -393,6 +552,21 @@ impl ArmCollision {
             }
         }
         Ok(best)
+    }
+
+    /// World positions of the robot's link shapes at `q` (each shape's own origin: a sphere's
+    /// centre), in the order of [`Robot::shapes`]. Allocates; for inspection and tests.
+    ///
+    /// # Errors
+    /// [`KinError::DofMismatch`], [`KinError::NonFinite`].
+    pub fn shape_positions(&self, q: &[f64]) -> Result<Vec<[f64; 3]>> {
+        self.robot.chain.validate(q)?;
+        let mut frames = [Frame::IDENTITY; MAX_SHAPES];
+        self.shape_frames(q, &mut frames);
+        Ok(frames[..self.robot.shapes.len()]
+            .iter()
+            .map(|f| [f.p.x, f.p.y, f.p.z])
+            .collect())
     }
 
     #[cfg(test)]
@@ -445,7 +619,7 @@ mod tests {
     #[test]
     fn pruning_never_changes_the_answer() {
         let mut rng = ChaCha8Rng::seed_from_u64(3);
-        for robot in [Robot::katana(), Robot::panda()] {
+        for robot in [Robot::katana(), Robot::panda(), Robot::panda_spherized()] {
             let cup = Attachment {
                 name: "cup".into(),
                 shape: Primitive::Cylinder {

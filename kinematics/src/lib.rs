@@ -13,6 +13,7 @@ pub(crate) mod frame;
 pub mod ik;
 pub mod joint;
 pub mod kinematics;
+pub mod panda_spherized;
 pub mod pinv;
 pub mod robot;
 pub mod scene;

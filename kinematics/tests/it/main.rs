@@ -10,3 +10,4 @@ mod robots;
 mod scene;
 mod strategies;
 mod urdf;
+mod urdf_bodies;
