@@ -1,7 +1,7 @@
 //! State validity for a robot arm: joint limits and [`ArmCollision`], as an RRT checker.
 
 use splice_kinematics::Kinematics;
-use splice_kinematics::collision::{ArmCollision, Contact, Obstacle, Part};
+use splice_kinematics::collision::{ArmCollision, Contact, Part};
 use splice_rrt::ValidityChecker;
 
 /// An arm's validity checker: a configuration is valid when it is within the chain's joint
@@ -13,17 +13,12 @@ use splice_rrt::ValidityChecker;
 #[derive(Debug, Clone)]
 pub struct ArmChecker {
     collision: ArmCollision,
-    obstacle_names: Vec<String>,
 }
 
 impl ArmChecker {
-    /// A checker over a collision model; `obstacles` are the ones the model was built with, kept
-    /// for their names in messages.
-    pub fn new(collision: ArmCollision, obstacles: &[Obstacle]) -> Self {
-        Self {
-            collision,
-            obstacle_names: obstacles.iter().map(|o| o.name.clone()).collect(),
-        }
+    /// A checker over a collision model (which knows its obstacles' names for messages).
+    pub fn new(collision: ArmCollision) -> Self {
+        Self { collision }
     }
 
     /// The wrapped collision model.
@@ -50,10 +45,7 @@ impl ArmChecker {
                     Part::Link(_) => "link",
                     Part::Attached(_) => "attached object",
                 };
-                let name = self
-                    .obstacle_names
-                    .get(obstacle)
-                    .map_or("?", String::as_str);
+                let name = self.collision.obstacle_name(obstacle);
                 Some(format!(
                     "{what} `{}` touches obstacle `{name}` (#{obstacle})",
                     self.collision.part_name(part)

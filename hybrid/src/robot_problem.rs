@@ -74,7 +74,7 @@ pub fn robot_problem_in_dir(file: &ProblemFile, dir: Option<&Path>) -> Result<Ro
             )
         })
         .collect();
-    let checker = ArmChecker::new(ArmCollision::new(&robot, &obstacles, &[])?, &obstacles);
+    let checker = ArmChecker::new(ArmCollision::new(&robot, &obstacles, &[])?);
     for (endpoint, q) in [("start", &file.start), ("goal", &file.goal)] {
         match robot.chain.check_limits(q) {
             Err(KinError::OutOfLimits {

@@ -31,6 +31,7 @@ use crate::error::{KinError, Result};
 use crate::frame::Frame;
 use crate::kinematics::Kinematics;
 use crate::robot::Robot;
+use crate::scene::Scene;
 use crate::shape::Primitive;
 
 /// A static obstacle of the scene.
@@ -247,6 +248,7 @@ pub struct ArmCollision {
     self_groups: Vec<SelfGroup>,
     names: Vec<String>,
     attachment_names: Vec<String>,
+    obstacle_names: Vec<String>,
 }
 
 fn check_pose(pose: &Pose, what: &'static str, index: usize) -> Result<()> {
@@ -370,7 +372,22 @@ impl ArmCollision {
             self_groups,
             names: robot.chain.link_names().to_vec(),
             attachment_names: attachments.iter().map(|a| a.name.clone()).collect(),
+            obstacle_names: obstacles.iter().map(|o| o.name.clone()).collect(),
         })
+    }
+
+    /// The checker of a robot in a scene: every obstacle of the scene and its table.
+    ///
+    /// # Errors
+    /// [`KinError::InvalidScene`] for a scene that does not validate; as [`ArmCollision::new`].
+    pub fn from_scene(robot: &Robot, scene: &Scene, attachments: &[Attachment]) -> Result<Self> {
+        let obstacles = scene.collision_obstacles()?;
+        Self::new(robot, &obstacles, attachments)
+    }
+
+    /// Name of obstacle `index` (as given to [`ArmCollision::new`]), for messages.
+    pub fn obstacle_name(&self, index: usize) -> &str {
+        self.obstacle_names.get(index).map_or("?", String::as_str)
     }
 
     /// The robot being checked.

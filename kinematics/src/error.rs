@@ -200,6 +200,9 @@ pub enum KinError {
         /// Link name.
         link: String,
     },
+    /// A scene that does not validate.
+    #[error("scene: {0}")]
+    InvalidScene(#[from] crate::scene::SceneError),
 }
 
 /// Why inverse kinematics did not return a solution.

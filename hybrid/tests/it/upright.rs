@@ -160,10 +160,7 @@ fn panda_plans_around_an_obstacle_keeping_the_cup_upright() {
         Primitive::Sphere { radius: 0.12 },
         Isometry3::translation(0.25, 0.3, 0.5),
     );
-    let checker = ArmChecker::new(
-        ArmCollision::new(&panda, std::slice::from_ref(&ball), &[]).unwrap(),
-        &[ball],
-    );
+    let checker = ArmChecker::new(ArmCollision::new(&panda, &[ball], &[]).unwrap());
     let space = splice_rrt::RealVectorSpace::new(
         panda.chain.limits().iter().map(|l| l.lo).collect(),
         panda.chain.limits().iter().map(|l| l.hi).collect(),

@@ -124,7 +124,7 @@ fn all_1000_self_collision_labels_agree_with_vamp() {
     let samples = file.validity_samples.as_ref().unwrap();
     let labels = samples.valid_without_obstacles.as_ref().unwrap();
     let robot: Robot = robot_body(file.robot.as_ref().unwrap(), None).unwrap();
-    let checker = ArmChecker::new(ArmCollision::new(&robot, &[], &[]).unwrap(), &[]);
+    let checker = ArmChecker::new(ArmCollision::new(&robot, &[], &[]).unwrap());
     let bad = disagreements(&checker, &samples.configs, labels);
     let explained: Vec<String> = bad
         .iter()

@@ -256,3 +256,43 @@ proptest! {
         prop_assert_eq!(Scene::from_json_str(&s.to_json_string()), Ok(s));
     }
 }
+
+#[test]
+fn a_collision_model_built_from_a_scene_names_its_obstacles() {
+    use splice_kinematics::Robot;
+    use splice_kinematics::collision::{ArmCollision, Contact};
+    let s = Scene::from_json_str(
+        r#"{"obstacles": [
+              {"name": "far ball", "shape": {"sphere": {"radius": 0.05}}, "position": [-1, -1, 1]},
+              {"name": "wall", "shape": {"box": {"half_extents": [0.05, 1, 1]}}, "position": [0.5, 0, 0.2]}],
+            "table_height": 0.0}"#,
+    )
+    .unwrap();
+    let cc = ArmCollision::from_scene(&Robot::katana(), &s, &[]).unwrap();
+    // Stretched along +x the Katana reaches through the wall (0.45–0.55 m), clear of the table.
+    match cc.first_collision(&[0.0; 5]).unwrap() {
+        Some(Contact::Obstacle { obstacle, .. }) => assert_eq!(cc.obstacle_name(obstacle), "wall"),
+        other => panic!("expected the wall, got {other:?}"),
+    }
+    // A table top above the base plate: the base column is inside it at any configuration.
+    let high = Scene {
+        table_height: Some(0.1),
+        ..s.clone()
+    };
+    let cc_high = ArmCollision::from_scene(&Robot::katana(), &high, &[]).unwrap();
+    match cc_high.first_collision(&[1.5, 0.0, 0.0, 0.0, 0.0]).unwrap() {
+        Some(Contact::Obstacle { obstacle, .. }) => {
+            assert_eq!(cc_high.obstacle_name(obstacle), TABLE_NAME)
+        }
+        other => panic!("expected the table, got {other:?}"),
+    }
+    assert_eq!(cc.obstacle_name(99), "?");
+    let bad = Scene {
+        table_height: Some(f64::NAN),
+        ..Scene::default()
+    };
+    assert!(matches!(
+        ArmCollision::from_scene(&Robot::katana(), &bad, &[]),
+        Err(splice_kinematics::KinError::InvalidScene(_))
+    ));
+}
