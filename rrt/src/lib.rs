@@ -28,7 +28,7 @@ pub use error::{Contact, Endpoint, PlanError, Result, StateDefect};
 pub use format::{ProblemFile, ProblemKind};
 pub use motion::{CheckStats, DiscreteMotionValidator, MotionValidator};
 pub use nn::{KdTree, LinearScan, NearestNeighbors, SoaScan};
-pub use path::{Path, PathDefect};
+pub use path::{Path, PathDefect, PathError};
 pub use planner::{
     ParallelParams, ParallelRrtConnect, PlanStats, Planner, RrtConnect, RrtConnectParams, Solution,
     Status,

@@ -1,5 +1,8 @@
 //! Paths: sequences of states in one flat buffer.
 
+use std::ops::{Bound, RangeBounds};
+
+use crate::Endpoint;
 use crate::constraint::Constraint;
 use crate::motion::{CheckStats, DiscreteMotionValidator, MotionValidator};
 use crate::problem::Problem;
@@ -31,6 +34,46 @@ pub enum PathDefect {
     InvalidEdge {
         /// The index of the edge's first state.
         edge: usize,
+    },
+}
+
+/// Why [`Path::slice`], [`Path::split_at`], [`Path::join`] or [`Path::splice`] refused.
+///
+/// Kept apart from [`PlanError`](crate::PlanError): these are mistakes in index arithmetic or
+/// in pairing paths, not in a planning request.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+pub enum PathError {
+    /// The range (half-open, `start..end`) is not inside the path's `0..len` states.
+    #[error("states {start}..{end} are not inside a path of {len} states")]
+    OutOfRange {
+        /// First state of the range.
+        start: usize,
+        /// One past its last state.
+        end: usize,
+        /// The path's number of states.
+        len: usize,
+    },
+    /// The range holds no state: a sub-path, a cut or a split needs at least one.
+    #[error("the range {start}..{end} holds no state")]
+    EmptyRange {
+        /// First state of the range.
+        start: usize,
+        /// One past its last state (≤ `start`).
+        end: usize,
+    },
+    /// The other path's states have another dimension.
+    #[error("the other path has dimension {got}, expected {expected}")]
+    DimensionMismatch {
+        /// This path's dimension.
+        expected: usize,
+        /// The other path's dimension.
+        got: usize,
+    },
+    /// An end state of the other path is not (bitwise) the state it must meet.
+    #[error("the {end} of the other path is not the state it must meet exactly")]
+    EndpointMismatch {
+        /// Which end of the other path differs ([`Endpoint::Start`]: its first state).
+        end: Endpoint,
     },
 }
 
@@ -117,6 +160,151 @@ impl Path {
     /// The states as nested vectors (for printing and JSON).
     pub fn to_vecs(&self) -> Vec<Vec<f64>> {
         self.states().map(<[f64]>::to_vec).collect()
+    }
+
+    /// The sub-path of the states in `range` (`a..b` or `a..=b`; at least one state).
+    ///
+    /// # Errors
+    /// [`PathError::EmptyRange`] or [`PathError::OutOfRange`].
+    pub fn slice(&self, range: impl RangeBounds<usize>) -> Result<Path, PathError> {
+        let (start, end) = self.resolve(range)?;
+        Ok(Self {
+            dim: self.dim,
+            data: self.data[start * self.dim..end * self.dim].to_vec(),
+        })
+    }
+
+    /// The path split at state `i` into states `0..=i` and `i..`: both halves hold state `i`,
+    /// so each is a path on its own (its ends are states of the original) and
+    /// [`join`](Self::join) restores the original.
+    ///
+    /// # Errors
+    /// [`PathError::OutOfRange`] unless `i < len()`.
+    pub fn split_at(&self, i: usize) -> Result<(Path, Path), PathError> {
+        let len = self.len();
+        if i >= len {
+            return Err(PathError::OutOfRange {
+                start: i,
+                end: i + 1,
+                len,
+            });
+        }
+        Ok((self.slice(..=i)?, self.slice(i..)?))
+    }
+
+    /// This path followed by `next`, which must start at this path's last state exactly: the
+    /// shared state appears once (the inverse of [`split_at`](Self::split_at)).
+    ///
+    /// # Errors
+    /// [`PathError::DimensionMismatch`]; [`PathError::EmptyRange`] if either path is empty
+    /// (there is no state to meet); [`PathError::EndpointMismatch`] with [`Endpoint::Start`] if
+    /// `next` does not start where this path ends.
+    pub fn join(&self, next: &Path) -> Result<Path, PathError> {
+        self.check_partner(next)?;
+        let n = self.len();
+        if !same(next.state(0), self.state(n - 1)) {
+            return Err(PathError::EndpointMismatch {
+                end: Endpoint::Start,
+            });
+        }
+        let mut data = Vec::with_capacity(self.data.len() + next.data.len() - self.dim);
+        data.extend_from_slice(&self.data);
+        data.extend_from_slice(&next.data[self.dim..]);
+        Ok(Self {
+            dim: self.dim,
+            data,
+        })
+    }
+
+    /// The path with the states of `range` replaced by `replacement`, whose first and last
+    /// states must be (bitwise) the first and last states of `range`.
+    ///
+    /// The convention is the splicer's: it keeps boundary states `a` and `b`, cuts out the
+    /// states `a + 1..b` between them and plans a path from state `a` to state `b`;
+    /// `path.splice(a..=b, &planned)` puts it in. The boundary states are part of the range
+    /// because the planned path carries them too, so nothing is duplicated and nothing is lost:
+    /// the result has `len() - (b - a + 1) + replacement.len()` states and the original's first
+    /// and last states. Exact equality rather than a tolerance, because the planners return
+    /// their problem's start and goal bit for bit, and a path whose ends moved would not be the
+    /// path that was checked.
+    ///
+    /// # Errors
+    /// [`PathError::EmptyRange`] or [`PathError::OutOfRange`] for `range`;
+    /// [`PathError::DimensionMismatch`]; [`PathError::EndpointMismatch`] naming the end of
+    /// `replacement` that differs (an empty replacement: [`PathError::EmptyRange`]).
+    pub fn splice(
+        &self,
+        range: impl RangeBounds<usize>,
+        replacement: &Path,
+    ) -> Result<Path, PathError> {
+        let (start, end) = self.resolve(range)?;
+        self.check_partner(replacement)?;
+        if !same(replacement.state(0), self.state(start)) {
+            return Err(PathError::EndpointMismatch {
+                end: Endpoint::Start,
+            });
+        }
+        if !same(
+            replacement.state(replacement.len() - 1),
+            self.state(end - 1),
+        ) {
+            return Err(PathError::EndpointMismatch {
+                end: Endpoint::Goal,
+            });
+        }
+        let d = self.dim;
+        let mut data =
+            Vec::with_capacity(self.data.len() - (end - start) * d + replacement.data.len());
+        data.extend_from_slice(&self.data[..start * d]);
+        data.extend_from_slice(&replacement.data);
+        data.extend_from_slice(&self.data[end * d..]);
+        Ok(Self { dim: d, data })
+    }
+
+    /// `range` as a non-empty half-open `start..end` inside `0..len()`.
+    fn resolve(&self, range: impl RangeBounds<usize>) -> Result<(usize, usize), PathError> {
+        let len = self.len();
+        let start = match range.start_bound() {
+            Bound::Included(&s) => Some(s),
+            Bound::Excluded(&s) => s.checked_add(1),
+            Bound::Unbounded => Some(0),
+        };
+        let end = match range.end_bound() {
+            Bound::Included(&e) => e.checked_add(1),
+            Bound::Excluded(&e) => Some(e),
+            Bound::Unbounded => Some(len),
+        };
+        // An overflowing bound (`usize::MAX..=usize::MAX`) is out of range of any path.
+        let (Some(start), Some(end)) = (start, end) else {
+            return Err(PathError::OutOfRange {
+                start: start.unwrap_or(usize::MAX),
+                end: end.unwrap_or(usize::MAX),
+                len,
+            });
+        };
+        if end > len {
+            return Err(PathError::OutOfRange { start, end, len });
+        }
+        if start >= end {
+            return Err(PathError::EmptyRange { start, end });
+        }
+        Ok((start, end))
+    }
+
+    /// Both paths have this dimension and at least one state.
+    fn check_partner(&self, other: &Path) -> Result<(), PathError> {
+        if other.dim != self.dim {
+            return Err(PathError::DimensionMismatch {
+                expected: self.dim,
+                got: other.dim,
+            });
+        }
+        for p in [self, other] {
+            if p.is_empty() {
+                return Err(PathError::EmptyRange { start: 0, end: 0 });
+            }
+        }
+        Ok(())
     }
 
     /// The sum of the edge lengths.

@@ -7,6 +7,7 @@ mod constrained;
 mod files;
 mod laws;
 mod parallel;
+mod path_ops;
 mod planning;
 mod regressions;
 mod simplify;
