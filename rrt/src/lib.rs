@@ -30,8 +30,8 @@ pub use motion::{CheckStats, DiscreteMotionValidator, MotionValidator};
 pub use nn::{KdTree, LinearScan, NearestNeighbors, SoaScan};
 pub use path::{Path, PathDefect, PathError};
 pub use planner::{
-    ParallelParams, ParallelRrtConnect, PlanStats, Planner, RrtConnect, RrtConnectParams, Solution,
-    Status,
+    ParallelParams, ParallelRrtConnect, PlanStats, Planner, Replanner, RrtConnect,
+    RrtConnectParams, Solution, Status,
 };
 pub use problem::{ConstrainedChecker, Problem};
 

@@ -92,3 +92,42 @@ pub trait Planner {
     /// Forgets all trees and rewinds the random stream to the seed.
     fn clear(&mut self);
 }
+
+/// One call for either planner, for callers that are handed "a planner" (the splicer re-plans
+/// each cut segment with whichever it is given).
+///
+/// [`Planner`] cannot be that call: [`ParallelRrtConnect`] shares the problem between threads
+/// and clones the termination rule into each, so it needs `Sync` problems and `Clone + Send`
+/// rules, and adding those bounds to [`Planner`] would shut out every single-threaded caller
+/// with a checker that is not `Sync` (one counting calls in a `Cell`). This trait has the
+/// parallel planner's bounds, [`RrtConnect`] implements it by its plain solve, and [`Planner`]
+/// keeps its looser ones. Its methods are generic (one monomorphised solve per problem type, as
+/// in [`Planner`]), so callers are generic over `P: Replanner` rather than holding a
+/// `dyn Replanner`.
+///
+/// Same contract as [`Planner`]: each call starts new trees and continues the random stream,
+/// and [`set_seed`](Replanner::set_seed) rewinds it, so a sequence of calls after the same seed
+/// repeats its paths exactly.
+pub trait Replanner {
+    /// Plans from the problem's start to its goal until a path is found or `stop` says so.
+    /// `stop` is borrowed, so one rule (a [`CancelFlag`](crate::CancelFlag), say) can serve many
+    /// calls.
+    ///
+    /// # Errors
+    /// As [`Planner::solve`]; running out of budget returns [`Status::Approximate`].
+    fn replan<S, V, C, M, T>(
+        &mut self,
+        problem: &Problem<S, V, C, M>,
+        stop: &T,
+    ) -> Result<Solution>
+    where
+        S: StateSpace + Sync,
+        V: ValidityChecker + Sync,
+        C: Constraint + Sync,
+        M: MotionValidator<S> + Sync,
+        T: Termination + Clone + Send;
+
+    /// Sets the seed and rewinds the random stream (every worker's, for the parallel planner);
+    /// the trees are rebuilt by the next call anyway.
+    fn set_seed(&mut self, seed: u64);
+}

@@ -17,7 +17,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
 use super::rrt_connect::Search;
-use super::{RrtConnect, RrtConnectParams, Solution};
+use super::{Replanner, RrtConnect, RrtConnectParams, Solution};
 use crate::constraint::Constraint;
 use crate::defaults;
 use crate::error::{PlanError, Result};
@@ -58,7 +58,8 @@ impl Default for ParallelParams {
 /// Not a [`Planner`](super::Planner): the problem is shared between threads, so its space,
 /// checkers and constraint must be `Sync`, and each worker gets its own clone of the
 /// termination rule (clones of a [`CancelFlag`](crate::CancelFlag) share the flag; a
-/// [`TimeLimit`](crate::TimeLimit) counts from the common start).
+/// [`TimeLimit`](crate::TimeLimit) counts from the common start). Both planners are
+/// [`Replanner`]s, whose bounds are these.
 ///
 /// # Examples
 /// ```
@@ -76,6 +77,9 @@ impl Default for ParallelParams {
 pub struct ParallelRrtConnect<N = SoaScan> {
     params: ParallelParams,
     workers: Vec<Slot<RrtConnect<N>>>,
+    /// Races run since the seed was set: after race r every worker's stream is moved to a
+    /// place that depends on r only (see [`solve`](Self::solve)).
+    races: u64,
 }
 
 impl ParallelRrtConnect<SoaScan> {
@@ -96,7 +100,11 @@ impl<N: NearestNeighbors + Send> ParallelRrtConnect<N> {
         let workers = (0..threads as u64)
             .map(|i| Slot(RrtConnect::with_stream(params.rrt, i)))
             .collect();
-        Self { params, workers }
+        Self {
+            params,
+            workers,
+            races: 0,
+        }
     }
 
     /// The settings.
@@ -113,18 +121,26 @@ impl<N: NearestNeighbors + Send> ParallelRrtConnect<N> {
     /// Sets the seed of every worker and rewinds their random streams.
     pub fn set_seed(&mut self, seed: u64) {
         self.params.rrt.seed = seed;
+        self.races = 0;
         self.workers.iter_mut().for_each(|w| w.0.set_seed(seed));
     }
 
     /// Forgets all trees and rewinds every worker's random stream.
     pub fn clear(&mut self) {
         use super::Planner;
+        self.races = 0;
         self.workers.iter_mut().for_each(|w| w.0.clear());
     }
 
     /// Plans from the problem's start to its goal until a worker connects or `stop` says so.
     /// The returned statistics are the winning worker's (its iterations include the solo
     /// stretch); `time` is the wall-clock time of the whole solve.
+    ///
+    /// Like [`RrtConnect`], a solve continues the random streams, so a sequence of solves after
+    /// one seed repeats exactly (the splicer's many segments). A solve decided by worker 0
+    /// alone leaves the streams as the single-threaded planner would; a race leaves each
+    /// worker wherever the schedule stopped it, so after a race every worker moves to a fresh
+    /// ChaCha stream numbered by the race count (disjoint from the workers' first streams).
     ///
     /// # Errors
     /// [`PlanError::InvalidParameter`] for a range that is not finite and > 0. Running out of
@@ -172,7 +188,10 @@ impl<N: NearestNeighbors + Send> ParallelRrtConnect<N> {
         };
         let mut searches: Vec<Slot<Search>> = Vec::with_capacity(others.len());
         for rrt in others.iter_mut() {
-            searches.push(Slot(rrt.0.begin(problem, started)?));
+            let mut search = rrt.0.begin(problem, started)?;
+            // Worker 0 tries (or has tried) the direct motion; the same check again is no race.
+            search.skip_direct();
+            searches.push(Slot(search));
         }
         let race = &race;
         std::thread::scope(|scope| {
@@ -204,7 +223,28 @@ impl<N: NearestNeighbors + Send> ParallelRrtConnect<N> {
                 .unwrap_or_else(|| first.finish(problem, &lead)),
         };
         solution.stats.time = started.elapsed();
+        self.races += 1;
+        let races = self.races;
+        self.workers.iter_mut().for_each(|w| w.0.reposition(races));
         Ok(solution)
+    }
+}
+
+impl<N: NearestNeighbors + Send> Replanner for ParallelRrtConnect<N> {
+    /// [`solve`](ParallelRrtConnect::solve) with `stop` by reference (cloned per worker).
+    fn replan<S, V, C, M, T>(&mut self, problem: &Problem<S, V, C, M>, stop: &T) -> Result<Solution>
+    where
+        S: StateSpace + Sync,
+        V: ValidityChecker + Sync,
+        C: Constraint + Sync,
+        M: MotionValidator<S> + Sync,
+        T: Termination + Clone + Send,
+    {
+        self.solve(problem, stop.clone())
+    }
+
+    fn set_seed(&mut self, seed: u64) {
+        ParallelRrtConnect::set_seed(self, seed);
     }
 }
 

@@ -5,7 +5,7 @@ use std::time::Instant;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
-use super::{PlanStats, Planner, Solution, Status};
+use super::{PlanStats, Planner, Replanner, Solution, Status};
 use crate::constraint::Constraint;
 use crate::defaults;
 use crate::error::{PlanError, Result};
@@ -40,7 +40,8 @@ pub struct RrtConnectParams {
 /// [`defaults::CHECKS_PER_STOP_QUERY`] state checks (a [`Watch`]), so one long motion check
 /// cannot overrun the budget; an interrupted check counts as failed, so an interrupted solve is
 /// never exact. When the start equals the goal the solution is the start alone, after no
-/// iteration.
+/// iteration; when the goal is within one step of the start and the straight motion is valid,
+/// it is exactly `[start, goal]`, after one iteration.
 ///
 /// The default nearest-neighbour structure is [`SoaScan`], a linear scan vectorised across
 /// states: RRT-Connect's trees on the shared problems stay small (a median of 7–70 states), and
@@ -149,6 +150,18 @@ impl<N: NearestNeighbors> RrtConnect<N> {
         };
         rrt.rng = rrt.fresh_rng();
         rrt
+    }
+
+    /// Moves the random stream to ChaCha stream `stream + epoch · MAX_PARALLEL_WORKERS` of the
+    /// seed, a place that depends on nothing but the seed, the stream and `epoch`: after a race,
+    /// how far each worker got depends on the thread schedule, and the next solve must not.
+    pub(crate) fn reposition(&mut self, epoch: u64) {
+        let mut rng = ChaCha8Rng::seed_from_u64(self.params.seed);
+        rng.set_stream(
+            self.stream
+                .wrapping_add(epoch.wrapping_mul(defaults::MAX_PARALLEL_WORKERS as u64)),
+        );
+        self.rng = rng;
     }
 
     fn fresh_rng(&self) -> ChaCha8Rng {
@@ -265,6 +278,8 @@ pub(crate) struct Search {
     joined: Option<(usize, usize)>,
     /// The termination rule stopped a check inside an iteration.
     interrupted: bool,
+    /// The goal is within one step of the start and the direct motion is still to be tried.
+    direct: bool,
     w: Work,
 }
 
@@ -283,11 +298,19 @@ impl Search {
     pub(crate) fn was_interrupted(&self) -> bool {
         self.interrupted
     }
+
+    /// Leaves the direct start → goal motion untried: a parallel worker other than the first,
+    /// whose try would repeat the first worker's check exactly.
+    pub(crate) fn skip_direct(&mut self) {
+        self.direct = false;
+    }
 }
 
 impl<N: NearestNeighbors> RrtConnect<N> {
     /// Starts new trees at the problem's start and goal; if they are the same state, the search
-    /// is solved already (the path is the start alone: no detour).
+    /// is solved already (the path is the start alone: no detour). If the goal is within one
+    /// step (`range`) of the start, the first iteration tries the direct motion (see
+    /// [`advance`](Self::advance)).
     pub(crate) fn begin<S, V, C, M>(
         &mut self,
         problem: &Problem<S, V, C, M>,
@@ -307,13 +330,15 @@ impl<N: NearestNeighbors> RrtConnect<N> {
         tg.reset();
         ts.add(space, problem.start(), ROOT);
         tg.add(space, problem.goal(), ROOT);
+        let same = problem.start() == problem.goal();
         Ok(Search {
             started,
             range,
             iterations: 0,
             start_turn: true,
-            joined: (problem.start() == problem.goal()).then_some((0, 0)),
+            joined: same.then_some((0, 0)),
             interrupted: false,
+            direct: !same && space.distance(problem.start(), problem.goal()) <= range,
             w: Work {
                 sample: vec![0.0; d],
                 target: vec![0.0; d],
@@ -326,6 +351,13 @@ impl<N: NearestNeighbors> RrtConnect<N> {
 
     /// Iterates until the trees join or `stop` says so (between iterations, or inside one through
     /// a [`Watch`]); returns whether they joined.
+    ///
+    /// When the goal is within one step of the start, the first iteration is a CONNECT of the
+    /// start tree to the goal instead of a random sample: the splicer re-plans many short
+    /// segments whose ends are often in plain sight of each other, and a valid direct motion
+    /// then gives exactly `[start, goal]` after one iteration, where a random first sample would
+    /// add a detour of up to two steps. It costs one motion check of at most one step (what an
+    /// EXTEND costs) and only on problems whose ends are that close; it stays outside the loop.
     pub(crate) fn advance<S, V, C, M, T>(
         &mut self,
         problem: &Problem<S, V, C, M>,
@@ -348,9 +380,23 @@ impl<N: NearestNeighbors> RrtConnect<N> {
             start_turn,
             joined,
             interrupted,
+            direct,
             w,
         } = search;
         let [ts, tg] = &mut self.trees;
+        // Only a started iteration uses the try up: a zero-iteration solo stretch leaves it.
+        if *direct && joined.is_none() && !stop.should_stop(*started, *iterations) {
+            *direct = false;
+            let watch = Watch::new(stop, *started, *iterations);
+            *iterations += 1;
+            // The goal is valid and on the constraint already: only the motion is checked, in
+            // the start tree's direction, as CONNECT checks a reached state of the other tree.
+            let (start, goal) = (problem.start(), problem.goal());
+            if problem.check_motion_watched(start, goal, &mut w.scratch, &mut w.stats, &watch) {
+                *joined = Some((ts.add(space, goal, 0), 0));
+            }
+            *interrupted = watch.fired();
+        }
         while joined.is_none() && !*interrupted && !stop.should_stop(*started, *iterations) {
             let watch = Watch::new(stop, *started, *iterations);
             *iterations += 1;
@@ -465,6 +511,25 @@ impl<N: NearestNeighbors> RrtConnect<N> {
             path,
             stats,
         }
+    }
+}
+
+impl<N: NearestNeighbors> Replanner for RrtConnect<N> {
+    /// [`Planner::solve`] with `stop` by reference; the `Sync` and `Send` bounds are the
+    /// trait's, not needed here.
+    fn replan<S, V, C, M, T>(&mut self, problem: &Problem<S, V, C, M>, stop: &T) -> Result<Solution>
+    where
+        S: StateSpace + Sync,
+        V: ValidityChecker + Sync,
+        C: Constraint + Sync,
+        M: MotionValidator<S> + Sync,
+        T: Termination + Clone + Send,
+    {
+        self.solve(problem, stop)
+    }
+
+    fn set_seed(&mut self, seed: u64) {
+        RrtConnect::set_seed(self, seed);
     }
 }
 

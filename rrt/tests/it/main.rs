@@ -10,5 +10,6 @@ mod parallel;
 mod path_ops;
 mod planning;
 mod regressions;
+mod replan;
 mod simplify;
 mod trivial;

@@ -142,3 +142,25 @@ fn clear_rewinds_every_worker() {
     assert_ne!(a.path, b.path);
     assert_eq!(rrt.threads(), 2);
 }
+
+#[test]
+fn a_sequence_of_races_repeats_whatever_the_schedule() {
+    // How far the losing workers got in a race depends on the schedule; the next solve must not.
+    let f = cspace_files()
+        .into_iter()
+        .find(|f| f.name == "cspace_2d_narrow")
+        .unwrap();
+    let p = f.cspace_problem_exact().unwrap();
+    let run = || {
+        let mut rrt = ParallelRrtConnect::new(params(4, 3, 0));
+        (0..6)
+            .map(|_| rrt.solve(&p, IterationLimit(1_000_000)).unwrap().path)
+            .collect::<Vec<_>>()
+    };
+    let first = run();
+    for _ in 0..4 {
+        assert_eq!(run(), first);
+    }
+    // Solves after a race are not the first one's again.
+    assert_ne!(first[1], first[0]);
+}
