@@ -87,3 +87,12 @@ pub const SYNTH_SIDE_EMPTY_OFFSET: [f64; 3] = [0.0, 0.0, 0.22];
 pub const SYNTH_TOP_GRASP_OFFSET: [f64; 3] = [0.0, 0.0, 0.15];
 /// Synth: top grasp: flange relative to the trash's base while emptying (m).
 pub const SYNTH_TOP_EMPTY_OFFSET: [f64; 3] = [0.0, 0.0, 0.32];
+
+// ---- Reproduction (`reproduce`) ----------------------------------------------------------
+
+/// Reproduction in task space only: variance (rad², per joint) of the joint prior N(0, σ²I) on
+/// each step's increment that makes the summed precision invertible when the arm has more joints
+/// than the task has dimensions. 100 rad² (σ = 10 rad) is so wide that it only picks the
+/// minimal-motion step in the task's null space; its precision 0.01 stays far above the
+/// product's singularity floor (n·ε·max Λₖₖ ≈ 1e-6 even for 0.1 mm task variances).
+pub const JOINT_PRIOR_VARIANCE: f64 = 100.0;

@@ -480,3 +480,149 @@ pub enum SynthError {
 
 /// Result of the demonstration functions.
 pub type Result<T, E = DemoError> = std::result::Result<T, E>;
+
+/// Why a step model ([`crate::estimates::StepModel`]) cannot be built or a skill cannot be
+/// reproduced ([`crate::reproduce`]). `frame` is an object's name or `"joint"` for the joint
+/// policy; `step` is the index on the time grid.
+#[non_exhaustive]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ReproduceError {
+    /// The grid has fewer than 2 steps.
+    #[error("the time grid has {steps} step(s), at least 2 are needed")]
+    TooFewSteps {
+        /// Number of steps.
+        steps: usize,
+    },
+    /// The grid is not strictly increasing and finite from exactly 0 to exactly 1.
+    #[error("time grid step {step}: s = {value} (the grid must increase strictly from 0 to 1)")]
+    BadGrid {
+        /// The first bad step.
+        step: usize,
+        /// Its value.
+        value: f64,
+    },
+    /// The skill's duration is not finite and positive.
+    #[error("skill duration {duration} s must be finite and positive")]
+    BadDuration {
+        /// The duration.
+        duration: f64,
+    },
+    /// The model has neither frames nor a joint policy.
+    #[error("the model has no frames and no joint policy")]
+    NoEstimates,
+    /// Two frames have the same object.
+    #[error("two frames are relative to object `{object}`")]
+    DuplicateFrame {
+        /// The object.
+        object: String,
+    },
+    /// A frame or the joint policy has a different number of steps than the grid.
+    #[error("{frame}: {got} steps, the time grid has {expected}")]
+    StepCount {
+        /// The frame.
+        frame: String,
+        /// Steps of the grid.
+        expected: usize,
+        /// Steps of the frame.
+        got: usize,
+    },
+    /// A vector or matrix has the wrong dimension.
+    #[error("{frame}, step {step}: {part} has dimension {got}, expected {expected}")]
+    Dimension {
+        /// The frame (or `"joint"`, `"start"`).
+        frame: String,
+        /// The step.
+        step: usize,
+        /// `mean`, `latent_var`, `noise_var`, `cov`, `joints` (the robot's) or `object` (the
+        /// scene object's position).
+        part: &'static str,
+        /// The dimension it must have.
+        expected: usize,
+        /// The dimension it has.
+        got: usize,
+    },
+    /// A value is NaN or infinite.
+    #[error("{frame}, step {step}: {part} entry {index} is not finite ({value})")]
+    NonFinite {
+        /// The frame.
+        frame: String,
+        /// The step.
+        step: usize,
+        /// Which vector.
+        part: &'static str,
+        /// Index of the entry (column-major for `cov`).
+        index: usize,
+        /// The value.
+        value: f64,
+    },
+    /// A variance is negative, or latent + noise is not positive.
+    #[error(
+        "{frame}, step {step}: coordinate {index} has latent variance {latent} and noise {noise} (both ≥ 0, sum > 0)"
+    )]
+    BadVariance {
+        /// The frame.
+        frame: String,
+        /// The step.
+        step: usize,
+        /// The coordinate.
+        index: usize,
+        /// The latent variance.
+        latent: f64,
+        /// The noise term.
+        noise: f64,
+    },
+    /// The space asks for the joint policy and the model has none.
+    #[error("{space:?} space needs a joint policy and the model has none")]
+    NoJointPolicy {
+        /// The space asked for.
+        space: crate::reproduce::Space,
+    },
+    /// Task space, and none of the skill's objects is in the scene.
+    #[error("task-space reproduction needs a frame, and the scene lacks all of {skipped:?}")]
+    NoFramesLeft {
+        /// The skill's objects, all missing from the scene.
+        skipped: Vec<String>,
+    },
+    /// A scene object's position does not have the frame's dimension.
+    #[error("object `{object}`: {got}-D position, the skill's frames are {expected}-D")]
+    ObjectDimension {
+        /// The object.
+        object: String,
+        /// The frames' dimension.
+        expected: usize,
+        /// The object's.
+        got: usize,
+    },
+    /// A scene object's position or orientation is invalid.
+    #[error("object `{object}`: {reason}")]
+    BadObject {
+        /// The object.
+        object: String,
+        /// Why.
+        reason: String,
+    },
+    /// The start configuration does not fit the robot (length, NaN, outside the limits).
+    #[error("start configuration: {source}")]
+    Start {
+        /// The kinematics' reason (naming the joint).
+        source: splice_kinematics::KinError,
+    },
+    /// Forward kinematics or the Jacobian failed during reproduction.
+    #[error("step {step}: kinematics: {source}")]
+    Kinematics {
+        /// The step.
+        step: usize,
+        /// The reason.
+        source: splice_kinematics::KinError,
+    },
+    /// A step's estimates could not be fused.
+    #[error("step {step}: {estimate}: {source}")]
+    Fusion {
+        /// The step.
+        step: usize,
+        /// `"joint"`, the object's name, `"joint prior"` or `"fused step"`.
+        estimate: String,
+        /// The product's reason.
+        source: ProductError,
+    },
+}

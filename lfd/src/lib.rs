@@ -8,10 +8,14 @@
 pub mod defaults;
 pub mod demo;
 pub mod error;
+pub mod estimates;
 pub mod fusion;
 pub mod product;
+pub mod reproduce;
 pub mod synth;
 
 pub use demo::{Demonstration, Resampled, SceneObject};
-pub use error::{DemoError, Location, Part, ProductError, SynthError};
+pub use error::{DemoError, Location, Part, ProductError, ReproduceError, SynthError};
+pub use estimates::{FramePolicy, JointPolicy, StepEstimate, StepModel};
 pub use product::{Factor, Gaussian, Information, product, product_of};
+pub use reproduce::{Policy, PolicyStep, Reproducer, Space};
