@@ -197,7 +197,10 @@ impl StepModel {
         if frames.is_empty() && joint.is_none() {
             return Err(ReproduceError::NoEstimates);
         }
-        let frame_dim = frames.first().and_then(|f| f.steps.first()).map(|e| e.dim());
+        let frame_dim = frames
+            .first()
+            .and_then(|f| f.steps.first())
+            .map(|e| e.dim());
         for (i, f) in frames.iter().enumerate() {
             if frames[..i].iter().any(|g| g.object == f.object) {
                 return Err(ReproduceError::DuplicateFrame {

@@ -67,7 +67,9 @@ pub(crate) fn place(
         let orientation = o.orientation();
         let rotation = if orientation.is_given() {
             if dim != 3 {
-                return Err(bad(format!("an orientation needs a 3-D position, got {dim}-D")));
+                return Err(bad(format!(
+                    "an orientation needs a 3-D position, got {dim}-D"
+                )));
             }
             let r = orientation.rotation().map_err(bad)?.to_rotation_matrix();
             DMatrix::from_iterator(3, 3, r.matrix().iter().copied())

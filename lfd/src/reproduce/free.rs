@@ -71,11 +71,13 @@ impl Reproducer {
             })?;
             let mut traces = Vec::with_capacity(factors.len());
             for (g, name) in factors.iter().zip(&names) {
-                let info = g.to_information().map_err(|source| ReproduceError::Fusion {
-                    step: k,
-                    estimate: name.clone(),
-                    source,
-                })?;
+                let info = g
+                    .to_information()
+                    .map_err(|source| ReproduceError::Fusion {
+                        step: k,
+                        estimate: name.clone(),
+                        source,
+                    })?;
                 traces.push(info.precision.trace());
             }
             let frame_trace = |object: &str| {
@@ -92,8 +94,7 @@ impl Reproducer {
                     let precision_trace = if space.uses_frames() {
                         frame_trace(&p.object)
                     } else {
-                        g.to_information()
-                            .map_or(f64::NAN, |i| i.precision.trace())
+                        g.to_information().map_or(f64::NAN, |i| i.precision.trace())
                     };
                     FrameStep {
                         object: p.object.clone(),

@@ -188,13 +188,12 @@ fn frame_steps(
         .zip(world)
         .map(|(p, g)| {
             let e = &model.frames()[p.frame].steps[k];
-            let info = Information::through_jacobian(jac, g).map_err(|source| {
-                ReproduceError::Fusion {
+            let info =
+                Information::through_jacobian(jac, g).map_err(|source| ReproduceError::Fusion {
                     step: k,
                     estimate: p.object.clone(),
                     source,
-                }
-            })?;
+                })?;
             Ok(FrameStep {
                 object: p.object.clone(),
                 mean: g.mean.iter().copied().collect(),
@@ -215,16 +214,15 @@ fn dominant(
     k: usize,
 ) -> Result<Dominant, ReproduceError> {
     let joint_trace = match joint {
-        Some(g) => {
-            g.to_information()
-                .map_err(|source| ReproduceError::Fusion {
-                    step: k,
-                    estimate: JOINT.into(),
-                    source,
-                })?
-                .precision
-                .trace()
-        }
+        Some(g) => g
+            .to_information()
+            .map_err(|source| ReproduceError::Fusion {
+                step: k,
+                estimate: JOINT.into(),
+                source,
+            })?
+            .precision
+            .trace(),
         None => f64::NEG_INFINITY,
     };
     if !space.uses_frames() {

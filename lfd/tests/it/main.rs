@@ -7,6 +7,7 @@ mod fusion;
 mod lasa;
 mod product_errors;
 mod product_props;
+mod reproduce;
 mod synth;
 
 use std::path::PathBuf;
