@@ -181,10 +181,10 @@ impl StepModel {
         if t < 2 {
             return Err(ReproduceError::TooFewSteps { steps: t });
         }
-        let ends_ok = s[0] == 0.0 && s[t - 1] == 1.0;
+        let ends_ok = s[0].abs() <= 0.0 && (s[t - 1] - 1.0).abs() <= 0.0;
         if let Some(step) = (0..t)
             .find(|&k| !s[k].is_finite() || (k > 0 && s[k] <= s[k - 1]))
-            .or((!ends_ok).then_some(if s[0] == 0.0 { t - 1 } else { 0 }))
+            .or((!ends_ok).then_some(if s[0].abs() <= 0.0 { t - 1 } else { 0 }))
         {
             return Err(ReproduceError::BadGrid {
                 step,

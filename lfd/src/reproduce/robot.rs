@@ -125,8 +125,8 @@ impl Reproducer {
                 theta += &fused.mean;
                 for (joint, l) in limits.iter().enumerate() {
                     let wanted = theta[joint];
-                    let limit = l.clamp(wanted);
-                    if limit != wanted {
+                    if !l.contains(wanted) {
+                        let limit = l.clamp(wanted);
                         theta[joint] = limit;
                         clamps.push(Clamp {
                             step: k,

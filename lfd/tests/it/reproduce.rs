@@ -315,7 +315,7 @@ fn joint_limits_are_respected_and_clamps_reported() {
         policy
             .clamps
             .iter()
-            .all(|c| c.joint == 0 && c.limit == hi && c.wanted > hi)
+            .all(|c| c.joint == 0 && c.limit.to_bits() == hi.to_bits() && c.wanted > hi)
     );
     // Exactly the steps whose target lies beyond the limit are clamped.
     let beyond: Vec<usize> = (1..model.steps())
@@ -323,7 +323,7 @@ fn joint_limits_are_respected_and_clamps_reported() {
         .collect();
     let clamped: Vec<usize> = policy.clamps.iter().map(|c| c.step).collect();
     assert_eq!(clamped, beyond);
-    assert_eq!(policy.steps.last().unwrap().mean[0], hi);
+    assert_eq!(policy.steps.last().unwrap().mean[0].to_bits(), hi.to_bits());
 }
 
 #[test]
@@ -347,8 +347,8 @@ fn rotated_object_turns_the_estimate() {
         .unwrap();
     let step = &policy.steps[1];
     let want = [0.5, 1.5, 0.0];
-    for i in 0..3 {
-        assert!((step.mean[i] - want[i]).abs() < 1e-12, "{:?}", step.mean);
+    for (got, want) in step.mean.iter().zip(want) {
+        assert!((got - want).abs() < 1e-12, "{:?}", step.mean);
     }
     let cov_want = DMatrix::from_diagonal(&DVector::from_column_slice(&[4.0, 1.0, 9.0]));
     assert!((&step.cov - cov_want).norm() < 1e-12, "{}", step.cov);
@@ -383,8 +383,8 @@ fn rotated_object_turns_the_robot_target() {
             cup.position[1] + rel[0],
             cup.position[2] + rel[2],
         ];
-        for i in 0..3 {
-            assert!((step.frames[0].mean[i] - want[i]).abs() < 1e-12);
+        for (got, want) in step.frames[0].mean.iter().zip(want) {
+            assert!((got - want).abs() < 1e-12);
         }
     }
 }
@@ -469,7 +469,7 @@ fn robot_free_product_equals_the_closed_form() {
         assert_eq!(s.position, s.mean);
     }
     assert_eq!(policy.kind, PolicyKind::RobotFree);
-    assert_eq!(policy.steps[1].time, 1.5);
+    assert!((policy.steps[1].time - 1.5).abs() < 1e-15);
     // Frame a's precision trace is the larger one.
     assert_eq!(policy.steps[0].dominant, Dominant::Frame("a".into()));
 }
@@ -657,8 +657,8 @@ proptest! {
         let p0 = rep.reproduce_free(&place([0.0, 0.0]), Space::Task).unwrap();
         let p1 = rep.reproduce_free(&place(d), Space::Task).unwrap();
         for (a, b) in p0.steps.iter().zip(&p1.steps) {
-            for i in 0..2 {
-                prop_assert!((b.mean[i] - a.mean[i] - d[i]).abs() < 1e-9);
+            for ((bi, ai), di) in b.mean.iter().zip(&a.mean).zip(d) {
+                prop_assert!((bi - ai - di).abs() < 1e-9);
             }
             prop_assert!((&a.cov - &b.cov).norm() < 1e-12);
         }
