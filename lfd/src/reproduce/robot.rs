@@ -71,73 +71,65 @@ impl Reproducer {
         if space == Space::Task && placed.is_empty() {
             return Err(ReproduceError::NoFramesLeft { skipped });
         }
-        let prior = Gaussian::new(
-            DVector::zeros(dof),
-            DMatrix::identity(dof, dof) * JOINT_PRIOR_VARIANCE,
-        );
+        let prior_cov = DMatrix::identity(dof, dof) * JOINT_PRIOR_VARIANCE;
         let limits = robot.limits();
         let mut theta = DVector::from_column_slice(start);
         let (mut x, mut jac) = kin(robot, &theta, 0)?;
         let mut steps = Vec::with_capacity(model.steps());
-        let mut clamps = Vec::new();
+        let mut clamps: Vec<Clamp> = Vec::new();
         for k in 0..model.steps() {
             let world: Vec<Gaussian> = placed
                 .iter()
                 .map(|p| p.world(&model.frames()[p.frame].steps[k]))
                 .collect();
-            let increments: Vec<Gaussian> = world
-                .iter()
-                .map(|g| Gaussian::new(&g.mean - &x, g.cov.clone()))
-                .collect();
-            let joint_inc = joint.map(|j| {
-                let e = &j.steps[k];
-                Gaussian::new(DVector::from_column_slice(&e.mean) - &theta, e.total_cov())
-            });
-            let joint_factor = match space {
-                Space::Task => Some(&prior),
-                _ => joint_inc.as_ref(),
-            };
-            let tasks: Vec<TaskEstimate<'_>> = if space.uses_frames() {
-                increments
-                    .iter()
-                    .map(|increment| TaskEstimate {
-                        jacobian: &jac,
-                        increment,
-                    })
-                    .collect()
-            } else {
-                Vec::new()
-            };
-            let name = |e: Estimate| match e {
-                Estimate::Joint if space == Space::Task => "joint prior".to_owned(),
-                Estimate::Joint => JOINT.to_owned(),
-                Estimate::Task(i) => placed[i].object.clone(),
-                Estimate::Fused => "fused step".to_owned(),
-            };
-            let fused = fuse_step(joint_factor, &tasks).map_err(|e| ReproduceError::Fusion {
-                step: k,
-                estimate: name(e.estimate),
-                source: e.source,
-            })?;
-            let frames = frame_steps(&placed, &world, model, k, &jac)?;
-            let dominant = dominant(space, joint_factor, &frames, k)?;
-            if k > 0 {
-                theta += &fused.mean;
-                for (joint, l) in limits.iter().enumerate() {
-                    let wanted = theta[joint];
-                    if !l.contains(wanted) {
-                        let limit = l.clamp(wanted);
-                        theta[joint] = limit;
-                        clamps.push(Clamp {
-                            step: k,
-                            joint,
-                            wanted,
-                            limit,
-                        });
+            let previous = theta.clone();
+            let iterations = if k == 0 { 1 } else { self.iterations };
+            let mut iteration = 0;
+            let (fused, frames, dominant) = loop {
+                // Increments from where the arm is now; the Task-space prior stays centred on
+                // the previous step's configuration ("no motion"), so iterating minimises the
+                // same weighted least-squares objective (Gauss–Newton).
+                let joint_factor = match (space, joint) {
+                    (Space::Task, _) => Some(Gaussian::new(&previous - &theta, prior_cov.clone())),
+                    (_, Some(j)) => {
+                        let e = &j.steps[k];
+                        Some(Gaussian::new(
+                            DVector::from_column_slice(&e.mean) - &theta,
+                            e.total_cov(),
+                        ))
                     }
+                    (_, None) => None,
+                };
+                let step = fuse_at(space, &placed, &world, joint_factor.as_ref(), &x, &jac, k)?;
+                let frames = frame_steps(&placed, &world, model, k, &jac)?;
+                let dominant = dominant(space, joint_factor.as_ref(), &frames, k)?;
+                if k > 0 {
+                    theta += &step.mean;
+                    for (joint, l) in limits.iter().enumerate() {
+                        let wanted = theta[joint];
+                        if !l.contains(wanted) {
+                            let limit = l.clamp(wanted);
+                            theta[joint] = limit;
+                            let clamp = Clamp {
+                                step: k,
+                                joint,
+                                wanted,
+                                limit,
+                            };
+                            // One report per step and joint: the last iteration's request.
+                            match clamps.iter_mut().find(|c| c.step == k && c.joint == joint) {
+                                Some(c) => *c = clamp,
+                                None => clamps.push(clamp),
+                            }
+                        }
+                    }
+                    (x, jac) = kin(robot, &theta, k)?;
                 }
-                (x, jac) = kin(robot, &theta, k)?;
-            }
+                iteration += 1;
+                if iteration >= iterations {
+                    break (step, frames, dominant);
+                }
+            };
             steps.push(PolicyStep {
                 s: model.s()[k],
                 time: model.s()[k] * model.duration(),
@@ -159,6 +151,45 @@ impl Reproducer {
             clamps,
         })
     }
+}
+
+/// One linearised fusion at the current configuration: the frames' increments N(x̂_m − x, Σ̂_m)
+/// through J, with the joint factor (joint increment or Task-space prior).
+fn fuse_at(
+    space: Space,
+    placed: &[Placed],
+    world: &[Gaussian],
+    joint_factor: Option<&Gaussian>,
+    x: &DVector<f64>,
+    jac: &DMatrix<f64>,
+    k: usize,
+) -> Result<Gaussian, ReproduceError> {
+    let increments: Vec<Gaussian> = if space.uses_frames() {
+        world
+            .iter()
+            .map(|g| Gaussian::new(&g.mean - x, g.cov.clone()))
+            .collect()
+    } else {
+        Vec::new()
+    };
+    let tasks: Vec<TaskEstimate<'_>> = increments
+        .iter()
+        .map(|increment| TaskEstimate {
+            jacobian: jac,
+            increment,
+        })
+        .collect();
+    let name = |e: Estimate| match e {
+        Estimate::Joint if space == Space::Task => "joint prior".to_owned(),
+        Estimate::Joint => JOINT.to_owned(),
+        Estimate::Task(i) => placed[i].object.clone(),
+        Estimate::Fused => "fused step".to_owned(),
+    };
+    fuse_step(joint_factor, &tasks).map_err(|e| ReproduceError::Fusion {
+        step: k,
+        estimate: name(e.estimate),
+        source: e.source,
+    })
 }
 
 /// FK position and position Jacobian (3 × n) at θ.

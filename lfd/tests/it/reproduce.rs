@@ -145,6 +145,30 @@ fn one_demonstration_is_followed_in_its_own_scene() {
     }
 }
 
+#[test]
+fn re_linearising_removes_the_linearisation_error() {
+    for (robot, params) in robots() {
+        let demos = generate_detailed(&robot, &params, 1, 5).unwrap();
+        let (model, set) = model_of(&robot, &demos);
+        let scene = scene_of(&set[0].objects);
+        for space in [Space::Both, Space::Task] {
+            let run = |iterations: usize| {
+                let policy = Reproducer::new(model.clone())
+                    .with_iterations(iterations)
+                    .reproduce(&robot.chain, &scene, &q_at(&set[0], 0), space)
+                    .unwrap();
+                max_tracking_error(&robot, &policy, &set[0])
+            };
+            let (one, three) = (run(1), run(3));
+            eprintln!(
+                "{} {space:?}: 1 iteration {one:.2e} m, 3 iterations {three:.2e} m",
+                robot.name
+            );
+            assert!(three < 1e-3 && three < one / 3.0, "{one} → {three}");
+        }
+    }
+}
+
 /// The time of the middle of the grasp rest, normalised to the reference demonstration.
 fn grasp_step(g: &Generated) -> usize {
     let p = g.plan.point(ViaPoint::Grasp).unwrap();
@@ -323,6 +347,14 @@ fn joint_limits_are_respected_and_clamps_reported() {
         .collect();
     let clamped: Vec<usize> = policy.clamps.iter().map(|c| c.step).collect();
     assert_eq!(clamped, beyond);
+    // Re-linearising clamps at every iteration but reports each step and joint once.
+    let iterated = Reproducer::new(model.clone())
+        .with_iterations(3)
+        .reproduce(&robot.chain, &Scene::default(), &start, Space::Joint)
+        .unwrap();
+    let steps: Vec<usize> = iterated.clamps.iter().map(|c| c.step).collect();
+    assert_eq!(steps, beyond);
+    assert!(iterated.steps.iter().all(|s| s.mean[0] <= hi));
     assert_eq!(policy.steps.last().unwrap().mean[0].to_bits(), hi.to_bits());
 }
 
