@@ -27,7 +27,31 @@ impl Reproducer {
     /// [`ReproduceError::NoFramesLeft`]; the errors of placing the objects
     /// ([`ReproduceError::ObjectDimension`], [`ReproduceError::BadObject`]);
     /// [`ReproduceError::Kinematics`] and [`ReproduceError::Fusion`] naming the step and the
-    /// estimate.
+    /// estimate (also for a frame's bad covariance in `Joint` space, where frames are reported
+    /// but not fused).
+    ///
+    /// # Examples
+    /// A skill "hold the hand 25 cm above the cup" on the Katana: with the cup moved, the hand
+    /// goes to 25 cm above the cup's new position.
+    /// ```
+    /// use splice_kinematics::{scene::SceneObject, Kinematics, Robot, Scene};
+    /// use splice_lfd::estimates::{FramePolicy, StepEstimate, StepModel};
+    /// use splice_lfd::reproduce::{Reproducer, Space};
+    ///
+    /// let katana = Robot::katana();
+    /// let start = [0.0, 1.6, -1.2, 0.4, 0.0];
+    /// let hold = StepEstimate::new(vec![0.0, 0.0, 0.25], vec![1e-6; 3], vec![1e-6; 3]);
+    /// let cup = FramePolicy { object: "cup".into(), steps: vec![hold; 20] };
+    /// let s = splice_lfd::demo::resample::grid(20)?;
+    /// let model = StepModel::new(s, 2.0, vec![cup], None)?;
+    /// let scene = Scene { objects: vec![SceneObject::at("cup", &[0.40, 0.05, 0.0])], ..Scene::default() };
+    /// let policy = Reproducer::new(model).with_iterations(3).reproduce(&katana.chain, &scene, &start, Space::Task)?;
+    /// let end = &policy.steps.last().unwrap().position;
+    /// let want = [0.40, 0.05, 0.25];
+    /// assert!(end.iter().zip(want).all(|(x, w)| (x - w).abs() < 1e-3), "{end:?}");
+    /// katana.chain.check_limits(&policy.steps[19].mean)?;
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn reproduce<K: Kinematics + ?Sized>(
         &self,
         robot: &K,
