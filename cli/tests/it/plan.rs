@@ -396,3 +396,36 @@ fn robot_dof_must_agree_with_the_dimension() {
     assert!(err.contains("robot.dof") && err.contains('6'), "{err}");
     std::fs::remove_dir_all(file.parent().unwrap()).unwrap();
 }
+
+#[test]
+fn a_urdf_named_beside_the_problem_is_found_from_any_working_directory() {
+    // A body with no collision shapes and wide limits: the cage's start and goal are valid for
+    // it, so the plan succeeds only if this body (not the Panda) was loaded.
+    let file = edited("robot_panda_sphere_cage", "plan-urdf-beside", |v| {
+        v["robot"]["model"] = "seven.urdf".into();
+        v["robot"]["n_spheres"] = serde_json::Value::Null;
+        v["robot"]["lower"] = serde_json::json!([]);
+        v["robot"]["upper"] = serde_json::json!([]);
+    });
+    let dir = file.parent().unwrap();
+    let mut urdf = String::from(r#"<robot name="seven"><link name="l0"/>"#);
+    for i in 1..=7 {
+        urdf += &format!(
+            r#"<link name="l{i}"/><joint name="j{i}" type="revolute"><parent link="l{}"/>
+               <child link="l{i}"/><origin xyz="0 0 0.1"/><axis xyz="0 0 1"/>
+               <limit lower="-4" upper="4"/></joint>"#,
+            i - 1
+        );
+    }
+    std::fs::write(dir.join("seven.urdf"), urdf + "</robot>").unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_splice"))
+        .current_dir(std::env::temp_dir())
+        .args(["plan", file.to_str().unwrap(), "--json"])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["solved"], true, "{v}");
+    std::fs::remove_dir_all(dir).unwrap();
+}
