@@ -30,6 +30,18 @@ impl Bounds {
         matches!(self, Self::Interval { .. })
     }
 
+    /// The bounds multiplied by `factor` (fixed stays fixed): how data-scaled defaults
+    /// ([`crate::Units::Data`]) become absolute.
+    pub fn scaled(&self, factor: f64) -> Self {
+        match *self {
+            Self::Fixed => Self::Fixed,
+            Self::Interval { lo, hi } => Self::Interval {
+                lo: lo * factor,
+                hi: hi * factor,
+            },
+        }
+    }
+
     /// The bounds in log space, `None` when fixed.
     pub fn log(&self) -> Option<(f64, f64)> {
         match *self {

@@ -26,6 +26,11 @@ impl Constant {
         })
     }
 
+    /// A constant from a value and bounds the caller knows to be valid (documented defaults).
+    pub(crate) const fn valid(value: f64, bounds: Bounds) -> Self {
+        Self { value, bounds }
+    }
+
     /// Replaces the bounds.
     ///
     /// # Errors
@@ -43,6 +48,10 @@ impl Constant {
 }
 
 impl Kernel for Constant {
+    fn scaled(&self, variance: f64, _length: f64) -> Result<Self> {
+        Self::new(self.value * variance)?.with_bounds(self.bounds.scaled(variance))
+    }
+
     fn hyperparameters(&self) -> Vec<Hyperparameter> {
         vec![Hyperparameter {
             name: "constant_value",

@@ -135,6 +135,17 @@ pub trait Kernel: Send + Sync + Clone + std::fmt::Debug {
             .collect()
     }
 
+    /// The kernel with every variance-like hyperparameter (a [`Constant`], a [`White`] level:
+    /// value and bounds) multiplied by `variance` and every length scale (value and bounds) by
+    /// `length`: how a spec in data units ([`crate::Units::Data`]) becomes absolute at fit time,
+    /// with var(y) and span(x) of the data being fitted. A product of two constants scales by
+    /// `variance²`, so data units suit kernels with one variance factor per term (the paper's).
+    ///
+    /// # Errors
+    /// [`crate::GpError::InvalidHyperparameter`] if a scaled value is not positive and finite or a
+    /// scaled interval is invalid.
+    fn scaled(&self, variance: f64, length: f64) -> Result<Self>;
+
     /// Checks the kernel can take inputs of dimension `d` (ARD kernels have a fixed dimension).
     ///
     /// # Errors

@@ -54,6 +54,12 @@ fn hyper_pair<A: Kernel, B: Kernel>(k1: &A, k2: &B) -> Vec<Hyperparameter> {
 }
 
 impl<A: Kernel, B: Kernel> Kernel for Sum<A, B> {
+    fn scaled(&self, variance: f64, length: f64) -> Result<Self> {
+        Ok(Self::new(
+            self.k1.scaled(variance, length)?,
+            self.k2.scaled(variance, length)?,
+        ))
+    }
     fn hyperparameters(&self) -> Vec<Hyperparameter> {
         hyper_pair(&self.k1, &self.k2)
     }
@@ -173,6 +179,12 @@ fn product_grads(
 }
 
 impl<A: Kernel, B: Kernel> Kernel for Product<A, B> {
+    fn scaled(&self, variance: f64, length: f64) -> Result<Self> {
+        Ok(Self::new(
+            self.k1.scaled(variance, length)?,
+            self.k2.scaled(variance, length)?,
+        ))
+    }
     fn hyperparameters(&self) -> Vec<Hyperparameter> {
         hyper_pair(&self.k1, &self.k2)
     }

@@ -24,6 +24,15 @@ impl LengthScales {
         Self::ard(vec![value])
     }
 
+    /// One length scale from a value and bounds the caller knows to be valid (documented
+    /// defaults).
+    pub(crate) fn valid(value: f64, bounds: Bounds) -> Self {
+        Self {
+            values: vec![value],
+            bounds,
+        }
+    }
+
     /// One length scale per input dimension (a single entry is isotropic).
     ///
     /// # Errors
@@ -52,6 +61,16 @@ impl LengthScales {
         bounds.validate("length_scale")?;
         self.bounds = bounds;
         Ok(self)
+    }
+
+    /// Every value and the bounds multiplied by `factor` (see [`Kernel::scaled`]).
+    ///
+    /// # Errors
+    /// [`GpError::InvalidHyperparameter`] if a scaled value is not positive and finite or the
+    /// scaled interval is invalid.
+    pub fn scaled(&self, factor: f64) -> Result<Self> {
+        Self::ard(self.values.iter().map(|v| v * factor).collect())?
+            .with_bounds(self.bounds.scaled(factor))
     }
 
     /// The current values.
@@ -270,6 +289,11 @@ macro_rules! radial_kernel {
             }
             fn set_theta(&mut self, theta: &[f64]) -> $crate::error::Result<()> {
                 self.ls.set_theta(theta)
+            }
+            fn scaled(&self, _variance: f64, length: f64) -> $crate::error::Result<Self> {
+                Ok(Self {
+                    ls: self.ls.scaled(length)?,
+                })
             }
             fn check_input_dim(&self, d: usize) -> $crate::error::Result<()> {
                 self.ls.check_input_dim(d)

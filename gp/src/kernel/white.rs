@@ -46,6 +46,10 @@ impl White {
 }
 
 impl Kernel for White {
+    fn scaled(&self, variance: f64, _length: f64) -> Result<Self> {
+        Self::new(self.noise_level * variance)?.with_bounds(self.bounds.scaled(variance))
+    }
+
     fn hyperparameters(&self) -> Vec<Hyperparameter> {
         vec![Hyperparameter {
             name: "noise_level",

@@ -2,7 +2,8 @@
 
 use proptest::prelude::*;
 use splice_gp::{
-    Bounds, Constant, GpError, Kernel, Matern32, Matern52, SquaredExponential, White, check,
+    Bounds, Constant, GpError, Kernel, LengthScaleKernel, Matern32, Matern52, SquaredExponential,
+    White, check,
 };
 
 use crate::common::random_points;
@@ -208,6 +209,9 @@ impl Kernel for BrokenGradient {
     fn set_theta(&mut self, theta: &[f64]) -> splice_gp::Result<()> {
         self.0.set_theta(theta)
     }
+    fn scaled(&self, variance: f64, length: f64) -> splice_gp::Result<Self> {
+        Ok(Self(self.0.scaled(variance, length)?))
+    }
     fn eval(&self, a: &[f64], b: &[f64]) -> f64 {
         self.0.eval(a, b)
     }
@@ -232,4 +236,37 @@ fn checker_catches_a_wrong_gradient() {
         matches!(r, Err(check::CheckFailure::Gradient { index: 0, .. })),
         "{r:?}"
     );
+}
+
+/// `scaled` multiplies variances (value and bounds) by the first factor and length scales by
+/// the second, through sums and products; a fixed bound stays fixed; an overflow is an error.
+#[test]
+fn scaled_multiplies_variances_and_length_scales() {
+    let k = Constant::new(2.0).unwrap() * SquaredExponential::ard(vec![0.5, 1.5]).unwrap()
+        + White::new(0.1).unwrap().with_bounds(Bounds::Fixed).unwrap();
+    let s = k.scaled(4.0, 8.0).unwrap();
+    assert_eq!(s.k1.k1.value().to_bits(), 8f64.to_bits());
+    assert_eq!(s.k1.k2.length_scales().values(), &[4.0, 12.0]);
+    assert_eq!(
+        s.k1.k2.length_scales().bounds(),
+        Bounds::interval(8e-5, 8e5)
+    );
+    assert_eq!(s.k2.noise_level().to_bits(), 0.4f64.to_bits());
+    // in log space a shift: ln 4 for the variance, ln 8 for each length scale (the fixed white
+    // level has no entry)
+    let shift: Vec<f64> = k
+        .theta()
+        .iter()
+        .zip(s.theta())
+        .map(|(a, b)| b - a)
+        .collect();
+    let want = [4f64.ln(), 8f64.ln(), 8f64.ln()];
+    assert_eq!(shift.len(), 3);
+    for (d, w) in shift.iter().zip(want) {
+        assert!((d - w).abs() < 1e-12, "{shift:?}");
+    }
+    assert!(matches!(
+        k.scaled(f64::MAX, 1.0),
+        Err(GpError::InvalidHyperparameter { .. })
+    ));
 }
