@@ -8,7 +8,7 @@ use std::hint::black_box;
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use faer::Mat;
 use splice_gp::{
-    GpParams, Matern52, PaperKernel, Reduction, Solver, StateSpaceParams, fit_channels,
+    FitSpec, GpParams, Matern52, PaperKernel, Reduction, Solver, StateSpaceParams, fit_channels,
 };
 
 const LFD: &str = include_str!("../../gp/tests/fixtures/lfd_grasp_empty.csv");
@@ -51,8 +51,8 @@ fn parse(csv_text: &str) -> (Mat<f64>, Vec<Vec<f64>>) {
     (Mat::from_fn(t.len(), 1, |i, _| t[i]), cols)
 }
 
-fn paper(x: &Mat<f64>, y: &[f64]) -> GpParams<PaperKernel> {
-    GpParams::<PaperKernel>::paper(x.as_ref(), y).expect("valid data")
+fn paper() -> GpParams<PaperKernel> {
+    GpParams::<PaperKernel>::paper()
 }
 
 fn bench_lfd(c: &mut Criterion) {
@@ -62,7 +62,7 @@ fn bench_lfd(c: &mut Criterion) {
     g.sample_size(10);
     for (name, red) in [("reduced", Reduction::Auto), ("full", Reduction::Off)] {
         for restarts in [0, 3] {
-            let p = paper(&x, &ys[0]).reduction(red).restarts(restarts);
+            let p = paper().reduction(red).restarts(restarts);
             g.bench_function(BenchmarkId::new(name, format!("restarts{restarts}")), |b| {
                 b.iter(|| black_box(p.fit(x.as_ref(), &ys[0]).expect("fit")))
             });
@@ -72,10 +72,7 @@ fn bench_lfd(c: &mut Criterion) {
 
     let mut g = c.benchmark_group("gp/lml_grad_N400");
     for (name, red) in [("reduced", Reduction::Auto), ("full", Reduction::Off)] {
-        let gp = paper(&x, &ys[0])
-            .reduction(red)
-            .fit(x.as_ref(), &ys[0])
-            .expect("fit");
+        let gp = paper().reduction(red).fit(x.as_ref(), &ys[0]).expect("fit");
         let theta = gp.theta();
         g.bench_function(name, |b| {
             b.iter(|| black_box(gp.log_marginal_likelihood_at(&theta).expect("lml")))
@@ -92,12 +89,7 @@ fn bench_lfd(c: &mut Criterion) {
                 b.iter(|| {
                     let fits: Vec<_> = ys
                         .iter()
-                        .map(|y| {
-                            paper(&x, y)
-                                .restarts(restarts)
-                                .fit(x.as_ref(), y)
-                                .expect("fit")
-                        })
+                        .map(|y| paper().restarts(restarts).fit(x.as_ref(), y).expect("fit"))
                         .collect();
                     black_box(fits)
                 })
@@ -108,10 +100,8 @@ fn bench_lfd(c: &mut Criterion) {
             |b| {
                 b.iter(|| {
                     black_box(
-                        fit_channels(x.as_ref(), all.as_ref(), |_, y| {
-                            Ok(paper(&x, y).restarts(restarts))
-                        })
-                        .expect("fit"),
+                        fit_channels(&paper().restarts(restarts), x.as_ref(), all.as_ref())
+                            .expect("fit"),
                     )
                 })
             },
@@ -119,7 +109,7 @@ fn bench_lfd(c: &mut Criterion) {
     }
     g.finish();
 
-    let gps = fit_channels(x.as_ref(), all.as_ref(), |_, y| Ok(paper(&x, y))).expect("fit");
+    let gps = fit_channels(&paper(), x.as_ref(), all.as_ref()).expect("fit");
     let xs = Mat::from_fn(100, 1, |i, _| (i as f64 + 0.5) / 100.0);
     let mut g = c.benchmark_group("gp/predict100");
     g.bench_function("1ch", |b| {
@@ -142,7 +132,7 @@ fn bench_scaling(c: &mut Criterion) {
     g.sample_size(10);
     for (n, text) in SCALING {
         let (x, ys) = parse(text);
-        let p = paper(&x, &ys[0]).restarts(0);
+        let p = paper().restarts(0);
         g.bench_with_input(BenchmarkId::new("reduced_restarts0", n), &n, |b, _| {
             b.iter(|| black_box(p.fit(x.as_ref(), &ys[0]).expect("fit")))
         });
@@ -172,7 +162,9 @@ fn bench_statespace(c: &mut Criterion) {
     let mut g = c.benchmark_group("gp/statespace");
     for (name, x, y) in [("N200_random", &xh, &yh), ("N400_grid4x100", &tl, yl)] {
         let xm = Mat::from_fn(x.len(), 1, |i, _| x[i]);
-        let ss = StateSpaceParams::default().fit(x, y).expect("fit");
+        let ss = StateSpaceParams::default()
+            .fit(xm.as_ref(), y)
+            .expect("fit");
         let theta = ss.theta();
         g.bench_function(BenchmarkId::new("lml_grad_statespace", name), |b| {
             b.iter(|| black_box(ss.log_marginal_likelihood_at(&theta).expect("lml")))
@@ -181,8 +173,7 @@ fn bench_statespace(c: &mut Criterion) {
             if kind == "reduced" && name == "N200_random" {
                 continue; // no repeated inputs: reduced is full
             }
-            let dense = GpParams::<PaperKernel<Matern52>>::paper(xm.as_ref(), y)
-                .expect("valid data")
+            let dense = GpParams::<PaperKernel<Matern52>>::paper()
                 .solver(Solver::Dense)
                 .reduction(red)
                 .optimize(false)
@@ -197,13 +188,11 @@ fn bench_statespace(c: &mut Criterion) {
     let xm = Mat::from_fn(xh.len(), 1, |i, _| xh[i]);
     let ssp = StateSpaceParams::default();
     g.bench_function("fit_statespace/N200_random", |b| {
-        b.iter(|| black_box(ssp.fit(&xh, &yh).expect("fit")))
+        b.iter(|| black_box(ssp.fit(xm.as_ref(), &yh).expect("fit")))
     });
-    let dp = GpParams::<PaperKernel<Matern52>>::paper(xm.as_ref(), &yh)
-        .expect("valid data")
-        .solver(Solver::Dense);
-    // what a user gets from `GpParams::fit` with this kernel: the automatic state-space solver
-    let auto = GpParams::<PaperKernel<Matern52>>::paper(xm.as_ref(), &yh).expect("valid data");
+    let dp = GpParams::<PaperKernel<Matern52>>::paper().solver(Solver::Dense);
+    // what a user gets from fitting `GpParams` with this kernel: the automatic state-space solver
+    let auto = GpParams::<PaperKernel<Matern52>>::paper();
     g.bench_function("fit_auto/N200_random", |b| {
         b.iter(|| black_box(auto.fit(xm.as_ref(), &yh).expect("fit")))
     });

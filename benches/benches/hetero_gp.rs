@@ -10,7 +10,7 @@ use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use faer::Mat;
-use splice_gp::Matern52;
+use splice_gp::{FitSpec, Matern52, SquaredExponential, fit_channels};
 use splice_hetero_gp::{Estimator, HeteroGp, HeteroParams};
 
 const LFD: &str = include_str!("../../hetero-gp/tests/fixtures/lfd_grasp_empty.csv");
@@ -35,7 +35,8 @@ fn parse(text: &str, x_col: usize) -> (Mat<f64>, Vec<Vec<f64>>) {
 }
 
 fn benches(c: &mut Criterion) {
-    let params = HeteroParams::default();
+    let params = HeteroParams::<SquaredExponential>::default();
+    let params52 = HeteroParams::<Matern52>::default();
     let (hx, hy) = parse(HETERO, 0);
     c.bench_function("hetero_gp/fit_hetero_1d", |b| {
         b.iter(|| {
@@ -46,7 +47,7 @@ fn benches(c: &mut Criterion) {
     // Matérn-5/2: every GP of the loop in exact state-space form (O(N) per evaluation)
     c.bench_function("hetero_gp/fit_hetero_1d_matern52", |b| {
         b.iter(|| {
-            let m: HeteroGp<Matern52> = params.fit(hx.as_ref(), &hy[0]).expect("fit");
+            let m: HeteroGp<Matern52> = params52.fit(hx.as_ref(), &hy[0]).expect("fit");
             black_box(m)
         })
     });
@@ -63,11 +64,11 @@ fn benches(c: &mut Criterion) {
     });
     c.bench_function("hetero_gp/fit_lfd_11_channels_parallel", |b| {
         b.iter(|| {
-            let ms: Vec<HeteroGp> = params.fit_many(t.as_ref(), ys.as_ref()).expect("fit");
+            let ms: Vec<HeteroGp> = fit_channels(&params, t.as_ref(), ys.as_ref()).expect("fit");
             black_box(ms)
         })
     });
-    let em = HeteroParams::default().estimator(Estimator::ClosedForm);
+    let em = HeteroParams::<SquaredExponential>::default().estimator(Estimator::ClosedForm);
     c.bench_function(
         "hetero_gp/fit_lfd_11_channels_closed_form_sequential",
         |b| {
@@ -84,14 +85,14 @@ fn benches(c: &mut Criterion) {
         b.iter(|| {
             let ms: Vec<HeteroGp<Matern52>> = chans
                 .iter()
-                .map(|y| params.fit(t.as_ref(), y).expect("fit"))
+                .map(|y| params52.fit(t.as_ref(), y).expect("fit"))
                 .collect();
             black_box(ms)
         })
     });
     c.bench_function("hetero_gp/fit_lfd_11_channels_closed_form_parallel", |b| {
         b.iter(|| {
-            let ms: Vec<HeteroGp> = em.fit_many(t.as_ref(), ys.as_ref()).expect("fit");
+            let ms: Vec<HeteroGp> = fit_channels(&em, t.as_ref(), ys.as_ref()).expect("fit");
             black_box(ms)
         })
     });

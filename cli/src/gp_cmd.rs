@@ -9,8 +9,8 @@ use clap::{Args, Subcommand, ValueEnum};
 use faer::Mat;
 use serde_json::{Value, json};
 use splice_gp::{
-    ExactGp, GpParams, LengthScaleKernel, Matern32, Matern52, PaperKernel, Prediction, Regressor,
-    SquaredExponential, defaults,
+    ExactGp, FitSpec, GpParams, LengthScaleKernel, Matern32, Matern52, PaperKernel, Prediction,
+    Regressor, SquaredExponential, defaults,
 };
 
 /// `splice gp ...`
@@ -170,7 +170,7 @@ fn fit_exact<B: LengthScaleKernel + 'static>(
     y: &[f64],
 ) -> Result<Fitted> {
     let x = Mat::from_fn(t.len(), 1, |i, _| t[i]);
-    let gp: ExactGp<PaperKernel<B>> = GpParams::<PaperKernel<B>>::paper(x.as_ref(), y)?
+    let gp: ExactGp<PaperKernel<B>> = GpParams::<PaperKernel<B>>::paper()
         .restarts(args.restarts)
         .seed(args.seed)
         .fit(x.as_ref(), y)?;

@@ -6,7 +6,7 @@ use anyhow::Result;
 use clap::ValueEnum;
 use faer::Mat;
 use serde_json::{Value, json};
-use splice_gp::LengthScaleKernel;
+use splice_gp::{FitSpec, LengthScaleKernel};
 use splice_hetero_gp::{Estimator, HeteroGp, HeteroParams};
 
 use crate::gp_cmd::{FitArgs, Fitted, ModelKind, report_json};
@@ -37,7 +37,7 @@ pub(crate) fn fit_hetero<B: LengthScaleKernel + 'static>(
         EstimatorChoice::MonteCarlo => Estimator::monte_carlo(args.seed),
         EstimatorChoice::Replicates => Estimator::Replicates,
     };
-    let model: HeteroGp<B> = HeteroParams::default()
+    let model: HeteroGp<B> = HeteroParams::<B>::default()
         .estimator(estimator)
         .bias_correction(!args.no_bias_correction)
         .max_iter(args.max_iter)

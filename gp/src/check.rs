@@ -5,7 +5,7 @@ use faer::{Mat, MatRef};
 
 use crate::defaults;
 use crate::error::GpError;
-use crate::gpr::ExactGp;
+use crate::exact::ExactGp;
 use crate::kernel::Kernel;
 use crate::linalg;
 

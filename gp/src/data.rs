@@ -88,3 +88,31 @@ pub(crate) fn validate_noise(noise: &[f64], n: usize) -> Result<()> {
     }
     Ok(())
 }
+
+/// The scales of a spec in data units ([`crate::Units::Data`]): var(y) (ddof 0) and the largest
+/// span of the input columns, each 1 where degenerate (constant targets, one distinct input),
+/// so that a default start never becomes 0.
+pub(crate) fn data_scale(x: MatRef<'_, f64>, y: &[f64]) -> (f64, f64) {
+    let n = y.len() as f64;
+    let mean = y.iter().sum::<f64>() / n;
+    let var = y.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / n;
+    let v = if var.is_finite() && var > 0.0 {
+        var
+    } else {
+        1.0
+    };
+    let mut span: f64 = 0.0;
+    for j in 0..x.ncols() {
+        let col = (0..x.nrows()).map(|i| x[(i, j)]);
+        let (lo, hi) = col.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), c| {
+            (a.min(c), b.max(c))
+        });
+        span = span.max(hi - lo);
+    }
+    let s = if span.is_finite() && span > 0.0 {
+        span
+    } else {
+        1.0
+    };
+    (v, s)
+}

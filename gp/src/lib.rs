@@ -8,28 +8,27 @@ pub mod check;
 mod data;
 pub mod defaults;
 pub mod error;
-mod gpr;
+mod exact;
+mod fit;
 pub mod grouped;
 pub mod hyperparameter;
 pub mod kernel;
 mod linalg;
 mod lml;
-mod multi;
+mod model;
 pub mod optimize;
 pub mod statespace;
 pub use linalg::Jitter;
 
 pub use error::{GpError, Result};
-pub use gpr::{
-    ExactGp, FitReport, GpParams, Noise, PaperKernel, Prediction, PriorMean, Reduction, Regressor,
-    Solver,
-};
+pub use exact::{ExactGp, GpParams, PaperKernel, Reduction, Solver, Units};
+pub use fit::{Erased, FitError, FitSpec, fit_channels};
 pub use grouped::GroupedData;
 pub use hyperparameter::{Bounds, Hyperparameter};
 pub use kernel::{
     Constant, Kernel, LengthScaleKernel, LengthScales, Matern32, Matern52, Points, Product,
     SquaredExponential, StateSpaceForm, Sum, White,
 };
-pub use multi::fit_channels;
+pub use model::{FitReport, Noise, Prediction, PriorMean, Regressor};
 pub use optimize::{OptimizationReport, Optimizer, RestartResult, StopParams};
 pub use statespace::{MaternOrder, StateSpaceGp, StateSpaceParams};

@@ -1,6 +1,6 @@
 //! The crate's one error type.
 
-use splice_gp::GpError;
+use splice_gp::{FitError, GpError};
 
 /// Everything that can go wrong when fitting or querying a heteroscedastic GP.
 ///
@@ -62,6 +62,17 @@ pub enum HeteroError {
         /// Why it is invalid.
         reason: &'static str,
     },
+}
+
+/// A multi-channel fit ([`splice_gp::fit_channels`]) names the failing channel with
+/// [`HeteroError::Channel`].
+impl FitError for HeteroError {
+    fn in_channel(channel: usize, source: Self) -> Self {
+        Self::Channel {
+            channel,
+            source: Box::new(source),
+        }
+    }
 }
 
 /// The three exact GPs of the EM-like loop.

@@ -2,7 +2,8 @@
 
 use faer::MatRef;
 use splice_gp::{
-    ExactGp, GpParams, GroupedData, Kernel, LengthScaleKernel, Noise, PaperKernel, PriorMean,
+    ExactGp, FitSpec, GpParams, GroupedData, Kernel, LengthScaleKernel, Noise, PaperKernel,
+    PriorMean,
 };
 
 use crate::defaults;
@@ -52,7 +53,7 @@ fn stage(stage: Stage, iteration: usize) -> impl Fn(splice_gp::GpError) -> Heter
 type Iterate<B> = (ExactGp<PaperKernel<B>>, ExactGp<PaperKernel<B>>, f64, usize);
 
 pub(crate) fn fit<B: LengthScaleKernel>(
-    params: &HeteroParams,
+    params: &HeteroParams<B>,
     x: MatRef<'_, f64>,
     y: &[f64],
 ) -> Result<HeteroGp<B>> {
@@ -118,11 +119,16 @@ pub(crate) fn fit<B: LengthScaleKernel>(
     };
 
     // G1: homoscedastic GP on the standardised data (zero mean: yn has mean 0)
-    let g1_params = GpParams::<PaperKernel<B>>::paper(x, &yn)
-        .map_err(stage(Stage::Homoscedastic, 0))?
+    let g1_params = GpParams::<PaperKernel<B>>::paper()
         .prior_mean(PriorMean::Zero)
         .restarts(params.mean_restarts)
         .seed(params.seed);
+    // G1's start in absolute units: where G3 starts from without warm starts
+    let g1_start = g1_params
+        .resolved(x, &yn)
+        .map_err(stage(Stage::Homoscedastic, 0))?
+        .kernel()
+        .clone();
     let g1 = g1_params
         .fit(x, &yn)
         .map_err(stage(Stage::Homoscedastic, 0))?;
@@ -168,8 +174,7 @@ pub(crate) fn fit<B: LengthScaleKernel>(
             }
         };
         // G2: fresh fit of the z-process on the distinct inputs (data-scaled start, mean of z)
-        let mut g2_params = GpParams::<PaperKernel<B>>::paper(xd, &z)
-            .map_err(stage(Stage::Noise, it))?
+        let mut g2_params = GpParams::<PaperKernel<B>>::paper()
             .restarts(params.noise_restarts)
             .seed(params.seed.wrapping_add(it as u64));
         if let Some(zn) = g2_noise {
@@ -189,7 +194,7 @@ pub(crate) fn fit<B: LengthScaleKernel>(
         let start = if params.warm_start {
             kernel.clone()
         } else {
-            g1_params.kernel().clone()
+            g1_start.clone()
         };
         let g3 = GpParams::new(start)
             .noise(Noise::Fixed(r_point))

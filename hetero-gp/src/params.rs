@@ -1,15 +1,20 @@
 //! Parameters of the EM-like loop.
 
+use std::marker::PhantomData;
+
 use faer::MatRef;
-use rayon::prelude::*;
-use splice_gp::LengthScaleKernel;
+use splice_gp::{FitSpec, LengthScaleKernel, SquaredExponential};
 
 use crate::defaults;
 use crate::error::{HeteroError, Result};
 use crate::estimator::Estimator;
 use crate::model::HeteroGp;
 
-/// Everything a heteroscedastic fit needs besides the data; a builder with defaults.
+/// Everything a heteroscedastic fit needs besides the data; a builder with defaults, fitted
+/// through [`FitSpec`] (one channel) or [`splice_gp::fit_channels`] (many, in parallel).
+///
+/// `B` is the radial kernel of both the mean GP and the noise GP (σ_f² · B(ℓ)); the spec holds no
+/// data, its exact GPs use the paper's data-scaled defaults resolved on each channel.
 ///
 /// Defaults: the automatic E-step ([`Estimator::Auto`]: the replicate estimator on replicated
 /// grids, else the bias-corrected closed form), at most [`defaults::MAX_ITER`] iterations, convergence when
@@ -19,7 +24,7 @@ use crate::model::HeteroGp;
 /// [`defaults::NOISE_RESTARTS`], G3 warm-started from the previous kernel; noise floor
 /// [`defaults::NOISE_FLOOR`] times var(y).
 #[derive(Debug, Clone, PartialEq)]
-pub struct HeteroParams {
+pub struct HeteroParams<B = SquaredExponential> {
     pub(crate) estimator: Estimator,
     pub(crate) max_iter: usize,
     pub(crate) tol_lml: f64,
@@ -31,9 +36,10 @@ pub struct HeteroParams {
     pub(crate) warm_start: bool,
     pub(crate) keep_best: bool,
     pub(crate) bias_correction: bool,
+    kernel: PhantomData<fn() -> B>,
 }
 
-impl Default for HeteroParams {
+impl<B> Default for HeteroParams<B> {
     fn default() -> Self {
         Self {
             estimator: Estimator::default(),
@@ -47,11 +53,12 @@ impl Default for HeteroParams {
             warm_start: true,
             keep_best: true,
             bias_correction: defaults::BIAS_CORRECTION,
+            kernel: PhantomData,
         }
     }
 }
 
-impl HeteroParams {
+impl<B> HeteroParams<B> {
     /// The defaults listed on the type.
     pub fn new() -> Self {
         Self::default()
@@ -174,6 +181,11 @@ impl HeteroParams {
         }
         Ok(())
     }
+}
+
+impl<B: LengthScaleKernel> FitSpec for HeteroParams<B> {
+    type Model = HeteroGp<B>;
+    type Error = HeteroError;
 
     /// Fits the most-likely heteroscedastic GP (Kersting et al. 2007) with the radial kernel
     /// `B` (σ_f² · B(ℓ)) for both the mean GP and the noise GP; see the crate docs.
@@ -185,51 +197,7 @@ impl HeteroParams {
     /// [`HeteroError::Gp`]; an exact GP's failure (not positive definite, too many restarts, a
     /// non-finite LML or hyperparameter) as [`HeteroError::Stage`], naming G1, G2 or G3 and the
     /// iteration.
-    pub fn fit<B: LengthScaleKernel>(&self, x: MatRef<'_, f64>, y: &[f64]) -> Result<HeteroGp<B>> {
+    fn fit(&self, x: MatRef<'_, f64>, y: &[f64]) -> Result<HeteroGp<B>> {
         crate::fit::fit(self, x, y)
-    }
-
-    /// Fits one heteroscedastic GP per column of `ys` (N × C) on the shared inputs `x`, the
-    /// channels in parallel (rayon), each with these parameters.
-    ///
-    /// # Errors
-    /// [`splice_gp::GpError::EmptyData`] for no channels, [`splice_gp::GpError::DimensionMismatch`]
-    /// for row counts that differ (as [`HeteroError::Gp`]), and the first failing channel's error
-    /// wrapped in [`HeteroError::Channel`].
-    pub fn fit_many<B: LengthScaleKernel>(
-        &self,
-        x: MatRef<'_, f64>,
-        ys: MatRef<'_, f64>,
-    ) -> Result<Vec<HeteroGp<B>>> {
-        if ys.ncols() == 0 {
-            return Err(splice_gp::GpError::EmptyData {
-                what: "output channels",
-            }
-            .into());
-        }
-        if ys.nrows() != x.nrows() {
-            return Err(splice_gp::GpError::DimensionMismatch {
-                expected: x.nrows(),
-                got: ys.nrows(),
-                what: "rows of outputs vs rows of x",
-            }
-            .into());
-        }
-        let fits: Vec<Result<HeteroGp<B>>> = (0..ys.ncols())
-            .into_par_iter()
-            .map(|c| {
-                let y: Vec<f64> = (0..ys.nrows()).map(|i| ys[(i, c)]).collect();
-                self.fit(x, &y)
-            })
-            .collect();
-        fits.into_iter()
-            .enumerate()
-            .map(|(channel, r)| {
-                r.map_err(|e| HeteroError::Channel {
-                    channel,
-                    source: Box::new(e),
-                })
-            })
-            .collect()
     }
 }

@@ -8,8 +8,8 @@ use super::model::{M32, M52, MaternOrder};
 use super::params::Layout;
 use crate::data::{check_result, check_value, validate_x};
 use crate::error::{GpError, Result};
-use crate::gpr::{FitReport, Noise, Prediction, Regressor};
 use crate::hyperparameter::check_theta;
+use crate::model::{FitReport, Noise, Prediction, Regressor};
 
 /// An exact GP σ_f² · Matérn(ν, ℓ) on one-dimensional inputs, fitted in O(T) per likelihood
 /// evaluation (T distinct inputs) by the Kalman filter.

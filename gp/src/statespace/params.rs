@@ -1,18 +1,19 @@
 //! Fit parameters of the state-space GP: a builder with data-scaled defaults.
 
-use faer::Mat;
+use faer::MatRef;
 
 use super::gp::StateSpaceGp;
 use super::lml::{Problem, SLOT_LENGTH, SLOT_NOISE, SLOT_SIGNAL};
 use super::model::MaternOrder;
-use crate::data::{check_result, check_value, validate_noise, validate_xy};
+use crate::data::{check_result, data_scale, validate_noise, validate_xy};
 use crate::defaults;
 use crate::error::{GpError, Result};
-use crate::gpr::{FitReport, Noise, PriorMean};
+use crate::fit::FitSpec;
 use crate::hyperparameter::{Bounds, check_positive};
+use crate::model::{FitReport, Noise, PriorMean};
 use crate::optimize::{Optimizer, optimize_with_restarts};
 
-/// Everything a state-space fit needs besides the data.
+/// Everything a state-space fit needs besides the data, fitted through [`FitSpec`].
 ///
 /// Defaults ([`StateSpaceParams::new`], `Default`): Matérn-5/2, and the start and bounds of
 /// [`crate::GpParams::paper`], resolved on the data at fit time — with v = var(y) (ddof 0) and
@@ -121,24 +122,11 @@ impl StateSpaceParams {
         self.order
     }
 
-    /// Fits the GP to one-dimensional inputs `x` (any order, repeats allowed) and targets `y`:
-    /// maximises the exact LML (O(T) per evaluation for T distinct inputs) from the start and
-    /// the seeded restarts (in parallel).
-    ///
-    /// Inside the optimiser a non-positive innovation variance scores −LML = +inf.
-    ///
-    /// # Errors
-    /// [`GpError::EmptyData`], [`GpError::DimensionMismatch`] (`y` or per-point noise length),
-    /// [`GpError::NonFinite`] (with the index in `x` or `y`), [`GpError::ValueTooLarge`],
-    /// [`GpError::InvalidNoise`], [`GpError::InvalidHyperparameter`] (a start or bound),
-    /// [`GpError::InfiniteBoundsWithRestarts`], [`GpError::TooManyRestarts`],
-    /// [`GpError::OptimizerFailed`], [`GpError::NotPositiveDefinite`], and
-    /// [`GpError::NonFiniteResult`] if the fitted LML or a hyperparameter is not finite.
-    pub fn fit(&self, x: &[f64], y: &[f64]) -> Result<StateSpaceGp> {
-        let xm = Mat::from_fn(x.len(), 1, |i, _| x[i]);
-        validate_xy(xm.as_ref(), y)?;
+    /// The fit of validated one-dimensional data (see [`FitSpec`] for [`StateSpaceParams`]);
+    /// the dense GP's dispatch ([`crate::Solver::Auto`]) calls it directly.
+    pub(crate) fn fit_validated(&self, x: &[f64], y: &[f64]) -> Result<StateSpaceGp> {
         let n = y.len();
-        let (v, s) = data_scale(x, y);
+        let (v, s) = data_scale(MatRef::from_column_major_slice(x, x.len(), 1), y);
         let (lo, hi) = (defaults::BOUND_LO, defaults::BOUND_HI);
         let (sf2, sf2_bounds) = self.signal_variance.unwrap_or((
             defaults::SIGNAL_VARIANCE_START * v,
@@ -172,7 +160,7 @@ impl StateSpaceParams {
                 (1.0, Bounds::Fixed)
             }
         };
-        let prior_mean = resolve_prior_mean(self.prior_mean, y)?;
+        let prior_mean = self.prior_mean.resolve(y)?;
         let yc: Vec<f64> = y.iter().map(|v| v - prior_mean).collect();
         let fixed = match &noise {
             Noise::Fixed(r) => Some(r.as_slice()),
@@ -238,35 +226,36 @@ impl StateSpaceParams {
     }
 }
 
-/// var(y) (ddof 0) and span(x), each 1 where degenerate: the scales of the default model.
-fn data_scale(x: &[f64], y: &[f64]) -> (f64, f64) {
-    let n = y.len() as f64;
-    let mean = y.iter().sum::<f64>() / n;
-    let var = y.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / n;
-    let v = if var.is_finite() && var > 0.0 {
-        var
-    } else {
-        1.0
-    };
-    let (lo, hi) = x
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &c| {
-            (a.min(c), b.max(c))
-        });
-    let span = hi - lo;
-    let s = if span.is_finite() && span > 0.0 {
-        span
-    } else {
-        1.0
-    };
-    (v, s)
-}
+impl FitSpec for StateSpaceParams {
+    type Model = StateSpaceGp;
+    type Error = GpError;
 
-fn resolve_prior_mean(p: PriorMean, y: &[f64]) -> Result<f64> {
-    match p {
-        PriorMean::Zero => Ok(0.0),
-        PriorMean::Constant(c) => check_value(c, "prior mean", 0).map(|()| c),
-        PriorMean::DataMean => Ok(y.iter().sum::<f64>() / y.len() as f64),
+    /// Fits the GP to one-column inputs `x` (any order, repeats allowed; a slice `t` is
+    /// `MatRef::from_column_major_slice(t, t.len(), 1)`, no copy) and targets `y`: maximises
+    /// the exact LML (O(T) per evaluation for T distinct inputs) from the start and the seeded
+    /// restarts (in parallel). The data-scaled defaults are resolved on this `x` and `y`.
+    ///
+    /// Inside the optimiser a non-positive innovation variance scores −LML = +inf.
+    ///
+    /// # Errors
+    /// [`GpError::EmptyData`], [`GpError::DimensionMismatch`] (more than one column, `y` or
+    /// per-point noise length), [`GpError::NonFinite`] (with the index in `x` or `y`),
+    /// [`GpError::ValueTooLarge`], [`GpError::InvalidNoise`], [`GpError::InvalidHyperparameter`]
+    /// (a start or bound), [`GpError::InfiniteBoundsWithRestarts`],
+    /// [`GpError::TooManyRestarts`], [`GpError::OptimizerFailed`],
+    /// [`GpError::NotPositiveDefinite`], and [`GpError::NonFiniteResult`] if the fitted LML or
+    /// a hyperparameter is not finite.
+    fn fit(&self, x: MatRef<'_, f64>, y: &[f64]) -> Result<StateSpaceGp> {
+        validate_xy(x, y)?;
+        if x.ncols() != 1 {
+            return Err(GpError::DimensionMismatch {
+                expected: 1,
+                got: x.ncols(),
+                what: "columns of x (state-space GPs take 1-D inputs)",
+            });
+        }
+        let xs: Vec<f64> = (0..x.nrows()).map(|i| x[(i, 0)]).collect();
+        self.fit_validated(&xs, y)
     }
 }
 

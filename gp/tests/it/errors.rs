@@ -1,6 +1,7 @@
 //! Every bad input gets a typed error naming what was wrong (issue 2, item 7).
 
 use faer::Mat;
+use splice_gp::FitSpec;
 use splice_gp::{
     Bounds, Constant, GpError, GpParams, GroupedData, Kernel, Noise, SquaredExponential,
 };
@@ -293,7 +294,9 @@ fn values_too_large_for_f64_are_named_before_the_fit() {
     for (name, r) in [
         (
             "paper",
-            GpParams::<splice_gp::PaperKernel>::paper(x.as_ref(), &big).map(|_| ()),
+            GpParams::<splice_gp::PaperKernel>::paper()
+                .fit(x.as_ref(), &big)
+                .map(|_| ()),
         ),
         ("fit", params().fit(x.as_ref(), &big).map(|_| ())),
         (

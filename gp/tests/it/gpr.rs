@@ -1,6 +1,7 @@
 //! GP behaviour: interpolation, variances, prediction consistency, jitter reporting.
 
 use faer::Mat;
+use splice_gp::FitSpec;
 use splice_gp::{
     Bounds, Constant, GpParams, Jitter, Matern32, Noise, PaperKernel, PriorMean, Regressor,
     SquaredExponential, check,
@@ -138,8 +139,7 @@ fn jitter_is_reported_when_needed() {
 fn lml_gradient_matches_finite_differences() {
     let (t, ys) = lfd();
     let x = column(&t);
-    let gp = GpParams::<PaperKernel>::paper(x.as_ref(), &ys[3])
-        .unwrap()
+    let gp = GpParams::<PaperKernel>::paper()
         .optimize(false)
         .fit(x.as_ref(), &ys[3])
         .unwrap();

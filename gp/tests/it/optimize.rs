@@ -1,5 +1,6 @@
 //! Hyperparameter optimisation: improvement, bounds, restarts, both methods.
 
+use splice_gp::FitSpec;
 use splice_gp::{GpParams, Optimizer, PaperKernel};
 
 use crate::common::{column, lfd, sklearn};
@@ -9,7 +10,7 @@ fn optimisation_improves_lml_and_stays_in_bounds() {
     let (t, ys) = lfd();
     let x = column(&t);
     for c in [0, 4, 8] {
-        let p = GpParams::<PaperKernel>::paper(x.as_ref(), &ys[c]).unwrap();
+        let p = GpParams::<PaperKernel>::paper();
         let start = p.clone().optimize(false).fit(x.as_ref(), &ys[c]).unwrap();
         for opt in [Optimizer::lbfgs(), Optimizer::conjugate_gradient()] {
             let gp = p.clone().optimizer(opt).fit(x.as_ref(), &ys[c]).unwrap();
@@ -37,8 +38,7 @@ fn more_restarts_never_lower_the_best_lml() {
     for c in [2, 4] {
         let mut last = f64::NEG_INFINITY;
         for r in 0..6 {
-            let gp = GpParams::<PaperKernel>::paper(x.as_ref(), &ys[c])
-                .unwrap()
+            let gp = GpParams::<PaperKernel>::paper()
                 .restarts(r)
                 .fit(x.as_ref(), &ys[c])
                 .unwrap();
@@ -80,8 +80,7 @@ fn restarts_escape_the_poorer_optimum_on_joint4_and_trash_x() {
             best_probe > sklearn_own + 1.0,
             "channel {c}: {best_probe} vs {sklearn_own}"
         );
-        let gp = GpParams::<PaperKernel>::paper(x.as_ref(), &ys[c])
-            .unwrap()
+        let gp = GpParams::<PaperKernel>::paper()
             .fit(x.as_ref(), &ys[c])
             .unwrap();
         // 1e-3 nats: the optimisers' stopping tolerances (ftol 2.2e-9 relative, gtol 1e-5),
@@ -98,9 +97,7 @@ fn restarts_escape_the_poorer_optimum_on_joint4_and_trash_x() {
 fn same_seed_same_fit_other_seed_other_starts() {
     let (t, ys) = lfd();
     let x = column(&t);
-    let p = GpParams::<PaperKernel>::paper(x.as_ref(), &ys[1])
-        .unwrap()
-        .restarts(3);
+    let p = GpParams::<PaperKernel>::paper().restarts(3);
     let a = p.clone().seed(7).fit(x.as_ref(), &ys[1]).unwrap();
     let b = p.clone().seed(7).fit(x.as_ref(), &ys[1]).unwrap();
     let c = p.seed(8).fit(x.as_ref(), &ys[1]).unwrap();

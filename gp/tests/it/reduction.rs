@@ -3,6 +3,7 @@
 use faer::Mat;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use splice_gp::FitSpec;
 use splice_gp::{
     Bounds, Constant, GpParams, GroupedData, Matern52, Noise, PriorMean, Reduction, Solver,
     SquaredExponential, White,

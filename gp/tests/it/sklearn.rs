@@ -1,5 +1,6 @@
 //! Against scikit-learn's GaussianProcessRegressor (fixture `sklearn_lfd.json`).
 
+use splice_gp::FitSpec;
 use splice_gp::{Bounds, Constant, GpParams, Noise, PriorMean, SquaredExponential};
 
 use crate::common::{column, lfd, rel, sklearn, standardise};
@@ -130,8 +131,7 @@ fn optimised_lml_at_least_sklearns_on_every_channel() {
     let x = column(&t);
     let refs = sklearn();
     for (c, y) in ys.iter().enumerate() {
-        let gp = GpParams::<splice_gp::PaperKernel>::paper(x.as_ref(), y)
-            .unwrap()
+        let gp = GpParams::<splice_gp::PaperKernel>::paper()
             .fit(x.as_ref(), y)
             .unwrap();
         let want = refs["channels"][c]["orig"]["lml"].as_f64().unwrap();

@@ -1,18 +1,24 @@
 //! The state-space GP equals the dense GP with the same Matérn kernel: LML, gradient,
 //! predictions and fits, on unsorted, repeated and heteroscedastic data.
 
+use faer::MatRef;
 use proptest::prelude::*;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use splice_gp::{
-    Bounds, Constant, ExactGp, GpError, GpParams, LengthScaleKernel, LengthScales, Matern32,
-    Matern52, MaternOrder, Noise, PaperKernel, PriorMean, Reduction, Regressor, Solver,
+    Bounds, Constant, ExactGp, FitSpec, GpError, GpParams, LengthScaleKernel, LengthScales,
+    Matern32, Matern52, MaternOrder, Noise, PaperKernel, PriorMean, Reduction, Regressor, Solver,
     StateSpaceGp, StateSpaceParams,
 };
 
 use crate::common::{column, hetero_1d, lfd, rel};
 
 const TOL: f64 = 1e-8;
+
+/// A slice of 1-D inputs as the one-column matrix a fit takes (no copy).
+fn series(t: &[f64]) -> MatRef<'_, f64> {
+    MatRef::from_column_major_slice(t, t.len(), 1)
+}
 
 /// `n` unsorted inputs U[a, a + span], targets a smooth function plus noise, per-point noise.
 fn random_data(n: usize, span: f64, seed: u64) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
@@ -84,7 +90,7 @@ fn statespace(
         .noise(noise.clone())
         .prior_mean(prior)
         .optimize(false)
-        .fit(x, y)
+        .fit(series(x), y)
         .unwrap()
 }
 
@@ -323,7 +329,7 @@ proptest! {
 #[test]
 fn regressor_trait_predicts_the_same_and_checks_columns() {
     let (x, y, _) = random_data(20, 1.0, 3);
-    let s = StateSpaceParams::default().fit(&x, &y).unwrap();
+    let s = StateSpaceParams::default().fit(series(&x), &y).unwrap();
     let xs = [0.1, -0.5, 2.0];
     let a = s.predict(&xs).unwrap();
     let b = Regressor::predict(&s, column(&xs).as_ref()).unwrap();
@@ -351,12 +357,11 @@ fn default_fit_reaches_the_dense_optimum() {
     let (t, ch) = lfd();
     let y = &ch[5];
     let x = column(&t);
-    let dense = GpParams::<PaperKernel<Matern52>>::paper(x.as_ref(), y)
-        .unwrap()
+    let dense = GpParams::<PaperKernel<Matern52>>::paper()
         .solver(Solver::Dense)
         .fit(x.as_ref(), y)
         .unwrap();
-    let s = StateSpaceParams::default().fit(&t, y).unwrap();
+    let s = StateSpaceParams::default().fit(series(&t), y).unwrap();
     assert!(
         s.log_marginal_likelihood() >= dense.log_marginal_likelihood() - 1e-6,
         "{} vs {}",
@@ -374,10 +379,9 @@ fn default_fit_reaches_the_dense_optimum() {
     let (x, y, r) = random_data(120, 1.0, 21);
     let s = StateSpaceParams::new(MaternOrder::Nu32)
         .noise(Noise::Fixed(r.clone()))
-        .fit(&x, &y)
+        .fit(series(&x), &y)
         .unwrap();
-    let dense = GpParams::<PaperKernel<Matern32>>::paper(column(&x).as_ref(), &y)
-        .unwrap()
+    let dense = GpParams::<PaperKernel<Matern32>>::paper()
         .solver(Solver::Dense)
         .noise(Noise::Fixed(r))
         .fit(column(&x).as_ref(), &y)
@@ -396,11 +400,14 @@ fn fixed_hyperparameters_are_kept_and_seeded_fits_repeat() {
             variance: 0.01,
             bounds: Bounds::Fixed,
         });
-    let s = p.fit(&x, &y).unwrap();
+    let s = p.fit(series(&x), &y).unwrap();
     assert!(s.theta().is_empty() && s.report().optimization.is_none());
     assert!((s.signal_variance() - 0.5).abs() < 1e-300 && (s.length_scale() - 0.2).abs() < 1e-300);
     let q = StateSpaceParams::new(MaternOrder::Nu32).restarts(2).seed(9);
-    assert_eq!(q.fit(&x, &y).unwrap(), q.fit(&x, &y).unwrap());
+    assert_eq!(
+        q.fit(series(&x), &y).unwrap(),
+        q.fit(series(&x), &y).unwrap()
+    );
 }
 
 #[test]
@@ -408,9 +415,12 @@ fn bad_input_gets_typed_errors() {
     let p = StateSpaceParams::default();
     let x = [0.0, 0.5, 1.0];
     let y = [1.0, 0.0, 2.0];
-    assert!(matches!(p.fit(&[], &[]), Err(GpError::EmptyData { .. })));
     assert!(matches!(
-        p.fit(&x, &y[..2]),
+        p.fit(series(&[]), &[]),
+        Err(GpError::EmptyData { .. })
+    ));
+    assert!(matches!(
+        p.fit(series(&x), &y[..2]),
         Err(GpError::DimensionMismatch {
             expected: 3,
             got: 2,
@@ -418,20 +428,20 @@ fn bad_input_gets_typed_errors() {
         })
     ));
     assert!(matches!(
-        p.fit(&[0.0, f64::NAN, 1.0], &y),
+        p.fit(series(&[0.0, f64::NAN, 1.0]), &y),
         Err(GpError::NonFinite {
             what: "x",
             index: 1
         })
     ));
     assert!(matches!(
-        p.fit(&x, &[1.0, 2.0, f64::INFINITY]),
+        p.fit(series(&x), &[1.0, 2.0, f64::INFINITY]),
         Err(GpError::NonFinite {
             what: "y",
             index: 2
         })
     ));
-    let fixed = |r: Vec<f64>| p.clone().noise(Noise::Fixed(r)).fit(&x, &y);
+    let fixed = |r: Vec<f64>| p.clone().noise(Noise::Fixed(r)).fit(series(&x), &y);
     assert!(matches!(
         fixed(vec![0.1, 0.1]),
         Err(GpError::DimensionMismatch {
@@ -449,11 +459,15 @@ fn bad_input_gets_typed_errors() {
         Err(GpError::InvalidNoise { index: 2, .. })
     ));
     assert!(matches!(
-        p.clone().noise(Noise::homoscedastic(-1.0)).fit(&x, &y),
+        p.clone()
+            .noise(Noise::homoscedastic(-1.0))
+            .fit(series(&x), &y),
         Err(GpError::InvalidNoise { index: 0, .. })
     ));
     assert!(matches!(
-        p.clone().length_scale(0.0, Bounds::Fixed).fit(&x, &y),
+        p.clone()
+            .length_scale(0.0, Bounds::Fixed)
+            .fit(series(&x), &y),
         Err(GpError::InvalidHyperparameter {
             name: "length_scale",
             ..
@@ -462,7 +476,7 @@ fn bad_input_gets_typed_errors() {
     assert!(matches!(
         p.clone()
             .signal_variance(1.0, Bounds::interval(2.0, 1.0))
-            .fit(&x, &y),
+            .fit(series(&x), &y),
         Err(GpError::InvalidHyperparameter {
             name: "signal_variance",
             ..
@@ -471,13 +485,13 @@ fn bad_input_gets_typed_errors() {
     assert!(matches!(
         p.clone()
             .prior_mean(PriorMean::Constant(f64::NAN))
-            .fit(&x, &y),
+            .fit(series(&x), &y),
         Err(GpError::NonFinite {
             what: "prior mean",
             ..
         })
     ));
-    let s = p.clone().optimize(false).fit(&x, &y).unwrap();
+    let s = p.clone().optimize(false).fit(series(&x), &y).unwrap();
     assert!(matches!(
         s.predict(&[0.2, f64::NAN]),
         Err(GpError::NonFinite {
@@ -494,13 +508,13 @@ fn bad_input_gets_typed_errors() {
     ));
     // one point and all-identical inputs are valid data
     assert!(
-        p.fit(&[0.3], &[1.0])
+        p.fit(series(&[0.3]), &[1.0])
             .unwrap()
             .log_marginal_likelihood()
             .is_finite()
     );
     assert!(
-        p.fit(&[0.3; 4], &[1.0, 1.2, 0.9, 1.1])
+        p.fit(series(&[0.3; 4]), &[1.0, 1.2, 0.9, 1.1])
             .unwrap()
             .log_marginal_likelihood()
             .is_finite()
@@ -511,12 +525,11 @@ fn bad_input_gets_typed_errors() {
 fn default_fit_on_hetero_1d_reaches_the_dense_optimum() {
     let (x, y) = hetero_1d();
     let xm = column(&x);
-    let dense = GpParams::<PaperKernel<Matern52>>::paper(xm.as_ref(), &y)
-        .unwrap()
+    let dense = GpParams::<PaperKernel<Matern52>>::paper()
         .solver(Solver::Dense)
         .fit(xm.as_ref(), &y)
         .unwrap();
-    let s = StateSpaceParams::default().fit(&x, &y).unwrap();
+    let s = StateSpaceParams::default().fit(series(&x), &y).unwrap();
     assert!(!s.report().reduced && s.report().n_distinct == 200);
     assert!(
         s.log_marginal_likelihood() >= dense.log_marginal_likelihood() - 1e-6,
@@ -536,7 +549,7 @@ fn corners_of_the_bound_box_are_finite() {
         for order in [MaternOrder::Nu32, MaternOrder::Nu52] {
             let s = StateSpaceParams::new(order)
                 .optimize(false)
-                .fit(x, y)
+                .fit(series(x), y)
                 .unwrap();
             let th = s.theta();
             let f = 1e5f64.ln();
@@ -559,7 +572,7 @@ fn corners_of_the_bound_box_are_finite() {
 fn automatic_solver_is_the_dense_fit_in_state_space_form() {
     let (x, y) = hetero_1d();
     let xm = column(&x);
-    let params = GpParams::<PaperKernel<Matern52>>::paper(xm.as_ref(), &y).unwrap();
+    let params = GpParams::<PaperKernel<Matern52>>::paper();
     let auto = params.fit(xm.as_ref(), &y).unwrap();
     let dense = params
         .clone()
@@ -603,6 +616,6 @@ fn automatic_solver_is_the_dense_fit_in_state_space_form() {
             .all(|(p, q)| (p - q).abs() < 1e-6 * q.abs().max(1.0))
     );
     // a squared exponential stays dense
-    let se = GpParams::<PaperKernel>::paper(xm.as_ref(), &y).unwrap();
+    let se = GpParams::<PaperKernel>::paper();
     assert!(!se.fit(xm.as_ref(), &y).unwrap().is_state_space());
 }

@@ -1,6 +1,7 @@
 //! Bad input: typed errors or documented floors, never a panic.
 
 use faer::Mat;
+use splice_gp::FitSpec;
 use splice_gp::GpError;
 use splice_hetero_gp::{Estimator, HeteroError, HeteroGp, HeteroParams, Stage};
 
@@ -79,9 +80,9 @@ fn identical_targets_are_floored_not_log_zero() {
 fn replicate_estimator_needs_replicates() {
     let x: Vec<f64> = (0..10).map(|i| i as f64).collect();
     let y: Vec<f64> = x.iter().map(|v| v.sin()).collect();
-    let e = HeteroParams::default()
+    let e = HeteroParams::<splice_gp::SquaredExponential>::default()
         .estimator(Estimator::Replicates)
-        .fit::<splice_gp::SquaredExponential>(column(&x).as_ref(), &y)
+        .fit(column(&x).as_ref(), &y)
         .unwrap_err();
     assert_eq!(e, HeteroError::TooFewReplicates { input: 0, count: 1 });
 }
@@ -91,7 +92,7 @@ fn invalid_parameters() {
     let x: Vec<f64> = (0..10).map(|i| i as f64).collect();
     let y: Vec<f64> = x.iter().map(|v| v.sin()).collect();
     let bad = [
-        HeteroParams::default().max_iter(0),
+        HeteroParams::<splice_gp::SquaredExponential>::default().max_iter(0),
         HeteroParams::default().tol_lml(f64::NAN),
         HeteroParams::default().noise_floor(0.0),
         HeteroParams::default().estimator(Estimator::MonteCarlo {
@@ -100,9 +101,7 @@ fn invalid_parameters() {
         }),
     ];
     for p in bad {
-        let e = p
-            .fit::<splice_gp::SquaredExponential>(column(&x).as_ref(), &y)
-            .unwrap_err();
+        let e = p.fit(column(&x).as_ref(), &y).unwrap_err();
         assert!(matches!(e, HeteroError::InvalidParameter { .. }), "{e:?}");
     }
 }
@@ -152,9 +151,11 @@ fn values_too_large_for_f64_are_an_error_not_a_nan_model() {
     }
     // two channels, the second too large: the error says which
     let ys = Mat::from_fn(60, 2, |i, c| if c == 0 { y[i] } else { big[i] });
-    let r = HeteroParams::default()
-        .max_iter(3)
-        .fit_many::<splice_gp::SquaredExponential>(column(x).as_ref(), ys.as_ref());
+    let r = splice_gp::fit_channels(
+        &HeteroParams::<splice_gp::SquaredExponential>::default().max_iter(3),
+        column(x).as_ref(),
+        ys.as_ref(),
+    );
     match r {
         Err(ref e @ HeteroError::Channel { channel: 1, .. }) => {
             assert!(e.to_string().contains("channel 1"), "{e}");

@@ -1,5 +1,6 @@
 //! Acceptance on the Yuan & Wahba benchmark (data set "Y" of Kersting et al. 2007).
 
+use splice_gp::FitSpec;
 use splice_gp::{GpParams, LengthScaleKernel, Matern52, PaperKernel};
 use splice_hetero_gp::{Estimator, HeteroGp, HeteroParams};
 
@@ -48,8 +49,7 @@ fn quality<B: LengthScaleKernel>(model: &HeteroGp<B>) -> (f64, f64) {
 fn homoscedastic_nlpd() -> f64 {
     let (x, y) = hetero_train();
     let x = column(&x);
-    let gp = GpParams::<PaperKernel>::paper(x.as_ref(), &y)
-        .unwrap()
+    let gp = GpParams::<PaperKernel>::paper()
         .fit(x.as_ref(), &y)
         .unwrap();
     let test = hetero_test();

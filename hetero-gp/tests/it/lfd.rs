@@ -1,5 +1,6 @@
 //! Acceptance on the LfD workload: the learned noise separates constraint from free motion.
 
+use splice_gp::FitSpec;
 use splice_gp::{LengthScaleKernel, Matern52, SquaredExponential};
 use splice_hetero_gp::{Estimator, HeteroGp, HeteroParams};
 
@@ -9,7 +10,10 @@ const T: usize = 100;
 const CUP: [usize; 3] = [5, 6, 7];
 const TRASH: [usize; 3] = [8, 9, 10];
 
-fn noise_on_grid<B: LengthScaleKernel>(params: &HeteroParams, c: usize) -> (Vec<f64>, HeteroGp<B>) {
+fn noise_on_grid<B: LengthScaleKernel>(
+    params: &HeteroParams<B>,
+    c: usize,
+) -> (Vec<f64>, HeteroGp<B>) {
     let (t, ch) = lfd();
     let model: HeteroGp<B> = params.fit(column(&t).as_ref(), &ch[c]).unwrap();
     assert_eq!(
@@ -25,7 +29,7 @@ fn mean(v: &[f64]) -> f64 {
     v.iter().sum::<f64>() / v.len() as f64
 }
 
-fn check<B: LengthScaleKernel>(params: &HeteroParams) {
+fn check<B: LengthScaleKernel>(params: &HeteroParams<B>) {
     let ((g0, g1), (e0, e1)) = lfd_windows();
     let e1 = e1.min(T - 1);
     for c in CUP {

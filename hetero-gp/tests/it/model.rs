@@ -3,6 +3,7 @@
 use faer::Mat;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use splice_gp::{FitSpec, fit_channels};
 use splice_gp::{GpParams, PaperKernel, Regressor};
 use splice_hetero_gp::{HeteroGp, HeteroParams};
 
@@ -38,8 +39,7 @@ fn learns_input_dependent_noise_and_swaps_with_the_homoscedastic_gp() {
     let (t, y) = step_noise(5, 40, 1);
     let x = column(&t);
     let hetero: HeteroGp = HeteroParams::default().fit(x.as_ref(), &y).unwrap();
-    let homo = GpParams::<PaperKernel>::paper(x.as_ref(), &y)
-        .unwrap()
+    let homo = GpParams::<PaperKernel>::paper()
         .fit(x.as_ref(), &y)
         .unwrap();
     // one line swaps the model: both are Regressors
@@ -102,20 +102,30 @@ fn em_report_keeps_the_best_iterate_and_is_deterministic() {
 }
 
 #[test]
-fn fit_many_equals_per_channel_fits_and_names_the_failing_channel() {
+fn fit_channels_equals_per_channel_fits_and_names_the_failing_channel() {
     let (t, y) = step_noise(3, 20, 4);
     let (_, y2) = step_noise(3, 20, 5);
     let x = column(&t);
     let ys = Mat::from_fn(t.len(), 2, |i, c| if c == 0 { y[i] } else { y2[i] });
     let params = HeteroParams::default().max_iter(4);
-    let many: Vec<HeteroGp> = params.fit_many(x.as_ref(), ys.as_ref()).unwrap();
-    let one: HeteroGp = params.fit(x.as_ref(), &y2).unwrap();
-    assert_eq!(many[1].em(), one.em());
+    let many: Vec<HeteroGp> = fit_channels(&params, x.as_ref(), ys.as_ref()).unwrap();
+    for (c, yc) in [&y, &y2].into_iter().enumerate() {
+        let one: HeteroGp = params.fit(x.as_ref(), yc).unwrap();
+        assert_eq!(many[c].em(), one.em(), "channel {c}");
+        assert_eq!(
+            many[c].log_marginal_likelihood().to_bits(),
+            one.log_marginal_likelihood().to_bits(),
+            "channel {c}"
+        );
+        let (pm, po) = (
+            many[c].predict(x.as_ref()).unwrap(),
+            one.predict(x.as_ref()).unwrap(),
+        );
+        assert_eq!(pm, po, "channel {c}");
+    }
     let mut bad = ys.clone();
     bad[(3, 1)] = f64::NAN;
-    let e = params
-        .fit_many::<splice_gp::SquaredExponential>(x.as_ref(), bad.as_ref())
-        .unwrap_err();
+    let e = fit_channels(&params, x.as_ref(), bad.as_ref()).unwrap_err();
     assert!(
         matches!(e, splice_hetero_gp::HeteroError::Channel { channel: 1, .. }),
         "{e:?}"
