@@ -566,7 +566,7 @@ fn corners_of_the_bound_box_are_finite() {
     }
 }
 
-/// `GpParams::fit` picks the state-space solver by itself for σ_f² · Matérn on one column, and
+/// Fitting `GpParams` picks the state-space solver by itself for σ_f² · Matérn on one column, and
 /// the fitted model is the dense one: same optimum, predictions, covariance and LML at other θ.
 #[test]
 fn automatic_solver_is_the_dense_fit_in_state_space_form() {

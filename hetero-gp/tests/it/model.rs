@@ -3,9 +3,10 @@
 use faer::Mat;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use splice_gp::{FitSpec, fit_channels};
-use splice_gp::{GpParams, PaperKernel, Regressor};
-use splice_hetero_gp::{HeteroGp, HeteroParams};
+use splice_gp::{
+    FitSpec, GpParams, Matern52, PaperKernel, Regressor, StateSpaceParams, fit_channels,
+};
+use splice_hetero_gp::{HeteroError, HeteroGp, HeteroParams};
 
 use crate::common::column;
 
@@ -156,4 +157,50 @@ fn affine_change_of_units_is_equivariant() {
         assert!((ratio - 1.0).abs() < 1e-3, "{i}: {ratio}");
     }
     assert_eq!(a.em().iterations, b.em().iterations);
+}
+
+/// What `lfd` needs: exact, state-space and heteroscedastic specs as one type (erased, errors
+/// as `HeteroError`), chosen per channel at run time, with the numbers of the typed fits.
+#[test]
+fn erased_specs_mix_exact_state_space_and_heteroscedastic() {
+    type Spec = Box<dyn FitSpec<Model = Box<dyn Regressor + Send + Sync>, Error = HeteroError>>;
+    let (t, y) = step_noise(3, 20, 8);
+    let x = column(&t);
+    let hetero = HeteroParams::<Matern52>::default().max_iter(3);
+    let specs: Vec<Spec> = vec![
+        Box::new(GpParams::<PaperKernel>::paper().erased()),
+        Box::new(StateSpaceParams::default().erased()),
+        Box::new(hetero.clone().erased()),
+    ];
+    let lml: Vec<f64> = specs
+        .iter()
+        .map(|s| s.fit(x.as_ref(), &y).unwrap().log_marginal_likelihood())
+        .collect();
+    let typed = [
+        GpParams::<PaperKernel>::paper()
+            .fit(x.as_ref(), &y)
+            .unwrap()
+            .log_marginal_likelihood(),
+        StateSpaceParams::default()
+            .fit(x.as_ref(), &y)
+            .unwrap()
+            .log_marginal_likelihood(),
+        hetero
+            .fit(x.as_ref(), &y)
+            .unwrap()
+            .log_marginal_likelihood(),
+    ];
+    for (a, b) in lml.iter().zip(typed) {
+        assert_eq!(a.to_bits(), b.to_bits());
+    }
+    // an exact GP's data error arrives as HeteroError::Gp, inside the channel that failed
+    let mut ys = Mat::from_fn(t.len(), 2, |i, _| y[i]);
+    ys[(0, 1)] = f64::INFINITY;
+    let Err(e) = fit_channels(specs[0].as_ref(), x.as_ref(), ys.as_ref()) else {
+        panic!("a non-finite channel fitted");
+    };
+    assert!(
+        matches!(&e, HeteroError::Channel { channel: 1, source } if matches!(**source, HeteroError::Gp(_))),
+        "{e:?}"
+    );
 }
