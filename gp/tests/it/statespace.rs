@@ -416,6 +416,14 @@ fn bad_input_gets_typed_errors() {
     let x = [0.0, 0.5, 1.0];
     let y = [1.0, 0.0, 2.0];
     assert!(matches!(
+        p.fit(faer::Mat::<f64>::zeros(3, 2).as_ref(), &y),
+        Err(GpError::DimensionMismatch {
+            expected: 1,
+            got: 2,
+            ..
+        })
+    ));
+    assert!(matches!(
         p.fit(series(&[]), &[]),
         Err(GpError::EmptyData { .. })
     ));
