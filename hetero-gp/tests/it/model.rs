@@ -3,8 +3,10 @@
 use faer::Mat;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use splice_gp::{GpParams, PaperKernel, Regressor};
-use splice_hetero_gp::{HeteroGp, HeteroParams};
+use splice_gp::{
+    FitSpec, GpParams, Matern52, PaperKernel, Regressor, StateSpaceParams, fit_channels,
+};
+use splice_hetero_gp::{HeteroError, HeteroGp, HeteroParams};
 
 use crate::common::column;
 
@@ -38,8 +40,7 @@ fn learns_input_dependent_noise_and_swaps_with_the_homoscedastic_gp() {
     let (t, y) = step_noise(5, 40, 1);
     let x = column(&t);
     let hetero: HeteroGp = HeteroParams::default().fit(x.as_ref(), &y).unwrap();
-    let homo = GpParams::<PaperKernel>::paper(x.as_ref(), &y)
-        .unwrap()
+    let homo = GpParams::<PaperKernel>::paper()
         .fit(x.as_ref(), &y)
         .unwrap();
     // one line swaps the model: both are Regressors
@@ -102,20 +103,30 @@ fn em_report_keeps_the_best_iterate_and_is_deterministic() {
 }
 
 #[test]
-fn fit_many_equals_per_channel_fits_and_names_the_failing_channel() {
+fn fit_channels_equals_per_channel_fits_and_names_the_failing_channel() {
     let (t, y) = step_noise(3, 20, 4);
     let (_, y2) = step_noise(3, 20, 5);
     let x = column(&t);
     let ys = Mat::from_fn(t.len(), 2, |i, c| if c == 0 { y[i] } else { y2[i] });
     let params = HeteroParams::default().max_iter(4);
-    let many: Vec<HeteroGp> = params.fit_many(x.as_ref(), ys.as_ref()).unwrap();
-    let one: HeteroGp = params.fit(x.as_ref(), &y2).unwrap();
-    assert_eq!(many[1].em(), one.em());
+    let many: Vec<HeteroGp> = fit_channels(&params, x.as_ref(), ys.as_ref()).unwrap();
+    for (c, yc) in [&y, &y2].into_iter().enumerate() {
+        let one: HeteroGp = params.fit(x.as_ref(), yc).unwrap();
+        assert_eq!(many[c].em(), one.em(), "channel {c}");
+        assert_eq!(
+            many[c].log_marginal_likelihood().to_bits(),
+            one.log_marginal_likelihood().to_bits(),
+            "channel {c}"
+        );
+        let (pm, po) = (
+            many[c].predict(x.as_ref()).unwrap(),
+            one.predict(x.as_ref()).unwrap(),
+        );
+        assert_eq!(pm, po, "channel {c}");
+    }
     let mut bad = ys.clone();
     bad[(3, 1)] = f64::NAN;
-    let e = params
-        .fit_many::<splice_gp::SquaredExponential>(x.as_ref(), bad.as_ref())
-        .unwrap_err();
+    let e = fit_channels(&params, x.as_ref(), bad.as_ref()).unwrap_err();
     assert!(
         matches!(e, splice_hetero_gp::HeteroError::Channel { channel: 1, .. }),
         "{e:?}"
@@ -146,4 +157,50 @@ fn affine_change_of_units_is_equivariant() {
         assert!((ratio - 1.0).abs() < 1e-3, "{i}: {ratio}");
     }
     assert_eq!(a.em().iterations, b.em().iterations);
+}
+
+/// What `lfd` needs: exact, state-space and heteroscedastic specs as one type (erased, errors
+/// as `HeteroError`), chosen per channel at run time, with the numbers of the typed fits.
+#[test]
+fn erased_specs_mix_exact_state_space_and_heteroscedastic() {
+    type Spec = Box<dyn FitSpec<Model = Box<dyn Regressor + Send + Sync>, Error = HeteroError>>;
+    let (t, y) = step_noise(3, 20, 8);
+    let x = column(&t);
+    let hetero = HeteroParams::<Matern52>::default().max_iter(3);
+    let specs: Vec<Spec> = vec![
+        Box::new(GpParams::<PaperKernel>::paper().erased()),
+        Box::new(StateSpaceParams::default().erased()),
+        Box::new(hetero.clone().erased()),
+    ];
+    let lml: Vec<f64> = specs
+        .iter()
+        .map(|s| s.fit(x.as_ref(), &y).unwrap().log_marginal_likelihood())
+        .collect();
+    let typed = [
+        GpParams::<PaperKernel>::paper()
+            .fit(x.as_ref(), &y)
+            .unwrap()
+            .log_marginal_likelihood(),
+        StateSpaceParams::default()
+            .fit(x.as_ref(), &y)
+            .unwrap()
+            .log_marginal_likelihood(),
+        hetero
+            .fit(x.as_ref(), &y)
+            .unwrap()
+            .log_marginal_likelihood(),
+    ];
+    for (a, b) in lml.iter().zip(typed) {
+        assert_eq!(a.to_bits(), b.to_bits());
+    }
+    // an exact GP's data error arrives as HeteroError::Gp, inside the channel that failed
+    let mut ys = Mat::from_fn(t.len(), 2, |i, _| y[i]);
+    ys[(0, 1)] = f64::INFINITY;
+    let Err(e) = fit_channels(specs[0].as_ref(), x.as_ref(), ys.as_ref()) else {
+        panic!("a non-finite channel fitted");
+    };
+    assert!(
+        matches!(&e, HeteroError::Channel { channel: 1, source } if matches!(**source, HeteroError::Gp(_))),
+        "{e:?}"
+    );
 }
