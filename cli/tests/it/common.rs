@@ -19,3 +19,15 @@ pub(crate) fn scratch(name: &str) -> PathBuf {
     std::fs::create_dir_all(&dir).unwrap();
     dir
 }
+
+/// A CSV `t,y` of 40 rows whose y values are around 1e200: too large for the GP's arithmetic.
+pub(crate) fn huge_values_csv(dir: &std::path::Path) -> PathBuf {
+    let data = dir.join("huge.csv");
+    let mut text = String::from("t,y\n");
+    for i in 0..40 {
+        let t = i as f64 / 39.0;
+        text.push_str(&format!("{t},{:e}\n", (1.0 + (6.0 * t).sin()) * 1e200));
+    }
+    std::fs::write(&data, text).unwrap();
+    data
+}

@@ -192,13 +192,7 @@ fn errors_exit_non_zero_and_write_nothing() {
 #[test]
 fn values_too_large_name_the_cause_and_keep_the_output_file() {
     let dir = scratch("huge");
-    let data = dir.join("huge.csv");
-    let mut text = String::from("t,y\n");
-    for i in 0..40 {
-        let t = i as f64 / 39.0;
-        text.push_str(&format!("{t},{:e}\n", (1.0 + (6.0 * t).sin()) * 1e200));
-    }
-    std::fs::write(&data, text).unwrap();
+    let data = crate::common::huge_values_csv(&dir);
     let big_grid = dir.join("grid.csv");
     std::fs::write(&big_grid, "t\n0.5\n1e200\n").unwrap();
     let pred = dir.join("pred.csv");

@@ -160,13 +160,7 @@ fn hetero_only_options_need_hetero_and_bad_data_fails() {
 #[test]
 fn hetero_on_values_too_large_fails_and_keeps_the_output_file() {
     let dir = scratch("hetero-huge");
-    let data = dir.join("huge.csv");
-    let mut text = String::from("t,y\n");
-    for i in 0..40 {
-        let t = i as f64 / 39.0;
-        text.push_str(&format!("{t},{:e}\n", (1.0 + (6.0 * t).sin()) * 1e200));
-    }
-    std::fs::write(&data, text).unwrap();
+    let data = crate::common::huge_values_csv(&dir);
     let grid = dir.join("grid.csv");
     std::fs::write(&grid, "t\n0.25\n0.5\n").unwrap();
     let pred = dir.join("pred.csv");
