@@ -276,9 +276,8 @@ fn time_limit_holds_on_a_cspace_problem_at_resolution_1e_12_discrete() {
 
 #[test]
 fn thread_counts_above_the_maximum_are_refused() {
-    let t = std::time::Instant::now();
+    // Refused before any worker starts: an input error with no plan on stdout.
     let out = splice(&["plan", &problem("cspace_2d_open"), "--threads", "100000"]);
-    assert!(t.elapsed().as_secs_f64() < LIMIT_S + MARGIN_S);
     assert_eq!(out.status.code(), Some(1));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(

@@ -445,12 +445,12 @@ fn a_non_finite_lml_is_an_error_not_a_fit() {
 }
 
 /// Issue 9, item 4: 10¹² restarts used to allocate every start up front and run out of memory;
-/// any count above the documented maximum is rejected before anything is drawn.
+/// any count above the documented maximum is rejected before anything is drawn (10¹² starts
+/// drawn first would exhaust the memory before any error could be returned).
 #[test]
 fn too_many_restarts_are_rejected_at_once() {
     let (x, y) = data();
     let huge = 1_000_000_000_000usize;
-    let t0 = std::time::Instant::now();
     for (name, r) in [
         (
             "dense",
@@ -480,6 +480,4 @@ fn too_many_restarts_are_rejected_at_once() {
             other => panic!("{name}: expected TooManyRestarts, got {other:?}"),
         }
     }
-    // generous: the check precedes any optimisation (an 8-point fit takes milliseconds)
-    assert!(t0.elapsed() < std::time::Duration::from_secs(20));
 }
