@@ -96,3 +96,19 @@ pub const SYNTH_TOP_EMPTY_OFFSET: [f64; 3] = [0.0, 0.0, 0.32];
 /// minimal-motion step in the task's null space; its precision 0.01 stays far above the
 /// product's singularity floor (n·ε·max Λₖₖ ≈ 1e-6 even for 0.1 mm task variances).
 pub const JOINT_PRIOR_VARIANCE: f64 = 100.0;
+
+// ---- Skill learning (`skill`) --------------------------------------------------------------
+
+/// Skill: a frame counts as *tight* at a step when its total variance (summed over coordinates)
+/// is below this fraction of the frame's largest total variance over the skill. One tenth picks
+/// out the grasp and release phases of the synthetic tasks (ratios of 1e-2 and below) and none
+/// of the transfer.
+pub const SKILL_TIGHT_FRACTION: f64 = 0.1;
+/// Skill: the seed of the hyperparameter restarts when the configuration gives none.
+pub const SKILL_SEED: u64 = 0;
+/// Skill: the `format` field of a skill file.
+pub const SKILL_FORMAT: &str = "splice-skill";
+/// Skill: the version of the skill file this crate writes and reads.
+pub const SKILL_VERSION: u32 = 1;
+/// Skill: the robot name a robot-free skill records.
+pub const SKILL_NO_ROBOT: &str = "none";

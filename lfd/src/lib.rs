@@ -12,6 +12,7 @@ pub mod estimates;
 pub mod fusion;
 pub mod product;
 pub mod reproduce;
+pub mod skill;
 pub mod synth;
 
 pub use demo::{Demonstration, Resampled, SceneObject};
@@ -19,3 +20,4 @@ pub use error::{DemoError, Location, Part, ProductError, ReproduceError, SynthEr
 pub use estimates::{FramePolicy, JointPolicy, StepEstimate, StepModel};
 pub use product::{Factor, Gaussian, Information, product, product_of};
 pub use reproduce::{Policy, PolicyStep, Reproducer, Space};
+pub use skill::{LearnConfig, LearnReport, Skill, SkillError};
