@@ -8,6 +8,7 @@ mod lasa;
 mod product_errors;
 mod product_props;
 mod reproduce;
+mod skill;
 mod synth;
 
 use std::path::PathBuf;
