@@ -101,8 +101,9 @@ pub const JOINT_PRIOR_VARIANCE: f64 = 100.0;
 
 /// Skill: a frame counts as *tight* at a step when its total variance (summed over coordinates)
 /// is below this fraction of the frame's largest total variance over the skill. One tenth picks
-/// out the grasp and release phases of the synthetic tasks (ratios of 1e-2 and below) and none
-/// of the transfer.
+/// out the near-object phases of the synthetic grasp-and-empty task (cup: reach, grasp, lift,
+/// steps 9–50 of 100 on the Katana; trash: pre-pour to the end, 71–99), whose variance is
+/// ~1e-4 of the transfer's, and none of the transfer.
 pub const SKILL_TIGHT_FRACTION: f64 = 0.1;
 /// Skill: the seed of the hyperparameter restarts when the configuration gives none.
 pub const SKILL_SEED: u64 = 0;
