@@ -47,7 +47,12 @@ pub(crate) fn frames(demos: &[Resampled], robot: Option<&Robot>) -> Result<Vec<F
         name: JOINT.to_owned(),
         channels: first.channel_names.clone(),
         columns: (0..n_ch)
-            .map(|c| demos.iter().flat_map(|d| d.channels[c].iter().copied()).collect())
+            .map(|c| {
+                demos
+                    .iter()
+                    .flat_map(|d| d.channels[c].iter().copied())
+                    .collect()
+            })
             .collect(),
     };
     // Task-space positions per demonstration per step: FK with a robot, the channels without.
@@ -66,17 +71,13 @@ pub(crate) fn frames(demos: &[Resampled], robot: Option<&Robot>) -> Result<Vec<F
             .collect();
         let mut columns = vec![Vec::with_capacity(demos.len() * first.steps()); dim];
         for (d, pos) in demos.iter().zip(&positions) {
-            let obj = d
-                .objects
-                .iter()
-                .find(|x| x.name == o.name)
-                .ok_or_else(|| {
-                    SkillError::Demo(crate::error::DemoError::MissingObject {
-                        demo: d.source.clone(),
-                        object: o.name.clone(),
-                        present_in: first.source.clone(),
-                    })
-                })?;
+            let obj = d.objects.iter().find(|x| x.name == o.name).ok_or_else(|| {
+                SkillError::Demo(crate::error::DemoError::MissingObject {
+                    demo: d.source.clone(),
+                    object: o.name.clone(),
+                    present_in: first.source.clone(),
+                })
+            })?;
             let to_frame = frame_map(d, obj, dim)?;
             for p in pos {
                 for (c, v) in to_frame(p).into_iter().enumerate() {
@@ -136,7 +137,9 @@ fn frame_map(
     let orientation = o.orientation();
     let inverse: Option<UnitQuaternion<f64>> = if orientation.is_given() {
         if dim != 3 {
-            return Err(bad(format!("an orientation needs a 3-D position, got {dim}-D")));
+            return Err(bad(format!(
+                "an orientation needs a 3-D position, got {dim}-D"
+            )));
         }
         Some(orientation.rotation().map_err(bad)?.inverse())
     } else {

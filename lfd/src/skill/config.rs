@@ -79,9 +79,7 @@ impl LearnConfig {
 
     /// The fit spec this configuration asks for.
     pub(crate) fn spec(&self) -> Spec {
-        fn homo<B: splice_gp::LengthScaleKernel + Send + Sync + 'static>(
-            c: &LearnConfig,
-        ) -> Spec {
+        fn homo<B: splice_gp::LengthScaleKernel + Send + Sync + 'static>(c: &LearnConfig) -> Spec {
             let mut p = GpParams::<PaperKernel<B>>::paper().seed(c.seed);
             if let Some(n) = c.restarts {
                 p = p.restarts(n);

@@ -20,7 +20,9 @@ pub enum SkillError {
         channels: usize,
     },
     /// An object's position has the wrong dimension for a frame.
-    #[error("demonstration `{demo}`, object `{object}`: {got}-D position, frames here are {expected}-D")]
+    #[error(
+        "demonstration `{demo}`, object `{object}`: {got}-D position, frames here are {expected}-D"
+    )]
     ObjectDimension {
         /// The demonstration.
         demo: String,

@@ -9,11 +9,11 @@ use splice_gp::{GpError, Regressor, fit_channels};
 use splice_hetero_gp::HeteroError;
 use splice_kinematics::Robot;
 
+use super::Skill;
 use super::channels::{FrameData, frames};
 use super::config::LearnConfig;
 use super::error::{Result, SkillError};
 use super::report::{ChannelFit, FrameVariance, LearnReport};
-use super::Skill;
 use crate::defaults::SKILL_NO_ROBOT;
 use crate::demo::{Demonstration, prepare};
 use crate::estimates::{FramePolicy, JointPolicy, StepEstimate, StepModel};
@@ -56,18 +56,22 @@ pub(crate) fn learn(
         let (f, c) = index[j];
         (data[f].name.clone(), data[f].channels[c].clone())
     };
-    let models = fit_channels(&*spec, MatRef::from_column_major_slice(&x, n, 1), ys.as_ref())
-        .map_err(|e| match e {
-            HeteroError::Channel { channel, source } => {
-                let (frame, channel) = name(channel);
-                SkillError::Fit {
-                    frame,
-                    channel,
-                    source,
-                }
+    let models = fit_channels(
+        &*spec,
+        MatRef::from_column_major_slice(&x, n, 1),
+        ys.as_ref(),
+    )
+    .map_err(|e| match e {
+        HeteroError::Channel { channel, source } => {
+            let (frame, channel) = name(channel);
+            SkillError::Fit {
+                frame,
+                channel,
+                source,
             }
-            other => SkillError::FitSetup(Box::new(other)),
-        })?;
+        }
+        other => SkillError::FitSetup(Box::new(other)),
+    })?;
     let grid = MatRef::from_column_major_slice(&s, t, 1);
     let predictions = models
         .iter()

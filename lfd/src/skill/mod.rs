@@ -73,7 +73,11 @@ impl Skill {
 
     /// The frames' object names.
     pub fn frame_names(&self) -> Vec<&str> {
-        self.model.frames().iter().map(|f| f.object.as_str()).collect()
+        self.model
+            .frames()
+            .iter()
+            .map(|f| f.object.as_str())
+            .collect()
     }
 
     /// The grid s_k ∈ [0, 1].

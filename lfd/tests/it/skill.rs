@@ -5,11 +5,11 @@
 use std::sync::OnceLock;
 
 use splice_kinematics::{Kinematics, Robot, Scene, SerialChain};
+use splice_lfd::DemoError;
 use splice_lfd::demo::{Demonstration, SceneObject, read_set};
 use splice_lfd::reproduce::{Policy, Space};
 use splice_lfd::skill::{LearnConfig, LearnReport, Skill, SkillError};
 use splice_lfd::synth::{Generated, SynthParams, Task, Variation, ViaPoint, generate_detailed};
-use splice_lfd::{DemoError, ReproduceError};
 
 use crate::{data, scratch};
 
@@ -83,7 +83,11 @@ fn max_at(v: &[f64], steps: &[usize]) -> f64 {
 }
 
 fn dist(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum::<f64>().sqrt()
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).powi(2))
+        .sum::<f64>()
+        .sqrt()
 }
 
 fn step_of(skill: &Skill, s: f64) -> usize {
@@ -98,10 +102,19 @@ fn learning_gives_the_fig2_variance_structure() {
     let l = katana();
     assert_eq!(l.report.frames, ["joint", "cup", "trash"]);
     assert_eq!(l.report.fits.len(), 5 + 3 + 3);
-    assert!(l.report.fits.iter().all(|f| f.n_points == DEMOS * 100 && f.lml.is_finite()));
+    assert!(
+        l.report
+            .fits
+            .iter()
+            .all(|f| f.n_points == DEMOS * 100 && f.lml.is_finite())
+    );
     assert_eq!(l.skill.steps(), 100);
-    let mean_duration =
-        l.demos.iter().map(|g| g.demonstration.duration()).sum::<f64>() / DEMOS as f64;
+    let mean_duration = l
+        .demos
+        .iter()
+        .map(|g| g.demonstration.duration())
+        .sum::<f64>()
+        / DEMOS as f64;
     assert!((l.skill.duration() - mean_duration).abs() < 1e-12);
 
     let grasp = common_steps(l, ViaPoint::Grasp);
@@ -116,7 +129,12 @@ fn learning_gives_the_fig2_variance_structure() {
     assert!(trash_ratio < TRASH_RATIO_MAX, "trash {trash_ratio}");
     // ... and the report calls those steps tight.
     let tight = |object: &str, k: usize| {
-        let f = l.report.variance.iter().find(|f| f.frame == object).unwrap();
+        let f = l
+            .report
+            .variance
+            .iter()
+            .find(|f| f.frame == object)
+            .unwrap();
         f.tight.iter().any(|r| r.first <= k && k <= r.last)
     };
     assert!(grasp.iter().all(|&k| tight("cup", k)));
@@ -178,7 +196,11 @@ fn reproduction_in_a_demonstrations_scene_follows_it() {
     let worst: Vec<f64> = l
         .demos
         .iter()
-        .map(|g| own_scene_errors(&l, g, Space::Both).into_iter().fold(0.0, f64::max))
+        .map(|g| {
+            own_scene_errors(&l, g, Space::Both)
+                .into_iter()
+                .fold(0.0, f64::max)
+        })
         .collect();
     println!("own scene, objects vary only: worst per demonstration {worst:.4?} m");
     assert!(worst.iter().all(|&w| w < 0.02), "{worst:?}");
@@ -239,7 +261,11 @@ fn panda_skill_grasps_in_a_new_scene() {
     let l = learned(Robot::panda(), SynthParams::panda(Task::GraspAndEmpty));
     let params = SynthParams::panda(Task::GraspAndEmpty);
     let g = &generate_detailed(&l.robot, &params, 1, 201).unwrap()[0];
-    let policy = reproduce_in(&l, &scene_of(&g.plan.objects, Task::GraspAndEmpty), &g.plan.points[0].q);
+    let policy = reproduce_in(
+        &l,
+        &scene_of(&g.plan.objects, Task::GraspAndEmpty),
+        &g.plan.points[0].q,
+    );
     let (grasp, end) = errors(&l, g, &policy);
     println!("panda: grasp {grasp:.4} m, end {end:.4} m");
     assert!(grasp < 0.01 && end < 0.02, "{grasp} {end}");
@@ -257,8 +283,13 @@ fn json_round_trip_reproduces_bit_for_bit() {
     let scene = scene_of(&g.plan.objects, Task::GraspAndEmpty);
     let start = &g.plan.points[0].q;
     for space in [Space::Joint, Space::Task, Space::Both] {
-        let a = l.skill.reproduce(Some(&l.robot.chain), &scene, start, space).unwrap();
-        let b = loaded.reproduce(Some(&l.robot.chain), &scene, start, space).unwrap();
+        let a = l
+            .skill
+            .reproduce(Some(&l.robot.chain), &scene, start, space)
+            .unwrap();
+        let b = loaded
+            .reproduce(Some(&l.robot.chain), &scene, start, space)
+            .unwrap();
         for (x, y) in a.steps.iter().zip(&b.steps) {
             let bits = |v: &[f64]| v.iter().map(|f| f.to_bits()).collect::<Vec<_>>();
             assert_eq!(bits(&x.mean), bits(&y.mean));
@@ -269,7 +300,10 @@ fn json_round_trip_reproduces_bit_for_bit() {
     }
     // A leading byte-order mark is accepted.
     let text = std::fs::read_to_string(&path).unwrap();
-    assert_eq!(Skill::from_json_str(&format!("\u{feff}{text}")).unwrap(), l.skill);
+    assert_eq!(
+        Skill::from_json_str(&format!("\u{feff}{text}")).unwrap(),
+        l.skill
+    );
 }
 
 #[test]
@@ -284,10 +318,16 @@ fn bad_skill_files_are_typed_errors() {
     let v2 = text.replacen("\"version\": 1", "\"version\": 2", 1);
     assert!(matches!(
         Skill::from_json_str(&v2),
-        Err(SkillError::Version { found: 2, supported: 1 })
+        Err(SkillError::Version {
+            found: 2,
+            supported: 1
+        })
     ));
     let truncated = &text[..text.len() / 2];
-    assert!(matches!(Skill::from_json_str(truncated), Err(SkillError::Json(_))));
+    assert!(matches!(
+        Skill::from_json_str(truncated),
+        Err(SkillError::Json(_))
+    ));
     let missing = scratch("skill-missing").join("none.json");
     assert!(matches!(Skill::load(&missing), Err(SkillError::Io { .. })));
 }
@@ -303,7 +343,10 @@ fn robot_free_lasa_skill_reaches_the_goal_from_a_new_start() {
     let start = demos[0].object("start").unwrap().position.clone();
     let new_start = [start[0] + 3.0, start[1] - 4.0];
     let scene = Scene {
-        objects: vec![SceneObject::at("start", &new_start), SceneObject::at("goal", &[0.0, 0.0])],
+        objects: vec![
+            SceneObject::at("start", &new_start),
+            SceneObject::at("goal", &[0.0, 0.0]),
+        ],
         ..Scene::default()
     };
     let policy = skill
@@ -311,14 +354,22 @@ fn robot_free_lasa_skill_reaches_the_goal_from_a_new_start() {
         .unwrap();
     let first = &policy.steps[0].position;
     let last = &policy.steps.last().unwrap().position;
-    println!("lasa: start error {:.3}, goal error {:.3}", dist(first, &new_start), dist(last, &[0.0, 0.0]));
+    println!(
+        "lasa: start error {:.3}, goal error {:.3}",
+        dist(first, &new_start),
+        dist(last, &[0.0, 0.0])
+    );
     assert!(dist(first, &new_start) < 1.0, "{first:?}");
     assert!(dist(last, &[0.0, 0.0]) < 1.0, "{last:?}");
     // A robot-free skill refuses a robot, a robot skill needs one.
     let katana = Robot::katana();
     assert!(matches!(
         skill.reproduce(Some(&katana.chain), &scene, &[0.0; 5], Space::Task),
-        Err(SkillError::WrongRobot { expected: 0, got: 5, .. })
+        Err(SkillError::WrongRobot {
+            expected: 0,
+            got: 5,
+            ..
+        })
     ));
 }
 
@@ -352,13 +403,21 @@ fn inconsistent_demonstrations_and_robots_are_typed_errors() {
     ));
     let arm = Robot::katana();
     assert!(matches!(
-        Skill::learn(&[a.clone()], Some(&arm), &cfg),
-        Err(SkillError::RobotDof { dof: 5, channels: 2, .. })
+        Skill::learn(std::slice::from_ref(&a), Some(&arm), &cfg),
+        Err(SkillError::RobotDof {
+            dof: 5,
+            channels: 2,
+            ..
+        })
     ));
     let flat = demo("d", &["x", "y", "z"], cup());
     assert!(matches!(
         Skill::learn(&[flat], None, &cfg),
-        Err(SkillError::ObjectDimension { expected: 3, got: 2, .. })
+        Err(SkillError::ObjectDimension {
+            expected: 3,
+            got: 2,
+            ..
+        })
     ));
     assert!(matches!(
         Skill::learn(&[], None, &cfg),
@@ -368,13 +427,29 @@ fn inconsistent_demonstrations_and_robots_are_typed_errors() {
     let l = katana();
     let err = l
         .skill
-        .reproduce(None::<&SerialChain>, &Scene::default(), &[0.0; 5], Space::Joint)
+        .reproduce(
+            None::<&SerialChain>,
+            &Scene::default(),
+            &[0.0; 5],
+            Space::Joint,
+        )
         .unwrap_err();
     assert!(matches!(err, SkillError::NeedsRobot { robot } if robot == l.robot.name));
     let wrong = l
         .skill
-        .reproduce(Some(&Robot::panda().chain), &Scene::default(), &[0.0; 7], Space::Joint)
+        .reproduce(
+            Some(&Robot::panda().chain),
+            &Scene::default(),
+            &[0.0; 7],
+            Space::Joint,
+        )
         .unwrap_err();
-    assert!(matches!(wrong, SkillError::WrongRobot { expected: 5, got: 7, .. }));
-    let _ = ReproduceError::NoEstimates;
+    assert!(matches!(
+        wrong,
+        SkillError::WrongRobot {
+            expected: 5,
+            got: 7,
+            ..
+        }
+    ));
 }
