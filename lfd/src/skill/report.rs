@@ -89,3 +89,31 @@ pub struct LearnReport {
     /// The variance structure per object frame.
     pub variance: Vec<FrameVariance>,
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::estimates::StepEstimate;
+
+    #[test]
+    fn tight_runs_are_the_maximal_runs_below_the_fraction() {
+        let var = [1.0, 0.05, 0.05, 0.5, 0.01, 1.0, 0.09];
+        let frame = FramePolicy {
+            object: "cup".into(),
+            steps: var
+                .iter()
+                .map(|&v| StepEstimate::new(vec![0.0; 2], vec![v / 4.0; 2], vec![v / 4.0; 2]))
+                .collect(),
+        };
+        let f = FrameVariance::of(&frame, 0.1);
+        assert_eq!(f.max, 1.0);
+        assert_eq!(
+            f.tight,
+            [
+                StepRange { first: 1, last: 2 },
+                StepRange { first: 4, last: 4 },
+                StepRange { first: 6, last: 6 }
+            ]
+        );
+    }
+}

@@ -453,3 +453,57 @@ fn inconsistent_demonstrations_and_robots_are_typed_errors() {
         }
     ));
 }
+
+#[test]
+fn every_regressor_and_kernel_learns_and_dtw_warps_are_reported() {
+    use splice_lfd::demo::{Alignment, DtwParams};
+    use splice_lfd::skill::{KernelChoice, Regression};
+    let demos = read_set(&[data("lasa_angle_0.csv"), data("lasa_angle_1.csv")]).unwrap();
+    for regression in [Regression::Heteroscedastic, Regression::Homoscedastic] {
+        for kernel in [KernelChoice::SquaredExponential, KernelChoice::Matern52] {
+            let config = LearnConfig {
+                steps: 30,
+                regression,
+                kernel,
+                restarts: Some(1),
+                ..LearnConfig::default()
+            };
+            let (skill, report) = Skill::learn(&demos, None, &config).unwrap();
+            assert_eq!(skill.steps(), 30);
+            assert!(report.warps.is_empty());
+            assert!(
+                report
+                    .fits
+                    .iter()
+                    .all(|f| f.lml.is_finite() && f.n_points == 60)
+            );
+            // The goal frame ends at the goal in both demonstrations: mean ≈ 0 there.
+            let goal = &skill.model().frames()[1];
+            assert_eq!(goal.object, "goal");
+            let end = &goal.steps[29].mean;
+            assert!(
+                end.iter().all(|m| m.abs() < 1.0),
+                "{regression:?} {kernel:?}: {end:?}"
+            );
+        }
+    }
+    let config = LearnConfig {
+        steps: 30,
+        alignment: Alignment::Dtw(DtwParams::default()),
+        ..LearnConfig::homoscedastic()
+    };
+    let (_, report) = Skill::learn(&demos, None, &config).unwrap();
+    assert_eq!(report.warps.len(), 2);
+    assert!(report.warps[1].mean_shift > 0.0);
+    let bad = LearnConfig {
+        tight_fraction: 1.5,
+        ..config
+    };
+    assert!(matches!(
+        Skill::learn(&demos, None, &bad),
+        Err(SkillError::Config {
+            name: "tight_fraction",
+            ..
+        })
+    ));
+}
