@@ -1,8 +1,9 @@
 //! How a skill is learned: grid, alignment, regressor, kernel, restarts, seed.
 
-use splice_gp::{FitSpec, GpParams, Matern52, PaperKernel, Regressor, SquaredExponential};
+use splice_gp::{FitSpec, GpParams, Matern52, PaperKernel, SquaredExponential};
 use splice_hetero_gp::{HeteroError, HeteroParams};
 
+use super::fitted::{Fitted, Recorded};
 use crate::defaults;
 use crate::demo::Alignment;
 
@@ -65,8 +66,7 @@ impl Default for LearnConfig {
 }
 
 /// A fit spec of any regressor, boxed: the model choice is made at run time.
-pub(crate) type Spec =
-    Box<dyn FitSpec<Model = Box<dyn Regressor + Send + Sync>, Error = HeteroError>>;
+pub(crate) type Spec = Box<dyn FitSpec<Model = Box<dyn Fitted>, Error = HeteroError>>;
 
 impl LearnConfig {
     /// The homoscedastic configuration (the paper's GP), otherwise the defaults.
@@ -84,7 +84,7 @@ impl LearnConfig {
             if let Some(n) = c.restarts {
                 p = p.restarts(n);
             }
-            Box::new(p.erased::<HeteroError>())
+            Box::new(Recorded(p))
         }
         fn hetero<B: splice_gp::LengthScaleKernel + Send + Sync + 'static>(
             c: &LearnConfig,
@@ -93,7 +93,7 @@ impl LearnConfig {
             if let Some(n) = c.restarts {
                 p = p.mean_restarts(n);
             }
-            Box::new(p.erased::<HeteroError>())
+            Box::new(Recorded(p))
         }
         match (self.regression, self.kernel) {
             (Regression::Homoscedastic, KernelChoice::SquaredExponential) => {

@@ -5,7 +5,7 @@
 use std::time::Instant;
 
 use faer::{Mat, MatRef};
-use splice_gp::{GpError, Regressor, fit_channels};
+use splice_gp::{GpError, fit_channels};
 use splice_hetero_gp::HeteroError;
 use splice_kinematics::Robot;
 
@@ -130,6 +130,7 @@ pub(crate) fn learn(
                 channel,
                 lml: m.log_marginal_likelihood(),
                 n_points: m.n_points(),
+                hyperparameters: m.hyperparameters(),
             }
         })
         .collect();

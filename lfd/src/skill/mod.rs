@@ -12,6 +12,7 @@
 mod channels;
 mod config;
 mod error;
+mod fitted;
 pub mod json;
 mod learn;
 mod report;
@@ -20,6 +21,7 @@ use splice_kinematics::{Kinematics, Robot, Scene};
 
 pub use config::{KernelChoice, LearnConfig, Regression};
 pub use error::SkillError;
+pub use fitted::NamedValue;
 pub use report::{ChannelFit, FrameVariance, LearnReport, StepRange};
 
 use crate::defaults::SKILL_NO_ROBOT;

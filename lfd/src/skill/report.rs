@@ -4,6 +4,7 @@ use std::time::Duration;
 
 use serde::{Deserialize, Serialize};
 
+use super::fitted::NamedValue;
 use crate::demo::align::Warp;
 use crate::estimates::FramePolicy;
 
@@ -18,6 +19,8 @@ pub struct ChannelFit {
     pub lml: f64,
     /// Training points (T·D).
     pub n_points: usize,
+    /// The fitted hyperparameters ([`NamedValue`]).
+    pub hyperparameters: Vec<NamedValue>,
 }
 
 /// An inclusive range of grid steps.
@@ -106,7 +109,7 @@ mod tests {
                 .collect(),
         };
         let f = FrameVariance::of(&frame, 0.1);
-        assert_eq!(f.max, 1.0);
+        assert_eq!(f.max.to_bits(), 1f64.to_bits());
         assert_eq!(
             f.tight,
             [

@@ -477,6 +477,24 @@ fn every_regressor_and_kernel_learns_and_dtw_warps_are_reported() {
                     .iter()
                     .all(|f| f.lml.is_finite() && f.n_points == 60)
             );
+            // The fitted hyperparameters are recorded, positive, and travel with the skill.
+            let names: Vec<&str> = report.fits[0]
+                .hyperparameters
+                .iter()
+                .map(|h| h.name.as_str())
+                .collect();
+            let noise = match regression {
+                Regression::Homoscedastic => "noise_variance",
+                Regression::Heteroscedastic => "y_scale",
+            };
+            assert!(names.contains(&noise), "{names:?}");
+            assert!(report.fits.iter().all(|f| {
+                f.hyperparameters.len() >= 3
+                    && f.hyperparameters
+                        .iter()
+                        .all(|h| h.value.is_finite() && h.value > 0.0)
+            }));
+            assert_eq!(skill.fits(), report.fits.as_slice());
             // The goal frame ends at the goal in both demonstrations: mean ≈ 0 there.
             let goal = &skill.model().frames()[1];
             assert_eq!(goal.object, "goal");
