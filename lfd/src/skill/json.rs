@@ -6,7 +6,8 @@
 //!   "channels": ["q0", ..], "frames": ["cup", ..],
 //!   "joint": { "mean": [[..dof] ×T], "latent_var": [...], "noise_var": [...] } | null,
 //!   "objects": [ { "object": "cup", "mean": [[..3] ×T], "latent_var": ..., "noise_var": ... } ],
-//!   "fits": [ { "frame": "joint", "channel": "q0", "lml": .., "n_points": .. } ] }
+//!   "fits": [ { "frame": "joint", "channel": "q0", "lml": .., "n_points": ..,
+//!               "hyperparameters": [ { "name": "length_scale", "value": .. }, .. ] } ] }
 //! ```
 //!
 //! Numbers are written with serde_json's shortest round-trip representation and read back with
