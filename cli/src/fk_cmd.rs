@@ -5,14 +5,15 @@ use std::path::PathBuf;
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use serde::Serialize;
-use splice_kinematics::urdf::{UrdfOptions, load_urdf};
 use splice_kinematics::{KinError, Kinematics, Pose, Robot};
+
+use crate::io::{RobotSpec, load_robot, parse_list};
 
 /// Arguments of `splice fk`.
 #[derive(Debug, Args)]
 #[command(group(clap::ArgGroup::new("model").required(true).args(["robot", "urdf"])))]
 pub(crate) struct FkArgs {
-    /// Built-in robot: katana, panda or panda_spherized.
+    /// Built-in robot (katana, panda or panda_spherized) or a URDF file (`.urdf`).
     #[arg(long)]
     robot: Option<String>,
     /// URDF file (the chain runs from the root link, or `--base`, to the single leaf link, or
@@ -72,63 +73,28 @@ fn frame_out(name: &str, p: &Pose) -> FrameOut {
     }
 }
 
-fn parse_q(text: &str) -> Result<Vec<f64>> {
-    text.split(',')
-        .enumerate()
-        .map(|(i, s)| {
-            s.trim()
-                .parse::<f64>()
-                .with_context(|| format!("--q: value {i} (`{}`) is not a number", s.trim()))
-        })
-        .collect()
-}
-
-fn parse_hold(text: &str) -> Result<(String, f64)> {
-    let (name, value) = text
-        .split_once('=')
-        .with_context(|| format!("--hold `{text}`: expected NAME=VALUE"))?;
-    let value = value
-        .trim()
-        .parse::<f64>()
-        .with_context(|| format!("--hold `{text}`: `{}` is not a number", value.trim()))?;
-    Ok((name.trim().to_owned(), value))
-}
-
 fn load(args: &FkArgs) -> Result<Robot> {
-    match (&args.robot, &args.urdf) {
-        (Some(_), None) if args.tip.is_some() || args.base.is_some() || !args.hold.is_empty() => {
-            bail!("--tip, --base and --hold choose links of a URDF: use them with --urdf")
-        }
-        (Some(name), None) => Ok(Robot::builtin(name)?),
-        (None, Some(path)) => {
-            let options = UrdfOptions {
-                tip_link: args.tip.clone(),
-                base_link: args.base.clone(),
-                branch_joint_values: args
-                    .hold
-                    .iter()
-                    .map(|h| parse_hold(h))
-                    .collect::<Result<_>>()?,
-            };
-            let model = load_urdf(path, &options).map_err(|e| {
-                let hint = matches!(e, KinError::UrdfAmbiguousTip { .. })
-                    .then_some(" (give the chain's end with --tip LINK)")
-                    .unwrap_or_default();
-                anyhow::Error::new(e).context(format!("loading {}{hint}", path.display()))
-            })?;
-            for w in &model.warnings {
-                eprintln!("warning: {w}");
-            }
-            Ok(model.robot)
-        }
-        _ => bail!("give exactly one of --robot and --urdf"),
+    if args
+        .robot
+        .as_deref()
+        .is_some_and(|r| r.eq_ignore_ascii_case("none"))
+    {
+        bail!("fk needs a robot: --robot katana|panda|FILE.urdf or --urdf FILE");
     }
+    let spec = RobotSpec {
+        robot: args.robot.clone(),
+        urdf: args.urdf.clone(),
+        tip: args.tip.clone(),
+        base: args.base.clone(),
+        hold: args.hold.clone(),
+    };
+    load_robot(&spec)?.context("fk needs a robot")
 }
 
 /// Runs the command, printing to stdout.
 pub(crate) fn run(args: &FkArgs) -> Result<()> {
     let robot = load(args)?;
-    let q = parse_q(&args.q)?;
+    let q = parse_list("--q", &args.q)?;
     let chain = &robot.chain;
     if args.allow_out_of_limits {
         chain.forward(&q)?;

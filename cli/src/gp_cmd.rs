@@ -4,7 +4,8 @@
 use std::path::{Path, PathBuf};
 
 use crate::hetero_cmd::{EstimatorChoice, fit_hetero, print_hetero};
-use anyhow::{Context, Result, bail};
+use crate::io::{read_columns, write_csv_atomic};
+use anyhow::{Context, Result};
 use clap::{Args, Subcommand, ValueEnum};
 use faer::Mat;
 use serde_json::{Value, json};
@@ -292,87 +293,19 @@ fn print_text(f: &Fitted) {
     }
 }
 
-/// Reads the named columns of a CSV file as finite numbers.
-fn read_columns(path: &Path, names: &[&str]) -> Result<Vec<Vec<f64>>> {
-    let mut rdr =
-        csv::Reader::from_path(path).with_context(|| format!("opening {}", path.display()))?;
-    let headers = rdr
-        .headers()
-        .with_context(|| format!("reading the header of {}", path.display()))?
-        .clone();
-    let mut idx = Vec::with_capacity(names.len());
-    for name in names {
-        match headers.iter().position(|h| h.trim() == *name) {
-            Some(i) => idx.push(i),
-            None => bail!(
-                "column '{name}' not in {} (columns: {})",
-                path.display(),
-                headers.iter().collect::<Vec<_>>().join(", ")
-            ),
-        }
-    }
-    let mut cols = vec![Vec::new(); names.len()];
-    for (row, rec) in rdr.records().enumerate() {
-        let line = row + 2;
-        let rec = rec.with_context(|| format!("{} line {line}", path.display()))?;
-        for ((col, &i), name) in cols.iter_mut().zip(&idx).zip(names) {
-            let field = rec.get(i).unwrap_or("").trim();
-            let v: f64 = field.parse().with_context(|| {
-                format!(
-                    "{} line {line}, column '{name}': '{field}' is not a number",
-                    path.display()
-                )
-            })?;
-            if !v.is_finite() {
-                bail!(
-                    "{} line {line}, column '{name}': value {v} is not finite",
-                    path.display()
-                );
-            }
-            col.push(v);
-        }
-    }
-    if cols[0].is_empty() {
-        bail!("{} has no data rows", path.display());
-    }
-    Ok(cols)
-}
-
 /// Writes the predictions through a temporary file in the same folder and a rename, so that a
 /// failure never leaves a partial file.
 fn write_predictions(out: &Path, x: &[f64], p: &Prediction) -> Result<()> {
-    let dir = out
-        .parent()
-        .filter(|d| !d.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let name = out
-        .file_name()
-        .with_context(|| format!("{} is not a file path", out.display()))?;
-    let tmp = dir.join(format!(
-        ".{}.tmp-{}",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
-    let result = (|| -> Result<()> {
-        let mut w = csv::Writer::from_path(&tmp)?;
-        w.write_record(["x", "mean", "sd", "noise_sd", "total_sd"])?;
-        let total = p.total_var();
-        for i in 0..x.len() {
-            w.write_record([
-                x[i].to_string(),
-                p.mean[i].to_string(),
-                p.latent_var[i].sqrt().to_string(),
-                p.noise_var[i].sqrt().to_string(),
-                total[i].sqrt().to_string(),
-            ])?;
-        }
-        w.flush()?;
-        drop(w);
-        std::fs::rename(&tmp, out)?;
-        Ok(())
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result.with_context(|| format!("writing {}", out.display()))
+    let header = ["x", "mean", "sd", "noise_sd", "total_sd"].map(String::from);
+    let total = p.total_var();
+    let rows = (0..x.len()).map(|i| {
+        vec![
+            x[i].to_string(),
+            p.mean[i].to_string(),
+            p.latent_var[i].sqrt().to_string(),
+            p.noise_var[i].sqrt().to_string(),
+            total[i].sqrt().to_string(),
+        ]
+    });
+    write_csv_atomic(out, &header, rows)
 }

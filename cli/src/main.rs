@@ -5,6 +5,8 @@ use clap::{Parser, Subcommand};
 mod fk_cmd;
 mod gp_cmd;
 mod hetero_cmd;
+mod io;
+mod lfd_cmd;
 mod plan_cmd;
 
 /// Teach a robot arm a skill from demonstrations and reproduce it in new scenes.
@@ -21,6 +23,12 @@ enum Command {
     Plan(plan_cmd::PlanArgs),
     /// Forward kinematics: tool pose (and with --frames every link frame) at a configuration.
     Fk(fk_cmd::FkArgs),
+    /// Write synthetic demonstrations (CSV + `.objects.json` sidecars).
+    Demos(lfd_cmd::DemosArgs),
+    /// Learn a skill from demonstration files.
+    Learn(lfd_cmd::LearnArgs),
+    /// Reproduce a skill in a scene and write the trajectory.
+    Reproduce(lfd_cmd::ReproduceArgs),
     /// Gaussian-process regression on a CSV file.
     #[command(subcommand)]
     Gp(gp_cmd::GpCommand),
@@ -32,6 +40,9 @@ fn main() -> std::process::ExitCode {
         Command::Plan(args) => plan_cmd::run(&args),
         Command::Fk(args) => fk_cmd::run(&args),
         Command::Gp(cmd) => gp_cmd::run(&cmd),
+        Command::Demos(args) => lfd_cmd::run_demos(&args),
+        Command::Learn(args) => lfd_cmd::run_learn(&args),
+        Command::Reproduce(args) => lfd_cmd::run_reproduce(&args),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

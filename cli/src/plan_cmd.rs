@@ -123,8 +123,7 @@ pub(crate) fn run(args: &PlanArgs) -> anyhow::Result<()> {
             args.threads
         );
     }
-    let text = std::fs::read_to_string(&args.file)
-        .with_context(|| format!("cannot read {}", args.file.display()))?;
+    let text = crate::io::read_json_text(&args.file)?;
     let file =
         ProblemFile::from_json_str(&text).with_context(|| format!("{}", args.file.display()))?;
     let in_file = || format!("{}", args.file.display());
