@@ -156,7 +156,9 @@ pub(crate) fn load_robot(spec: &RobotSpec) -> Result<Option<Robot>> {
         (Some(name), None) if is_urdf_path(name) => PathBuf::from(name),
         (Some(name), None) => {
             if urdf_extras {
-                bail!("--tip, --base and --hold choose links of a URDF: use them with a URDF file");
+                bail!(
+                    "--tip, --base and --hold choose links of a URDF: use them with a URDF (--urdf FILE, or --robot FILE.urdf)"
+                );
             }
             return Ok(Some(Robot::builtin(name).with_context(|| {
                 format!("--robot {name}: not a built-in robot (katana, panda) nor a .urdf file")

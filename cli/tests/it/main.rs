@@ -4,4 +4,5 @@ mod common;
 mod fk;
 mod gp;
 mod hetero;
+mod lfd;
 mod plan;
