@@ -349,3 +349,36 @@ fn robot_free_skill_learns_and_reproduces() {
     assert!(rows.iter().all(|r| r.ends_with(",gp")));
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn demos_and_reproduce_refuse_bad_input() {
+    let dir = scratch("lfd-bad-input");
+    let out = dir.join("none");
+    let (ok, _, err) = run(&[
+        "demos",
+        "--task",
+        "pick-and-place",
+        "--count",
+        "0",
+        "--out",
+        s(&out),
+    ]);
+    assert!(!ok);
+    assert!(err.contains("count"), "{err}");
+    assert!(!out.exists(), "a failed `demos` created its folder");
+    let missing = dir.join("no_skill.json");
+    let scene = write_scene(&dir, false);
+    let traj = dir.join("traj.csv");
+    let (ok, _, err) = run(&[
+        "reproduce",
+        s(&missing),
+        "--scene",
+        s(&scene),
+        "-o",
+        s(&traj),
+    ]);
+    assert!(!ok);
+    assert!(err.contains("no_skill.json"), "{err}");
+    assert!(!traj.exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
