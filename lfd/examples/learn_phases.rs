@@ -20,6 +20,9 @@ use splice_lfd::synth::{SynthParams, Task, generate, generate_detailed};
 
 const RUNS: usize = 7;
 
+/// One LASA demonstration as read: its index, t, x, y.
+type LasaRows = (usize, Vec<f64>, Vec<f64>, Vec<f64>);
+
 fn median(mut v: Vec<Duration>) -> Duration {
     v.sort();
     v[v.len() / 2]
@@ -126,7 +129,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 
 /// The first 6 demonstrations of a LASA fixture (`demo,t,x,y`, mm), with `start` and `goal` frames.
 fn lasa(path: &str) -> Result<(), Box<dyn std::error::Error>> {
-    let mut rows: Vec<(usize, Vec<f64>, Vec<f64>, Vec<f64>)> = Vec::new();
+    let mut rows: Vec<LasaRows> = Vec::new();
     let mut rdr = csv::Reader::from_path(path)?;
     for rec in rdr.records() {
         let rec = rec?;
