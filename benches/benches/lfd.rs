@@ -61,13 +61,7 @@ fn grasp_and_empty(robot: &Robot, params: &SynthParams) -> (Vec<Demonstration>, 
     let g = generate_detailed(robot, params, 1, SCENE_SEED)
         .expect("held-out scene")
         .remove(0);
-    let names = params.task.object_names();
-    let scene = Scene {
-        objects: (0..2)
-            .map(|i| SceneObject::at(names[i], &g.plan.objects[i]))
-            .collect(),
-        ..Scene::default()
-    };
+    let scene = g.plan.scene(params.task);
     (demos, scene, g.plan.points[0].q.clone())
 }
 

@@ -10,8 +10,8 @@
 //! demonstration's cup-relative grasp point) and the end error (to its trash-relative final
 //! pose) over the 50 scenes.
 
-use splice_kinematics::{Kinematics, Robot, Scene};
-use splice_lfd::demo::{Demonstration, SceneObject};
+use splice_kinematics::{Kinematics, Robot};
+use splice_lfd::demo::Demonstration;
 use splice_lfd::reproduce::Space;
 use splice_lfd::skill::{LearnConfig, Skill};
 use splice_lfd::synth::{Generated, SynthParams, Task, ViaPoint, generate_detailed};
@@ -87,16 +87,10 @@ fn run(robot: &Robot, params: &SynthParams) -> Result<(), Box<dyn std::error::Er
     for f in &report.variance {
         println!("  {} tight at steps {:?}", f.frame, f.tight);
     }
-    let names = params.task.object_names();
     let (mut grasp, mut end) = (Vec::new(), Vec::new());
     for seed in 1000..1000 + SCENES {
         let g = &generate_detailed(robot, params, 1, seed)?[0];
-        let scene = Scene {
-            objects: (0..2)
-                .map(|i| SceneObject::at(names[i], &g.plan.objects[i]))
-                .collect(),
-            ..Scene::default()
-        };
+        let scene = g.plan.scene(params.task);
         let policy = skill.reproducer().with_iterations(3).reproduce(
             &robot.chain,
             &scene,

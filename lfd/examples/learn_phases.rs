@@ -101,13 +101,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 
     let (skill, _) = Skill::learn(&demos, Some(&katana), &LearnConfig::default())?;
     let g = generate_detailed(&katana, &params, 1, 1000)?.remove(0);
-    let names = params.task.object_names();
-    let scene = Scene {
-        objects: (0..2)
-            .map(|i| SceneObject::at(names[i], &g.plan.objects[i]))
-            .collect(),
-        ..Scene::default()
-    };
+    let scene = g.plan.scene(params.task);
     let mut rep = Vec::new();
     for _ in 0..RUNS {
         let t0 = Instant::now();

@@ -101,6 +101,20 @@ pub struct Plan {
 }
 
 impl Plan {
+    /// The scene of this demonstration's objects (named as `task` names them), e.g. to
+    /// reproduce a skill where this demonstration's objects stood.
+    pub fn scene(&self, task: Task) -> splice_kinematics::Scene {
+        let names = task.object_names();
+        splice_kinematics::Scene {
+            objects: names
+                .iter()
+                .zip(&self.objects)
+                .map(|(name, p)| splice_kinematics::scene::SceneObject::at(name, p))
+                .collect(),
+            ..splice_kinematics::Scene::default()
+        }
+    }
+
     /// Total duration (s): the last via-point's departure.
     pub fn duration(&self) -> f64 {
         self.points.last().map_or(0.0, |p| p.leave)

@@ -42,16 +42,6 @@ fn learned(robot: Robot, params: SynthParams) -> Learned {
     }
 }
 
-fn scene_of(plan_objects: &[[f64; 3]; 2], task: Task) -> Scene {
-    let names = task.object_names();
-    Scene {
-        objects: (0..2)
-            .map(|i| SceneObject::at(names[i], &plan_objects[i]))
-            .collect(),
-        ..Scene::default()
-    }
-}
-
 /// Normalised time of a via-point's arrival and departure in one demonstration.
 fn window(g: &Generated, v: ViaPoint) -> (f64, f64) {
     let p = g.plan.point(v).unwrap();
@@ -162,7 +152,7 @@ fn reproduce_space(l: &Learned, scene: &Scene, start: &[f64], space: Space) -> P
 /// Per step, the distance of a reproduction in demonstration `g`'s own scene, from its start,
 /// to that demonstration's end-effector path.
 fn own_scene_errors(l: &Learned, g: &Generated, space: Space) -> Vec<f64> {
-    let scene = scene_of(&g.plan.objects, Task::GraspAndEmpty);
+    let scene = g.plan.scene(Task::GraspAndEmpty);
     let r = g.demonstration.resample(100).unwrap();
     let start: Vec<f64> = r.channels.iter().map(|c| c[0]).collect();
     let policy = reproduce_space(l, &scene, &start, space);
@@ -232,7 +222,7 @@ fn reproduction_in_new_scenes_grasps_and_empties() {
     let params = SynthParams::katana(Task::GraspAndEmpty);
     for seed in [101, 102, 103] {
         let g = &generate_detailed(&l.robot, &params, 1, seed).unwrap()[0];
-        let scene = scene_of(&g.plan.objects, Task::GraspAndEmpty);
+        let scene = g.plan.scene(Task::GraspAndEmpty);
         let start = &g.plan.points[0].q;
         let policy = reproduce_in(l, &scene, start);
         let (grasp, end) = errors(l, g, &policy);
@@ -261,11 +251,7 @@ fn panda_skill_grasps_in_a_new_scene() {
     let l = learned(Robot::panda(), SynthParams::panda(Task::GraspAndEmpty));
     let params = SynthParams::panda(Task::GraspAndEmpty);
     let g = &generate_detailed(&l.robot, &params, 1, 201).unwrap()[0];
-    let policy = reproduce_in(
-        &l,
-        &scene_of(&g.plan.objects, Task::GraspAndEmpty),
-        &g.plan.points[0].q,
-    );
+    let policy = reproduce_in(&l, &g.plan.scene(Task::GraspAndEmpty), &g.plan.points[0].q);
     let (grasp, end) = errors(&l, g, &policy);
     println!("panda: grasp {grasp:.4} m, end {end:.4} m");
     assert!(grasp < 0.01 && end < 0.02, "{grasp} {end}");
@@ -280,7 +266,7 @@ fn json_round_trip_reproduces_bit_for_bit() {
     let loaded = Skill::load(&path).unwrap();
     assert_eq!(loaded, l.skill);
     let g = &l.demos[0];
-    let scene = scene_of(&g.plan.objects, Task::GraspAndEmpty);
+    let scene = g.plan.scene(Task::GraspAndEmpty);
     let start = &g.plan.points[0].q;
     for space in [Space::Joint, Space::Task, Space::Both] {
         let a = l
