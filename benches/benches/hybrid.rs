@@ -12,7 +12,7 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use splice_hybrid::{robot_problem, upright_constraint};
+use splice_hybrid::arm::{robot_problem, upright_constraint};
 use splice_kinematics::Robot;
 use splice_rrt::{
     Constraint, IterationLimit, Planner, ProblemFile, RrtConnect, RrtConnectParams, ValidityChecker,

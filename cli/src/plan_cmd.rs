@@ -144,7 +144,8 @@ pub(crate) fn run(args: &PlanArgs) -> anyhow::Result<()> {
         (ProblemKind::Robot, Motion::Auto | Motion::Discrete) => {
             // A URDF named by a relative path is found beside the problem file.
             let dir = args.file.parent();
-            let problem = splice_hybrid::robot_problem_in_dir(&file, dir).with_context(in_file)?;
+            let problem =
+                splice_hybrid::arm::robot_problem_in_dir(&file, dir).with_context(in_file)?;
             solve_and_report(args, &file.name, Motion::Discrete, ROBOT_SOLO, &problem)
         }
     }

@@ -8,7 +8,7 @@
 //! THREADS > 1 runs the OR-parallel planner. Every path is also re-checked at 10× the file's
 //! resolution (`valid_10x_finer`).
 
-use splice_hybrid::robot_problem;
+use splice_hybrid::arm::robot_problem;
 use splice_rrt::{
     ParallelParams, ParallelRrtConnect, ProblemFile, RrtConnectParams, StateSpace, TimeLimit,
 };

@@ -30,6 +30,15 @@ pub enum HybridError {
         /// The problem's name.
         name: String,
     },
+    /// A robot problem's `robot` or `fk_reference` section lacks a field of the format or has
+    /// one of the wrong type.
+    #[error("problem `{name}`: the robot section cannot be read: {message}")]
+    RobotSection {
+        /// The problem's name.
+        name: String,
+        /// What serde found wrong.
+        message: String,
+    },
     /// The reference configuration of an orientation constraint cannot be used.
     #[error("upright constraint: {reason}")]
     Upright {

@@ -139,14 +139,6 @@ pub enum PlanError {
         /// Its upper bound.
         upper: f64,
     },
-    /// A robot problem's `robot.dof` disagrees with the file's `dimension`.
-    #[error("robot.dof = {dof} disagrees with the file's dimension {dimension}")]
-    DofMismatch {
-        /// `robot.dof`.
-        dof: usize,
-        /// `dimension`.
-        dimension: usize,
-    },
     /// The state space has no coordinates.
     #[error("the state space has dimension 0")]
     ZeroDimension,

@@ -77,41 +77,6 @@ pub struct ReferenceSolution {
     pub verify_solve_seconds: Option<f64>,
 }
 
-/// The robot of a robot problem.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct RobotSpec {
-    /// Built-in robot name (e.g. "panda").
-    pub name: String,
-    /// Degrees of freedom.
-    pub dof: usize,
-    /// Where the collision model comes from.
-    #[serde(default)]
-    pub model: String,
-    /// Joint names.
-    #[serde(default)]
-    pub joint_names: Vec<String>,
-    /// Collision spheres in the reference model.
-    #[serde(default)]
-    pub n_spheres: Option<usize>,
-    /// Joint lower limits.
-    #[serde(default)]
-    pub lower: Vec<f64>,
-    /// Joint upper limits.
-    #[serde(default)]
-    pub upper: Vec<f64>,
-}
-
-/// A forward-kinematics reference configuration of a robot problem.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct FkReference {
-    /// Joint configuration.
-    pub q: Vec<f64>,
-    /// Its validity label.
-    pub valid: bool,
-    /// World-frame collision spheres `[x, y, z, r]`.
-    pub spheres_xyzr: Vec<[f64; 4]>,
-}
-
 /// One problem file, every field of the format typed (informational fields optional).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ProblemFile {
@@ -160,12 +125,14 @@ pub struct ProblemFile {
     /// Robot problems: how VAMP's motion rule differs.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub motion_rule_note: Option<String>,
-    /// Robot problems: the robot.
+    /// Robot problems: the robot, kept as raw JSON. This crate knows no robot (DESIGN's
+    /// rule); `splice_hybrid::arm::RobotSpec` reads and checks this section.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub robot: Option<RobotSpec>,
-    /// Robot problems: FK reference configurations.
+    pub robot: Option<serde_json::Value>,
+    /// Robot problems: FK reference configurations, kept as raw JSON (read by
+    /// `splice_hybrid::arm::FkReference`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub fk_reference: Option<Vec<FkReference>>,
+    pub fk_reference: Option<serde_json::Value>,
     /// Generator script, seed and parameters (kept as raw JSON).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub generator: Option<serde_json::Value>,
@@ -203,16 +170,16 @@ impl ProblemFile {
     }
 
     /// Checks what the format promises: format and version, dimension > 0, every vector of the
-    /// right length and finite, non-empty bounds with a finite extent, `robot.dof` (and the
-    /// robot's limits, if given) matching the dimension, a resolution in (0, 1], obstacle
-    /// radii ≥ 0.
+    /// right length and finite, non-empty bounds with a finite extent, a resolution in (0, 1],
+    /// obstacle radii ≥ 0. The `robot` section is checked by the crate that knows robots
+    /// (`splice_hybrid::arm::RobotSpec::from_problem`).
     /// Start and goal *validity* is checked when the problem is built
     /// ([`cspace_problem`](Self::cspace_problem)).
     ///
     /// # Errors
     /// [`PlanError::UnsupportedFormat`], [`PlanError::ZeroDimension`],
     /// [`PlanError::DimensionMismatch`], [`PlanError::NonFinite`], [`PlanError::InvalidBounds`],
-    /// [`PlanError::ExtentNotFinite`], [`PlanError::DofMismatch`],
+    /// [`PlanError::ExtentNotFinite`],
     /// [`PlanError::InvalidParameter`] (resolution), [`PlanError::InvalidRadius`].
     pub fn validate(&self) -> Result<()> {
         if self.format != FORMAT || self.format_version != FORMAT_VERSION {
@@ -252,23 +219,6 @@ impl ProblemFile {
             }
         }
         self.space()?;
-        if let Some(robot) = &self.robot {
-            if robot.dof != d {
-                return Err(PlanError::DofMismatch {
-                    dof: robot.dof,
-                    dimension: d,
-                });
-            }
-            for (what, v) in [("robot.lower", &robot.lower), ("robot.upper", &robot.upper)] {
-                if !v.is_empty() && v.len() != d {
-                    return Err(PlanError::DimensionMismatch {
-                        what,
-                        expected: d,
-                        got: v.len(),
-                    });
-                }
-            }
-        }
         if !(self.resolution.is_finite() && self.resolution > 0.0 && self.resolution <= 1.0) {
             return Err(PlanError::InvalidParameter {
                 name: "resolution",

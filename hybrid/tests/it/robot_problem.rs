@@ -1,4 +1,5 @@
-use splice_hybrid::{HybridError, robot_problem, robot_problem_in_dir};
+use splice_hybrid::HybridError;
+use splice_hybrid::arm::{RobotSpec, robot_problem, robot_problem_in_dir};
 use splice_kinematics::KinError;
 use splice_rrt::{
     IterationLimit, Planner, ProblemFile, RrtConnect, RrtConnectParams, StateSpace, ValidityChecker,
@@ -86,12 +87,13 @@ fn refuses_unknown_robots_wrong_dimensions_and_cspace_files() {
     // Without a URDF in `robot.model` the body is the built-in robot of that name.
     let builtin = |name: &str| {
         let mut file = cage();
-        let spec = file.robot.as_mut().unwrap();
-        spec.name = name.into();
-        spec.model = String::new();
-        spec.n_spheres = None;
-        spec.lower.clear();
-        spec.upper.clear();
+        edit_robot(&mut file, |spec| {
+            spec.name = name.into();
+            spec.model = String::new();
+            spec.n_spheres = None;
+            spec.lower.clear();
+            spec.upper.clear();
+        });
         file
     };
     let r = robot_problem(&builtin("r2d2"));
@@ -113,7 +115,7 @@ fn refuses_unknown_robots_wrong_dimensions_and_cspace_files() {
     );
 
     let mut file = cage();
-    file.robot.as_mut().unwrap().dof = 6;
+    edit_robot(&mut file, |s| s.dof = 6);
     let r = robot_problem(&file);
     assert!(
         matches!(
@@ -140,7 +142,7 @@ fn refuses_unknown_robots_wrong_dimensions_and_cspace_files() {
 fn a_named_body_is_never_replaced_by_another() {
     // The file says 59 spheres but names no URDF: the built-in Panda's capsules are refused.
     let mut file = cage();
-    file.robot.as_mut().unwrap().model = "the Panda".into();
+    edit_robot(&mut file, |s| s.model = "the Panda".into());
     let r = robot_problem(&file);
     assert!(
         matches!(r, Err(HybridError::BodyMismatch { expected: 59, .. })),
@@ -148,7 +150,9 @@ fn a_named_body_is_never_replaced_by_another() {
     );
     // A URDF named by a relative path needs the file's directory, and must exist there.
     let mut file = cage();
-    file.robot.as_mut().unwrap().model = "body from (robots/missing.urdf)".into();
+    edit_robot(&mut file, |s| {
+        s.model = "body from (robots/missing.urdf)".into();
+    });
     let r = robot_problem(&file);
     assert!(
         matches!(&r, Err(HybridError::BodyUnavailable { model, .. }) if model == "robots/missing.urdf"),
@@ -179,11 +183,12 @@ fn a_urdf_next_to_the_problem_is_loaded() {
     std::fs::create_dir_all(&dir).unwrap();
     std::fs::write(dir.join("seven.urdf"), urdf).unwrap();
     let mut file = cage();
-    let spec = file.robot.as_mut().unwrap();
-    spec.model = "seven.urdf".into();
-    spec.n_spheres = None;
-    spec.lower.clear();
-    spec.upper.clear();
+    edit_robot(&mut file, |spec| {
+        spec.model = "seven.urdf".into();
+        spec.n_spheres = None;
+        spec.lower.clear();
+        spec.upper.clear();
+    });
     let problem = robot_problem_in_dir(&file, Some(&dir)).unwrap();
     assert_eq!(problem.checker().collision().robot().name, "seven");
     // The configuration that hits the cage's spheres with the Panda is valid for this body.
@@ -214,7 +219,7 @@ fn an_endpoint_outside_the_limits_is_reported_as_such() {
                 (endpoint, joint, name.as_str()),
                 ("goal", 3, "panda_joint4")
             );
-            let spec = cage().robot.unwrap();
+            let spec = RobotSpec::from_problem(&cage()).unwrap();
             assert_eq!(
                 [value, lo, hi].map(f64::to_bits),
                 [0.5, spec.lower[3], spec.upper[3]].map(f64::to_bits)
@@ -222,4 +227,11 @@ fn an_endpoint_outside_the_limits_is_reported_as_such() {
         }
         other => panic!("expected the goal outside the limits, got {other:?}"),
     }
+}
+
+/// Edits the typed robot section of a problem file and writes it back as the file's raw JSON.
+fn edit_robot(file: &mut splice_rrt::ProblemFile, f: impl FnOnce(&mut RobotSpec)) {
+    let mut spec = RobotSpec::from_problem(file).unwrap();
+    f(&mut spec);
+    file.robot = Some(serde_json::to_value(&spec).unwrap());
 }

@@ -1,4 +1,5 @@
-use splice_hybrid::{AffineSubspace, HybridError};
+use splice_hybrid::HybridError;
+use splice_hybrid::arm::AffineSubspace;
 
 const LIMITS: [(f64, f64); 5] = [
     (-3.0, 2.9),

@@ -1,7 +1,8 @@
 use approx::assert_relative_eq;
 use nalgebra::Isometry3;
 use proptest::prelude::*;
-use splice_hybrid::{ArmChecker, HybridError, TiltFunction, upright_constraint};
+use splice_hybrid::HybridError;
+use splice_hybrid::arm::{ArmChecker, TiltFunction, upright_constraint};
 use splice_kinematics::collision::{ArmCollision, Obstacle};
 use splice_kinematics::{KinError, Kinematics, Primitive, Robot};
 use splice_rrt::{

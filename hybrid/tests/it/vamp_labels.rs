@@ -7,7 +7,9 @@
 //! `valid_without_obstacles` labelled without the obstacles, and 5 `fk_reference`
 //! configurations with VAMP's 59 world-frame spheres each, rounded to 6 decimals).
 
-use splice_hybrid::{ArmChecker, BodySource, body_source, robot_body, robot_problem};
+use splice_hybrid::arm::{
+    ArmChecker, BodySource, FkReference, RobotSpec, body_source, robot_body, robot_problem,
+};
 use splice_kinematics::collision::ArmCollision;
 use splice_kinematics::{Primitive, Robot};
 use splice_rrt::{ProblemFile, ValidityChecker};
@@ -24,7 +26,7 @@ const CENTRE_TOLERANCE: f64 = 2e-6;
 #[test]
 fn the_cage_names_the_spherized_panda_and_gets_it() {
     let file = cage();
-    let spec = file.robot.as_ref().unwrap();
+    let spec = &RobotSpec::from_problem(&file).unwrap();
     assert_eq!(body_source(spec), BodySource::PandaSpherized);
     let robot = robot_body(spec, None).unwrap();
     assert_eq!(robot.name, "panda_spherized");
@@ -44,7 +46,7 @@ fn fk_reference_spheres_match_vamp() {
     let problem = robot_problem(&file).unwrap();
     let cc = problem.checker().collision();
     let robot = cc.robot();
-    let refs = file.fk_reference.as_ref().unwrap();
+    let refs = &FkReference::from_problem(&file).unwrap();
     assert_eq!(refs.len(), 5);
     let mut worst = 0.0f64;
     for (k, r) in refs.iter().enumerate() {
@@ -123,7 +125,7 @@ fn all_1000_self_collision_labels_agree_with_vamp() {
     let file = cage();
     let samples = file.validity_samples.as_ref().unwrap();
     let labels = samples.valid_without_obstacles.as_ref().unwrap();
-    let robot: Robot = robot_body(file.robot.as_ref().unwrap(), None).unwrap();
+    let robot: Robot = robot_body(&RobotSpec::from_problem(&file).unwrap(), None).unwrap();
     let checker = ArmChecker::new(ArmCollision::new(&robot, &[], &[]).unwrap());
     let bad = disagreements(&checker, &samples.configs, labels);
     let explained: Vec<String> = bad

@@ -21,8 +21,11 @@ fn every_shared_file_parses() {
             assert!((mv.max_step() - ms).abs() < 1e-6, "{name}");
         }
         if f.kind == ProblemKind::Robot {
-            assert_eq!(f.robot.as_ref().unwrap().dof, 7);
-            assert_eq!(f.fk_reference.as_ref().unwrap().len(), 5);
+            assert_eq!(f.robot.as_ref().unwrap()["dof"], 7);
+            assert_eq!(
+                f.fk_reference.as_ref().unwrap().as_array().unwrap().len(),
+                5
+            );
             assert!(matches!(
                 f.cspace_problem(),
                 Err(PlanError::RobotProblem { .. })
@@ -175,33 +178,23 @@ fn a_byte_order_mark_is_skipped() {
 }
 
 #[test]
-fn robot_dof_must_agree_with_the_dimension() {
+fn the_robot_section_is_kept_as_it_was_written() {
+    // rrt knows no robot: the section round-trips untouched, and even a robot.dof that
+    // disagrees with the dimension is left to the crate that reads robots (hybrid).
     let robot = problem_texts()
         .into_iter()
         .find(|(n, _)| *n == "robot_panda_sphere_cage")
         .unwrap()
         .1;
-    let mut v: serde_json::Value = serde_json::from_str(robot).unwrap();
+    let v: serde_json::Value = serde_json::from_str(robot).unwrap();
+    let f = ProblemFile::from_json_str(robot).unwrap();
+    assert_eq!(f.robot.as_ref(), Some(&v["robot"]));
+    assert_eq!(f.fk_reference.as_ref(), Some(&v["fk_reference"]));
+    let back = serde_json::to_value(&f).unwrap();
+    assert_eq!(back["robot"], v["robot"]);
+    let mut v = v;
     v["robot"]["dof"] = 6.into();
-    let err = ProblemFile::from_json_str(&v.to_string()).unwrap_err();
-    assert_eq!(
-        err,
-        PlanError::DofMismatch {
-            dof: 6,
-            dimension: 7
-        }
-    );
-    assert!(err.to_string().contains("robot.dof = 6"), "{err}");
-    let mut v: serde_json::Value = serde_json::from_str(robot).unwrap();
-    v["robot"]["lower"] = serde_json::json!([0.0]);
-    assert_eq!(
-        ProblemFile::from_json_str(&v.to_string()).err(),
-        Some(PlanError::DimensionMismatch {
-            what: "robot.lower",
-            expected: 7,
-            got: 1
-        })
-    );
+    assert!(ProblemFile::from_json_str(&v.to_string()).is_ok());
 }
 
 #[test]

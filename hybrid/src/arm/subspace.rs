@@ -10,13 +10,11 @@
 use nalgebra::{DMatrix, DVector};
 use splice_rrt::{Path, RealVectorSpace, ValidityChecker};
 
+use crate::defaults::ON_SUBSPACE_TOLERANCE;
 use crate::error::{HybridError, Result};
 
 /// Largest full dimension a [`SubspaceChecker`] maps into (its stack buffer).
 pub const MAX_FULL_DIM: usize = 32;
-
-/// Residual below which a configuration counts as lying on the subspace.
-const ON_SUBSPACE_TOLERANCE: f64 = 1e-9;
 
 /// `q = offset + M r`, with box bounds on `r`.
 #[derive(Debug, Clone, PartialEq)]

@@ -19,11 +19,10 @@
 
 use std::path::{Path, PathBuf};
 
+use super::spec::RobotSpec;
+use crate::error::{HybridError, Result};
 use splice_kinematics::urdf::{UrdfOptions, load_urdf};
 use splice_kinematics::{JointLimit, Kinematics, Robot, panda_spherized};
-use splice_rrt::format::RobotSpec;
-
-use crate::error::{HybridError, Result};
 
 /// Where a problem's body comes from (step 1–2 of the module rule).
 #[derive(Debug, Clone, PartialEq, Eq)]

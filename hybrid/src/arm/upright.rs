@@ -20,6 +20,7 @@ use nalgebra::{Matrix6xX, Vector3};
 use splice_kinematics::{Kinematics, SerialChain};
 use splice_rrt::{Constraint, EqualityFunction, NewtonProjection, ProjectionParams};
 
+use crate::defaults::{BASIS_SEED_MAX_COSINE, PROJECTION_TOLERANCE_FRACTION};
 use crate::error::{HybridError, Result};
 
 /// The tilt function `f(q)` of the module docs, for one chain and one reference orientation.
@@ -53,7 +54,7 @@ impl TiltFunction {
         let pose = chain.forward(q_ref)?;
         let axis_in_tool = pose.rotation.inverse() * up;
         // Any unit vector not parallel to `up` seeds the orthogonal basis.
-        let seed = if up.x.abs() < 0.9 {
+        let seed = if up.x.abs() < BASIS_SEED_MAX_COSINE {
             Vector3::x()
         } else {
             Vector3::y()
@@ -134,7 +135,7 @@ pub struct Upright {
 ///
 /// # Examples
 /// ```
-/// use splice_hybrid::upright_constraint;
+/// use splice_hybrid::arm::upright_constraint;
 /// use splice_kinematics::Robot;
 /// use splice_rrt::Constraint;
 /// let panda = Robot::panda();
@@ -155,7 +156,7 @@ pub fn upright_constraint(
     let dof = chain.dof();
     // ‖f‖ = sin(tilt); a tilt tolerance in radians maps to the same bound to first order.
     let params = ProjectionParams {
-        tolerance: tolerance * 0.1,
+        tolerance: tolerance * PROJECTION_TOLERANCE_FRACTION,
         edge_tolerance: tolerance,
         ..Default::default()
     };

@@ -1,5 +1,5 @@
 //! Robot planning problems: the shared `rrtc-bench-problem` files of `kind: "robot"`, checked
-//! with the body and joint limits the file names ([`crate::robot_body`]).
+//! with the body and joint limits the file names ([`robot_body`]).
 //!
 //! For the shared Panda files that is VAMP's 59-sphere Panda with VAMP's limits, so "solved"
 //! means valid under the file's own rule. The state space is the file's bounds intersected with
@@ -10,13 +10,12 @@ use std::path::Path;
 use nalgebra::Isometry3;
 use splice_kinematics::collision::{ArmCollision, Obstacle};
 use splice_kinematics::{KinError, Kinematics, Primitive};
-use splice_rrt::{
-    DiscreteMotionValidator, Problem, ProblemFile, ProblemKind, RealVectorSpace, StateSpace,
-};
+use splice_rrt::{DiscreteMotionValidator, Problem, ProblemFile, RealVectorSpace, StateSpace};
 
-use crate::arm_checker::ArmChecker;
+use super::body::robot_body;
+use super::checker::ArmChecker;
+use super::spec::RobotSpec;
 use crate::error::{HybridError, Result};
-use crate::robot_body::robot_body;
 
 /// A robot problem ready for any `rrt` planner.
 pub type RobotProblem = Problem<RealVectorSpace, ArmChecker>;
@@ -34,21 +33,14 @@ pub fn robot_problem(file: &ProblemFile) -> Result<RobotProblem> {
 /// relative URDF paths of `robot.model` are looked up).
 ///
 /// # Errors
-/// [`HybridError::NotARobotProblem`]; everything [`robot_body`] reports;
+/// Everything [`RobotSpec::from_problem`] and [`robot_body`] report;
 /// [`HybridError::DimensionMismatch`] when the file's dimension or `robot.dof` is not the
 /// body's dof; [`HybridError::EndpointOutOfLimits`] naming the joint, value and limits;
 /// [`HybridError::EndpointInCollision`] naming the parts that touch at the start or goal;
 /// [`HybridError::Plan`] for bounds that do not overlap the joint limits.
 pub fn robot_problem_in_dir(file: &ProblemFile, dir: Option<&Path>) -> Result<RobotProblem> {
-    let spec = match (&file.kind, &file.robot) {
-        (ProblemKind::Robot, Some(spec)) => spec,
-        _ => {
-            return Err(HybridError::NotARobotProblem {
-                name: file.name.clone(),
-            });
-        }
-    };
-    let robot = robot_body(spec, dir)?;
+    let spec = RobotSpec::from_problem(file)?;
+    let robot = robot_body(&spec, dir)?;
     let dof = robot.chain.dof();
     for (what, got) in [
         ("problem dimension (robot dof)", file.dimension),
