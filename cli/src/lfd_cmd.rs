@@ -335,6 +335,10 @@ pub(crate) struct ReproduceArgs {
     /// Print one JSON object instead of text.
     #[arg(long)]
     json: bool,
+    /// Also write the report's pictures into this folder (created if needed): `policies.svg`,
+    /// `policy.svg`, `scene.svg`.
+    #[arg(long, value_name = "DIR")]
+    report: Option<PathBuf>,
 }
 
 /// Runs `splice reproduce`.
@@ -395,6 +399,20 @@ pub(crate) fn run_reproduce(args: &ReproduceArgs) -> Result<()> {
             )
         })?;
     write_trajectory(args, &skill, &policy)?;
+    let pictures = match &args.report {
+        Some(dir) => {
+            let (policies, fused, scene_plot) = crate::report::gp_report(
+                &skill,
+                &scene,
+                &policy,
+                robot.as_ref().map(|r| r.name.as_str()),
+            );
+            crate::report::write(dir, &policies, &fused, &scene_plot)
+                .with_context(|| format!("the report in {}", dir.display()))?
+        }
+        None => Vec::new(),
+    };
+    let pictures: Vec<String> = pictures.iter().map(|p| p.display().to_string()).collect();
     let end = policy
         .steps
         .last()
@@ -416,6 +434,7 @@ pub(crate) fn run_reproduce(args: &ReproduceArgs) -> Result<()> {
                     "step": c.step, "joint": c.joint, "wanted": c.wanted, "limit": c.limit,
                 })).collect::<Vec<_>>(),
                 "end_position": end,
+                "report": pictures,
             })
         );
     } else {
@@ -449,6 +468,9 @@ pub(crate) fn run_reproduce(args: &ReproduceArgs) -> Result<()> {
         }
         let e: Vec<String> = end.iter().map(|x| format!("{x:.4}")).collect();
         println!("end       end effector at ({})", e.join(", "));
+        if !pictures.is_empty() {
+            println!("report    {}", pictures.join(", "));
+        }
     }
     Ok(())
 }

@@ -8,6 +8,7 @@ mod hetero_cmd;
 mod io;
 mod lfd_cmd;
 mod plan_cmd;
+mod report;
 
 /// Teach a robot arm a skill from demonstrations and reproduce it in new scenes.
 #[derive(Debug, Parser)]

@@ -6,3 +6,4 @@ mod gp;
 mod hetero;
 mod lfd;
 mod plan;
+mod report;
