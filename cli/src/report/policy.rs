@@ -55,8 +55,10 @@ pub(crate) struct PolicyPlot {
     pub(crate) times: Vec<f64>,
     /// One panel each.
     pub(crate) channels: Vec<Channel>,
-    /// Per step, whether it is low-variance; empty: no marks.
-    pub(crate) low_variance: Vec<bool>,
+    /// Per channel, per step, whether the step is low-variance in that channel (the paper marks
+    /// each DOF's own low-variance steps; the kept segments are where all of them are); empty:
+    /// no marks.
+    pub(crate) low_variance: Vec<Vec<bool>>,
     /// The segments (may be empty: the mean in one colour).
     pub(crate) segments: Vec<SegmentMark>,
     /// A second trajectory, if any.
@@ -89,7 +91,7 @@ impl PolicyPlot {
         for k in &kinds {
             legend.push(LegendEntry::new(Swatch::Line(k.colour()), k.label()));
         }
-        if self.low_variance.iter().any(|&b| b) {
+        if self.low_variance.iter().flatten().any(|&b| b) {
             legend.push(LegendEntry::new(
                 Swatch::Dot(style::LOW_VARIANCE),
                 "low-variance step",
@@ -105,10 +107,14 @@ impl PolicyPlot {
         {
             let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
             root.fill(&WHITE)?;
+            let subtitle = match self.caption_of_segments() {
+                c if c.is_empty() => self.subtitle.clone(),
+                c => format!("{} {c}", self.subtitle),
+            };
             let body = style::header(
                 &root,
                 "Fused policy per joint (paper, Fig. 3)",
-                &self.subtitle,
+                &subtitle,
                 &legend,
             )?;
             let body = body.margin(0, 0, 10, 24);
@@ -136,11 +142,23 @@ impl PolicyPlot {
                 );
             }
         }
-        if !self.low_variance.is_empty() && self.low_variance.len() != t {
-            bail!(
-                "policy.svg: {} low-variance marks for {t} steps",
-                self.low_variance.len()
-            );
+        if !self.low_variance.is_empty() {
+            if self.low_variance.len() != self.channels.len() {
+                bail!(
+                    "policy.svg: low-variance marks for {} channels, the policy has {}",
+                    self.low_variance.len(),
+                    self.channels.len()
+                );
+            }
+            for (c, marks) in self.channels.iter().zip(&self.low_variance) {
+                if marks.len() != t {
+                    bail!(
+                        "policy.svg: channel {}: {} low-variance marks for {t} steps",
+                        c.name,
+                        marks.len()
+                    );
+                }
+            }
         }
         for (i, s) in self.segments.iter().enumerate() {
             if s.steps.start >= s.steps.end || s.steps.end > t {
@@ -222,9 +240,10 @@ impl PolicyPlot {
             style::TOTAL_BAND.mix(0.45).filled(),
         )))?;
         let point = |k: usize| (self.times[k], c.mean[k]);
+        let finite = |p: &(f64, f64)| p.0.is_finite() && p.1.is_finite();
         if self.segments.is_empty() {
             chart.draw_series(LineSeries::new(
-                (0..self.times.len()).map(point),
+                (0..self.times.len()).map(point).filter(finite),
                 style::MEAN.stroke_width(2),
             ))?;
         }
@@ -232,13 +251,17 @@ impl PolicyPlot {
             // Each run reaches on to the next step so that the line has no gap.
             let end = (s.steps.end + 1).min(self.times.len());
             chart.draw_series(LineSeries::new(
-                (s.steps.start..end).map(point),
+                (s.steps.start..end).map(point).filter(finite),
                 s.kind.colour().stroke_width(3),
             ))?;
         }
         if let Some(o) = overlay {
             chart.draw_series(DashedLineSeries::new(
-                self.times.iter().copied().zip(o.iter().copied()),
+                self.times
+                    .iter()
+                    .copied()
+                    .zip(o.iter().copied())
+                    .filter(finite),
                 6,
                 4,
                 style::OVERLAY.stroke_width(2),
@@ -247,25 +270,17 @@ impl PolicyPlot {
         let rug = y0 + 0.04 * (y1 - y0);
         chart.draw_series(
             self.low_variance
-                .iter()
+                .get(i)
+                .into_iter()
+                .flatten()
                 .enumerate()
                 .filter(|(_, low)| **low)
                 .map(|(k, _)| Circle::new((self.times[k], rug), 3, style::LOW_VARIANCE.filled())),
         )?;
-        if i == 0 {
-            let label = self.caption_of_segments();
-            if !label.is_empty() {
-                chart.draw_series(std::iter::once(Text::new(
-                    label,
-                    (t0, y1),
-                    style::text(style::LABEL_SIZE),
-                )))?;
-            }
-        }
         Ok(())
     }
 
-    /// A one-line count of the segments, written in the first panel.
+    /// A count of the segments, for the subtitle (empty for fewer than two).
     fn caption_of_segments(&self) -> String {
         if self.segments.len() < 2 {
             return String::new();
@@ -278,7 +293,7 @@ impl PolicyPlot {
                 parts.push(format!("{n} {}", k.label()));
             }
         }
-        format!(" {} segments: {}", self.segments.len(), parts.join(", "))
+        format!("{} segments: {}.", self.segments.len(), parts.join(", "))
     }
 }
 
@@ -298,7 +313,14 @@ mod tests {
         PolicyPlot {
             subtitle: "test".into(),
             channels: vec![channel("q0", 0.0), channel("q1", 1.0), channel("q2", 2.0)],
-            low_variance: (0..t).map(|k| !(6..15).contains(&k)).collect(),
+            // Each channel low at the ends, the first one also in the middle.
+            low_variance: (0..3)
+                .map(|c| {
+                    (0..t)
+                        .map(|k| !(6..15).contains(&k) || (c == 0 && k == 10))
+                        .collect()
+                })
+                .collect(),
             segments: vec![
                 SegmentMark {
                     steps: 0..6,
@@ -338,11 +360,12 @@ mod tests {
             .descendants()
             .filter(|n| n.has_tag_name("circle"))
             .count();
-        let low = p.low_variance.iter().filter(|&&b| b).count();
+        let low = p.low_variance.iter().flatten().filter(|&&b| b).count();
+        assert_eq!(low, 3 * 11 + 1);
         assert_eq!(
             marks,
-            3 * low + 1,
-            "a mark per low step and panel, one in the legend"
+            low + 1,
+            "a mark per low step of each channel, one in the legend"
         );
         let text: String = doc
             .descendants()
@@ -358,6 +381,22 @@ mod tests {
     }
 
     #[test]
+    fn non_finite_values_are_left_out_not_drawn_at_the_origin() {
+        let mut p = plot();
+        p.channels[1].mean[4] = f64::NAN;
+        p.channels[1].var[5] = f64::INFINITY;
+        let svg = p.render().unwrap();
+        let doc = roxmltree::Document::parse(&svg).unwrap();
+        assert!(!svg.contains("NaN") && !svg.contains("inf"));
+        assert_eq!(
+            doc.descendants()
+                .filter(|n| n.has_tag_name("polygon"))
+                .count(),
+            3
+        );
+    }
+
+    #[test]
     fn bad_inputs_are_named() {
         let mut p = plot();
         p.segments[1].steps = 6..25;
@@ -368,7 +407,14 @@ mod tests {
         let e = p.render().unwrap_err().to_string();
         assert!(e.contains("channel q2"), "{e}");
         let mut p = plot();
+        p.low_variance[1].pop();
+        let e = p.render().unwrap_err().to_string();
+        assert!(
+            e.contains("channel q1") && e.contains("low-variance"),
+            "{e}"
+        );
+        let mut p = plot();
         p.low_variance.pop();
-        assert!(p.render().unwrap_err().to_string().contains("low-variance"));
+        assert!(p.render().unwrap_err().to_string().contains("2 channels"));
     }
 }

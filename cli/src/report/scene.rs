@@ -296,19 +296,22 @@ impl ScenePlot {
     where
         DB::ErrorType: 'static,
     {
-        let pts: Vec<(f64, f64)> = p
+        // Points that are not finite are left out (with their kinds).
+        let (pts, kinds): (Vec<(f64, f64)>, Vec<SegmentKind>) = p
             .points
             .iter()
-            .map(|&q| {
+            .zip(&p.kinds)
+            .map(|(&q, &k)| {
                 let v = view.project(q);
-                (v[0], v[1])
+                ((v[0], v[1]), k)
             })
-            .collect();
+            .filter(|((x, y), _)| x.is_finite() && y.is_finite())
+            .unzip();
         let mut start = 0;
         while start < pts.len() {
-            let kind = p.kinds[start];
+            let kind = kinds[start];
             let mut end = start + 1;
-            while end < pts.len() && p.kinds[end] == kind {
+            while end < pts.len() && kinds[end] == kind {
                 end += 1;
             }
             // The run reaches on to the next run's first point, so the path has no gap.
@@ -316,13 +319,15 @@ impl ScenePlot {
             chart
                 .draw_series(LineSeries::new(
                     pts[start..stop].iter().copied(),
-                    kind.colour().stroke_width(3),
+                    // The GP-only path thinner, so a spliced path over it stays readable.
+                    kind.colour()
+                        .stroke_width(if kind == SegmentKind::Gp { 2 } else { 3 }),
                 ))
                 .map_err(|e| anyhow::anyhow!("scene.svg: drawing path {}: {e}", p.label))?;
             start = end;
         }
         if let (Some(&first), Some(&last)) = (pts.first(), pts.last()) {
-            let colour = p.kinds.first().map_or(style::MEAN, |k| k.colour());
+            let colour = kinds.first().map_or(style::MEAN, |k| k.colour());
             chart
                 .draw_series([
                     Circle::new(first, 6, colour.stroke_width(2)),
@@ -353,6 +358,95 @@ pub(crate) fn equal_scale(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn plot() -> ScenePlot {
+        let scene = Scene::from_json_str(
+            r#"{"objects": [{"name": "cup", "position": [0.4, 0.2, 0.0]}],
+                "obstacles": [{"name": "crate", "shape": {"box": {"half_extents": [0.1, 0.1, 0.1]}},
+                               "position": [0.4, 0.0, 0.1]}],
+                "table_height": 0.0}"#,
+        )
+        .unwrap();
+        let points: Vec<[f64; 3]> = (0..10).map(|k| [0.4, 0.2 - 0.05 * k as f64, 0.3]).collect();
+        let mut kinds = vec![SegmentKind::Kept; 10];
+        kinds[3..7].fill(SegmentKind::Planned);
+        ScenePlot {
+            subtitle: "test".into(),
+            scene,
+            paths: vec![
+                EePath {
+                    label: "GP only".into(),
+                    points: points.clone(),
+                    kinds: vec![SegmentKind::Gp; 10],
+                },
+                EePath {
+                    label: "hybrid".into(),
+                    points,
+                    kinds,
+                },
+            ],
+            unit: "m".into(),
+            views: vec![View::Top, View::Side],
+            robot_base: true,
+        }
+    }
+
+    fn texts(svg: &str) -> Vec<String> {
+        let doc = roxmltree::Document::parse(svg).unwrap();
+        doc.descendants()
+            .filter(|n| n.has_tag_name("text"))
+            .filter_map(|n| n.text().map(|t| t.trim().to_owned()))
+            .collect()
+    }
+
+    #[test]
+    fn paths_come_out_per_kind_and_obstacles_per_view() {
+        let svg = plot().render().unwrap();
+        let t = texts(&svg);
+        for want in [
+            "GP only",
+            "hybrid: kept",
+            "hybrid: planned",
+            "robot base",
+            "x (m)",
+            "z (m)",
+        ] {
+            assert!(t.iter().any(|x| x == want), "{want} in {t:?}");
+        }
+        let doc = roxmltree::Document::parse(&svg).unwrap();
+        assert_eq!(
+            doc.descendants()
+                .filter(|n| n.has_tag_name("polygon"))
+                .count(),
+            2
+        );
+        assert_eq!(t.iter().filter(|x| *x == "crate").count(), 2);
+        // Per view: one GP line, the hybrid's kept, planned, kept runs.
+        let lines = doc
+            .descendants()
+            .filter(|n| n.has_tag_name("polyline"))
+            .count();
+        assert!(lines >= 2 * 4, "{lines}");
+    }
+
+    #[test]
+    fn bad_paths_and_poses_are_named_and_nan_points_left_out() {
+        let mut p = plot();
+        p.paths[1].kinds.pop();
+        let e = p.render().unwrap_err().to_string();
+        assert!(e.contains("path hybrid"), "{e}");
+        let mut p = plot();
+        p.scene.obstacles[0].quaternion_xyzw = Some([0.0, 0.0, 0.0, 2.0]);
+        let e = p.render().unwrap_err().to_string();
+        assert!(e.contains("obstacle crate"), "{e}");
+        let mut p = plot();
+        p.paths[0].points[2] = [f64::NAN, 0.0, 0.0];
+        let svg = p.render().unwrap();
+        assert!(!svg.contains("NaN"));
+        let mut p = plot();
+        p.views.clear();
+        assert!(p.render().is_err());
+    }
 
     #[test]
     fn equal_scale_gives_both_axes_the_same_units_per_pixel() {
