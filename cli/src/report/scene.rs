@@ -225,7 +225,7 @@ impl ScenePlot {
                 style::TABLE.stroke_width(2),
             ))?;
         }
-        for (name, per_view) in outlines {
+        for (_, per_view) in outlines {
             let o = &per_view[index];
             let poly: Vec<(f64, f64)> = o.iter().map(|p| (p[0], p[1])).collect();
             chart.draw_series(std::iter::once(Polygon::new(
@@ -240,18 +240,21 @@ impl ScenePlot {
                 closed,
                 style::OBSTACLE.stroke_width(2),
             )))?;
-            if let Some((lo, hi)) = geometry::extent(o) {
-                chart.draw_series(std::iter::once(Text::new(
-                    name.clone(),
-                    ((lo[0] + hi[0]) / 2.0, hi[1]),
-                    style::text(style::LABEL_SIZE)
-                        .color(&RGBColor(50, 50, 50))
-                        .pos(Pos::new(HPos::Center, VPos::Bottom)),
-                )))?;
-            }
         }
         for p in &self.paths {
             self.path(&mut chart, p, view)?;
+        }
+        // The names last, so that no path hides them, in the middle of each outline.
+        for (name, per_view) in outlines {
+            if let Some((lo, hi)) = geometry::extent(&per_view[index]) {
+                chart.draw_series(std::iter::once(Text::new(
+                    name.clone(),
+                    ((lo[0] + hi[0]) / 2.0, (lo[1] + hi[1]) / 2.0),
+                    style::text(style::LABEL_SIZE)
+                        .color(&RGBColor(30, 30, 30))
+                        .pos(Pos::new(HPos::Center, VPos::Center)),
+                )))?;
+            }
         }
         for (name, p) in self.objects() {
             let q = view.project(p);
@@ -319,9 +322,15 @@ impl ScenePlot {
             chart
                 .draw_series(LineSeries::new(
                     pts[start..stop].iter().copied(),
-                    // The GP-only path thinner, so a spliced path over it stays readable.
-                    kind.colour()
-                        .stroke_width(if kind == SegmentKind::Gp { 2 } else { 3 }),
+                    // The GP-only path thinner beside others, so a spliced path over it stays
+                    // readable.
+                    kind.colour().stroke_width(
+                        if kind == SegmentKind::Gp && self.paths.len() > 1 {
+                            2
+                        } else {
+                            3
+                        },
+                    ),
                 ))
                 .map_err(|e| anyhow::anyhow!("scene.svg: drawing path {}: {e}", p.label))?;
             start = end;
