@@ -336,11 +336,12 @@ impl ScenePlot {
             start = end;
         }
         if let (Some(&first), Some(&last)) = (pts.first(), pts.last()) {
-            let colour = kinds.first().map_or(style::MEAN, |k| k.colour());
+            let colour = |k: Option<&SegmentKind>| k.map_or(style::MEAN, |k| k.colour());
+            let (c0, c1) = (colour(kinds.first()), colour(kinds.last()));
             chart
                 .draw_series([
-                    Circle::new(first, 6, colour.stroke_width(2)),
-                    Circle::new(last, 6, colour.filled()),
+                    Circle::new(first, 6, c0.stroke_width(2)),
+                    Circle::new(last, 6, c1.filled()),
                 ])
                 .map_err(|e| anyhow::anyhow!("scene.svg: drawing path {}: {e}", p.label))?;
         }
