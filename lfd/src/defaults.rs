@@ -105,6 +105,20 @@ pub const JOINT_PRIOR_VARIANCE: f64 = 100.0;
 /// steps 9–50 of 100 on the Katana; trash: pre-pour to the end, 71–99), whose variance is
 /// ~1e-4 of the transfer's, and none of the transfer.
 pub const SKILL_TIGHT_FRACTION: f64 = 0.1;
+/// Skill: random restarts of each channel's hyperparameter optimisation (of the homoscedastic
+/// start for the heteroscedastic model) besides the data-scaled start: none.
+///
+/// On every channel of the Katana and Panda grasp-and-empty sets and of the 21 LASA
+/// leave-one-out skills, the GP crates' 3 restarts changed no learned number to the printed
+/// precision (`cargo run --profile bench -p splice-lfd --example defaults_quality -- --lasa DIR
+/// se_restarts3 se_restarts0 matern52_restarts3 matern52_restarts0`): each random start in the
+/// 10-decade box either returned to the optimum of the data-scaled start (ℓ = 0.1 of the unit
+/// time axis, σ_f² = var y, σ_n² = 0.1 var y) or fell into a worse all-noise optimum. They cost
+/// 2–4× the learning time (`lfd/learn/katana_4x100` bench: `hetero_matern52_restarts` and
+/// `hetero_se_restarts` against `default` and `hetero_se`), which would use up the margin of
+/// the 50 ms goal and of the LASA comparison with ProMP. Skills always fit normalised time, so
+/// the data-scaled start is always in the right region; `LearnConfig::restarts` turns them back on.
+pub const SKILL_RESTARTS: usize = 0;
 /// Skill: the seed of the hyperparameter restarts when the configuration gives none.
 pub const SKILL_SEED: u64 = 0;
 /// Skill: the `format` field of a skill file.
