@@ -119,7 +119,8 @@ pub(crate) enum AlignChoice {
 pub(crate) enum LearnKernel {
     /// Squared exponential (the paper's).
     Se,
-    /// Matérn ν = 5/2.
+    /// Matérn ν = 5/2, in exact state-space form (the default: as good, ~15× faster; see
+    /// `splice_lfd::skill::KernelChoice`).
     Matern52,
 }
 
@@ -149,7 +150,7 @@ pub(crate) struct LearnArgs {
     #[arg(long)]
     homoscedastic: bool,
     /// Kernel of every channel's GP.
-    #[arg(long, value_enum, default_value_t = LearnKernel::Se)]
+    #[arg(long, value_enum, default_value_t = LearnKernel::Matern52)]
     kernel: LearnKernel,
     /// Where to write the skill (JSON).
     #[arg(short = 'o', long = "out")]

@@ -36,29 +36,37 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let katana = Robot::katana();
     let params = SynthParams::katana(Task::GraspAndEmpty);
     let demos = generate(&katana, &params, 4, 7)?;
+    let se = LearnConfig {
+        kernel: KernelChoice::SquaredExponential,
+        ..LearnConfig::default()
+    };
     let configs = [
-        ("hetero SE (default)", LearnConfig::default()),
+        ("default (hetero Matern-5/2)", LearnConfig::default()),
         (
-            "hetero SE, restarts 0",
+            "hetero Matern-5/2, restarts 3",
             LearnConfig {
-                restarts: Some(0),
+                restarts: None,
                 ..LearnConfig::default()
             },
         ),
-        ("homo SE", LearnConfig::homoscedastic()),
         (
-            "homo Matern-5/2 (state-space)",
+            "hetero SE, restarts 3 (old default)",
             LearnConfig {
-                kernel: KernelChoice::Matern52,
+                restarts: None,
+                ..se.clone()
+            },
+        ),
+        ("hetero SE, restarts 0", se),
+        (
+            "homo SE",
+            LearnConfig {
+                kernel: KernelChoice::SquaredExponential,
                 ..LearnConfig::homoscedastic()
             },
         ),
         (
-            "hetero Matern-5/2",
-            LearnConfig {
-                kernel: KernelChoice::Matern52,
-                ..LearnConfig::default()
-            },
+            "homo Matern-5/2 (state-space)",
+            LearnConfig::homoscedastic(),
         ),
     ];
     println!("Katana, 4 x 100, {RUNS} runs each (medians):");
@@ -165,12 +173,17 @@ fn lasa(path: &str) -> Result<(), Box<dyn std::error::Error>> {
     for (name, config) in [
         (
             "homo Matern-5/2 (state-space)",
+            LearnConfig::homoscedastic(),
+        ),
+        ("default (hetero Matern-5/2)", LearnConfig::default()),
+        (
+            "hetero SE, restarts 3 (old default)",
             LearnConfig {
-                kernel: KernelChoice::Matern52,
-                ..LearnConfig::homoscedastic()
+                kernel: KernelChoice::SquaredExponential,
+                restarts: None,
+                ..LearnConfig::default()
             },
         ),
-        ("hetero SE (default)", LearnConfig::default()),
     ] {
         let mut v = Vec::new();
         for _ in 0..RUNS {

@@ -511,3 +511,39 @@ fn every_regressor_and_kernel_learns_and_dtw_warps_are_reported() {
         })
     ));
 }
+
+/// The default learns without hyperparameter restarts (`defaults::SKILL_RESTARTS`) because on
+/// the project's demonstrations they find nothing better: on the Katana set, 3 restarts of
+/// every channel's homoscedastic start end at the same likelihood (to 0.01 nats) and the same
+/// learned variance (to 1 %) as none. If this fails, the restarts matter again and the default
+/// must be re-measured (`defaults_quality` example).
+#[test]
+fn restarts_find_nothing_the_default_start_misses() {
+    let l = katana();
+    let set: Vec<Demonstration> = l.demos.iter().map(|g| g.demonstration.clone()).collect();
+    let with = LearnConfig {
+        restarts: Some(3),
+        ..LearnConfig::default()
+    };
+    assert_eq!(LearnConfig::default().restarts, Some(0));
+    let (_, report) = Skill::learn(&set, Some(&l.robot), &with).unwrap();
+    for (a, b) in l.report.fits.iter().zip(&report.fits) {
+        assert!(
+            (a.lml - b.lml).abs() < 0.01,
+            "{}/{}: {} without restarts, {} with 3",
+            a.frame,
+            a.channel,
+            a.lml,
+            b.lml
+        );
+    }
+    for (a, b) in l.report.variance.iter().zip(&report.variance) {
+        for (va, vb) in a.total_var.iter().zip(&b.total_var) {
+            assert!(
+                (va - vb).abs() <= 0.01 * va.max(*vb),
+                "{}: {va} vs {vb}",
+                a.frame
+            );
+        }
+    }
+}
