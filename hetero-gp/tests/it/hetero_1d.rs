@@ -139,3 +139,46 @@ fn matern52_state_space_model_beats_the_reference_too() {
     assert!(noise_rmse < REFERENCE_NOISE_SD_RMSE, "{noise_rmse}");
     assert!(nlpd_h < REFERENCE_NLPD && nlpd_h < homoscedastic_nlpd());
 }
+
+/// Warm starts (the default: each iteration's mean GP G3 starts from the previous iterate's
+/// kernel) reach the optimum that cold starts from G1's data-scaled start reach, for the squared
+/// exponential and Matérn-5/2 alike, in fewer likelihood evaluations: the loop's speed-up
+/// does not change the model.
+#[test]
+fn warm_started_mean_gp_reaches_the_cold_starts_optimum() {
+    fn both<B: LengthScaleKernel>(name: &str) {
+        let (x, y) = hetero_train();
+        let x = column(&x);
+        let warm: HeteroGp<B> = HeteroParams::default().fit(x.as_ref(), &y).unwrap();
+        let cold: HeteroGp<B> = HeteroParams::default()
+            .warm_start(false)
+            .fit(x.as_ref(), &y)
+            .unwrap();
+        let evals = |m: &HeteroGp<B>| {
+            m.mean_gp()
+                .report()
+                .optimization
+                .as_ref()
+                .map_or(0, |o| o.total_evaluations())
+        };
+        let (rw, _) = quality(&warm);
+        let (rc, _) = quality(&cold);
+        eprintln!(
+            "{name}: LML warm {:.4} cold {:.4}; noise-sd RMSE warm {rw:.5} cold {rc:.5}; G3 evaluations (kept iteration) warm {} cold {}",
+            warm.log_marginal_likelihood(),
+            cold.log_marginal_likelihood(),
+            evals(&warm),
+            evals(&cold)
+        );
+        assert!(
+            (warm.log_marginal_likelihood() - cold.log_marginal_likelihood()).abs() < 0.05,
+            "{name}: LML warm {} cold {}",
+            warm.log_marginal_likelihood(),
+            cold.log_marginal_likelihood()
+        );
+        assert!((rw / rc - 1.0).abs() < 0.01, "{name}: {rw} vs {rc}");
+        assert!(evals(&warm) <= evals(&cold), "{name}");
+    }
+    both::<splice_gp::SquaredExponential>("squared exponential");
+    both::<Matern52>("matern52");
+}
