@@ -71,8 +71,9 @@ pub struct LearnConfig {
     /// 1.48 → 1.49, 1.28 → 1.12 mm on Angle, Multi_Models_1, Sshape) but the protocol's RMSE
     /// against the held-out demonstration rises on two of three shapes (median 4.04 → 4.66,
     /// 3.84 → 2.87, 3.09 → 4.65 mm; p90 6.38 → 8.41, 6.19 → 5.65, 5.00 → 7.34), since the
-    /// reproduction then follows the reference's timing, not the mean timing. It adds about
-    /// 13 ms to the Katana learn (`lfd/learn/katana_4x100/default_dtw` against `default`).
+    /// reproduction then follows the reference's timing, not the mean timing. It roughly
+    /// doubles the default's Katana learn (`lfd/learn/katana_4x100/default_dtw` against
+    /// `default`: 28.8 against 15.3 ms, 65 against 33 ms under heavier load).
     pub alignment: Alignment,
     /// The regression model.
     pub regression: Regression,
