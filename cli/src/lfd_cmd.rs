@@ -408,8 +408,12 @@ pub(crate) fn run_reproduce(args: &ReproduceArgs) -> Result<()> {
                 &policy,
                 robot.as_ref().map(|r| r.name.as_str()),
             );
-            crate::report::write(dir, &policies, &fused, &scene_plot)
-                .with_context(|| format!("the report in {}", dir.display()))?
+            let mut written = crate::report::write(dir, &policies, &fused, &scene_plot)
+                .with_context(|| format!("the report in {}", dir.display()))?;
+            if let Some(robot) = &robot {
+                written.push(write_replay(dir, robot, &scene, &policy, args)?);
+            }
+            written
         }
         None => Vec::new(),
     };
@@ -474,6 +478,45 @@ pub(crate) fn run_reproduce(args: &ReproduceArgs) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// `DIR/replay.html` of a GP-only reproduction: one motion, every step `gp`.
+fn write_replay(
+    dir: &std::path::Path,
+    robot: &Robot,
+    scene: &Scene,
+    policy: &Policy,
+    args: &ReproduceArgs,
+) -> Result<PathBuf> {
+    use crate::report::SegmentKind;
+    use crate::report::replay::{ModeTrajectory, ReplayInput};
+    let gp = ModeTrajectory {
+        label: "GP only".to_owned(),
+        times: policy.steps.iter().map(|s| s.time).collect(),
+        q: policy.steps.iter().map(|s| s.mean.clone()).collect(),
+        kinds: vec![SegmentKind::Gp; policy.steps.len()],
+    };
+    let input = ReplayInput {
+        robot,
+        scene,
+        title: format!(
+            "{} in {} on {}: GP-only reproduction",
+            file_name(&args.skill),
+            file_name(&args.scene),
+            robot.name
+        ),
+        modes: vec![gp],
+    };
+    crate::report::replay::write(dir, &input)
+        .with_context(|| format!("the replay in {}", dir.display()))
+}
+
+/// The last component of a path, for titles.
+fn file_name(p: &std::path::Path) -> String {
+    p.file_name().map_or_else(
+        || p.display().to_string(),
+        |n| n.to_string_lossy().into_owned(),
+    )
 }
 
 /// The trajectory CSV: `t`, the channels, `var_<channel>` for each, `source` (`gp`).

@@ -10,6 +10,7 @@
 pub(crate) mod geometry;
 pub(crate) mod policies;
 pub(crate) mod policy;
+pub(crate) mod replay;
 pub(crate) mod scene;
 pub(crate) mod style;
 

@@ -6,4 +6,5 @@ mod gp;
 mod hetero;
 mod lfd;
 mod plan;
+mod replay;
 mod report;

@@ -109,7 +109,9 @@ fn katana_report_draws_frames_joints_and_obstacles() {
     ]);
     assert!(ok, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
-    assert_eq!(v["report"].as_array().unwrap().len(), 3, "{v}");
+    // The three pictures and, with a robot, the replay (cli/tests/it/replay.rs opens it).
+    assert_eq!(v["report"].as_array().unwrap().len(), 4, "{v}");
+    assert!(report.join("replay.html").is_file());
     assert!(traj.is_file());
 
     // Fig. 2: a panel per frame and coordinate, each with a total and a latent band.
