@@ -495,6 +495,7 @@ fn write_replay(
         times: policy.steps.iter().map(|s| s.time).collect(),
         q: policy.steps.iter().map(|s| s.mean.clone()).collect(),
         kinds: vec![SegmentKind::Gp; policy.steps.len()],
+        carried: None,
     };
     let input = ReplayInput {
         robot,
@@ -506,6 +507,7 @@ fn write_replay(
             robot.name
         ),
         modes: vec![gp],
+        extra_obstacles: Vec::new(),
     };
     crate::report::replay::write(dir, &input)
         .with_context(|| format!("the replay in {}", dir.display()))

@@ -12,6 +12,7 @@ pub(crate) mod payload;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
+use splice_kinematics::collision::{Attachment, Obstacle};
 use splice_kinematics::{Robot, Scene};
 
 use super::SegmentKind;
@@ -36,6 +37,18 @@ pub(crate) struct ReplayInput<'a> {
     pub(crate) title: String,
     /// The motions (at least one).
     pub(crate) modes: Vec<ModeTrajectory>,
+    /// Obstacles the command checked besides the scene's and its table (e.g. scene objects that
+    /// are not frames of the skill, as the splicer models them); drawn and checked like them.
+    pub(crate) extra_obstacles: Vec<Obstacle>,
+}
+
+/// An object the tool carries from one step on (the grasped cup).
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Carried {
+    /// Its shape and its pose in the tool frame.
+    pub(crate) attachment: Attachment,
+    /// The first step it is carried at.
+    pub(crate) from_step: usize,
 }
 
 /// One motion of the robot.
@@ -49,6 +62,8 @@ pub(crate) struct ModeTrajectory {
     pub(crate) q: Vec<Vec<f64>>,
     /// What each step is (kept, planned, GP only, …).
     pub(crate) kinds: Vec<SegmentKind>,
+    /// The object carried, if any: drawn on the tool and checked with the arm from its step.
+    pub(crate) carried: Option<Carried>,
 }
 
 /// The page's HTML with the payload of `input` inlined.
@@ -106,6 +121,7 @@ mod tests {
             times: (0..n).map(|i| i as f64 * 0.1).collect(),
             q,
             kinds: vec![kind; n],
+            carried: None,
         }
     }
 
@@ -127,6 +143,7 @@ mod tests {
             scene: &scene,
             title: "a </script> in a name".into(),
             modes: vec![turning(12, SegmentKind::Gp), hybrid],
+            extra_obstacles: Vec::new(),
         };
         let built = payload::build(&input).unwrap();
         let html = render(&input).unwrap();
@@ -176,6 +193,7 @@ mod tests {
             scene: &scene,
             title: String::new(),
             modes: vec![turning(20, SegmentKind::Gp)],
+            extra_obstacles: Vec::new(),
         };
         let p = payload::build(&input).unwrap();
         let contacts = &p.modes[0].contacts;
@@ -206,6 +224,7 @@ mod tests {
                 scene: &scene,
                 title: String::new(),
                 modes: vec![mode],
+                extra_obstacles: Vec::new(),
             };
             let e = format!("{:#}", render(&input).unwrap_err());
             assert!(e.contains(needle), "{e}");
@@ -215,7 +234,75 @@ mod tests {
             scene: &scene,
             title: String::new(),
             modes: vec![],
+            extra_obstacles: Vec::new(),
         };
         assert!(render(&none).is_err());
+    }
+
+    #[test]
+    fn carried_object_and_extra_obstacles_are_drawn_and_checked() {
+        use nalgebra::Isometry3;
+        use splice_kinematics::Primitive;
+        let robot = Robot::katana();
+        // No wall; a post the command adds, off to the side where the arm ends.
+        let mut scene = scene();
+        scene.obstacles.clear();
+        let tool = robot.chain.forward(&[1.5, 0.0, 0.0, 0.0, 0.0]).unwrap();
+        let t = tool.translation.vector;
+        let post = Obstacle::new(
+            "post",
+            Primitive::Cylinder {
+                radius: 0.03,
+                half_length: 0.05,
+            },
+            Isometry3::translation(t.x, t.y, t.z - 0.16),
+        );
+        // A cup hanging 0.12 m below the tool from step 10 on: only the cup reaches the post.
+        let cup = Attachment {
+            name: "cup".into(),
+            shape: Primitive::Cylinder {
+                radius: 0.03,
+                half_length: 0.04,
+            },
+            pose: tool.inverse() * Isometry3::translation(t.x, t.y, t.z - 0.12),
+        };
+        let mut mode = turning(20, SegmentKind::Kept);
+        mode.carried = Some(Carried {
+            attachment: cup,
+            from_step: 10,
+        });
+        let mut without = mode.clone();
+        without.label = "no cup".into();
+        without.carried = None;
+        let input = ReplayInput {
+            robot: &robot,
+            scene: &scene,
+            title: String::new(),
+            modes: vec![mode, without],
+            extra_obstacles: vec![post],
+        };
+        let p = read(&render(&input).unwrap());
+        let names: Vec<_> = p.scene.obstacles.iter().map(|o| o.name.as_str()).collect();
+        assert_eq!(names, ["table", "post"]);
+        let carrying = &p.modes[0];
+        assert_eq!(
+            carrying
+                .carried
+                .as_ref()
+                .map(|c| (c.name.as_str(), c.from_step)),
+            Some(("cup", 10))
+        );
+        let last = carrying
+            .contacts
+            .last()
+            .expect("the carried cup reaches the post");
+        assert_eq!(
+            (last.step, last.link.as_str(), last.obstacle.as_str()),
+            (19, "cup", "post")
+        );
+        assert!(last.carried);
+        assert!(carrying.contacts.iter().all(|c| c.carried && c.step >= 10));
+        assert!(p.modes[1].contacts.is_empty(), "{:?}", p.modes[1].contacts);
+        assert!(p.modes[1].carried.is_none());
     }
 }

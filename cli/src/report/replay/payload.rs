@@ -11,7 +11,7 @@
 use anyhow::{Context, Result, bail};
 use nalgebra::Isometry3;
 use serde::{Deserialize, Serialize};
-use splice_kinematics::collision::{ArmCollision, Contact, Part};
+use splice_kinematics::collision::{ArmCollision, Contact, Obstacle, Part};
 use splice_kinematics::scene::Shape;
 use splice_kinematics::{Kinematics, Pose, Primitive, Robot};
 
@@ -89,7 +89,8 @@ pub(crate) struct BodyShape {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct SceneGeometry {
-    /// The obstacles, then the table (named `table`) if there is one: the checker's list, so a
+    /// The checker's list: the scene's obstacles, the table (named `table`) if there is one,
+    /// then any the command adds (e.g. scene objects that are not frames of the skill), so a
     /// contact's obstacle is found here by name.
     pub(crate) obstacles: Vec<ObstacleGeometry>,
     /// The objects (3-D ones only) with their frames.
@@ -139,6 +140,23 @@ pub(crate) struct ModePayload {
     pub(crate) ee: Vec<[f64; 3]>,
     /// Every step at which the checker finds a collision, with what touches what.
     pub(crate) contacts: Vec<ContactMark>,
+    /// The object carried by the tool, if any.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub(crate) carried: Option<CarriedGeometry>,
+}
+
+/// An object attached to the tool frame from one step on (checked with the arm from then).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct CarriedGeometry {
+    /// Its name (contacts name it as the touching part).
+    pub(crate) name: String,
+    /// The primitive.
+    pub(crate) shape: Shape,
+    /// Pose in the tool frame: `[x, y, z, qx, qy, qz, qw]`.
+    pub(crate) pose: [f64; 7],
+    /// The first step it is carried at.
+    pub(crate) from_step: usize,
 }
 
 /// A run of steps of one kind.
@@ -168,6 +186,9 @@ pub(crate) struct ContactMark {
     /// Whether the other part is one of the robot's own bodies.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub(crate) self_collision: bool,
+    /// Whether the touching part is the carried object (`link` is then its name).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub(crate) carried: bool,
 }
 
 /// The JSON name of a kind (the trajectory CSV's `source`).
@@ -260,12 +281,13 @@ pub(crate) fn build(input: &ReplayInput<'_>) -> Result<Payload> {
     if input.modes.is_empty() {
         bail!("a replay needs at least one motion");
     }
-    let checker =
-        ArmCollision::from_scene(robot, input.scene, &[]).context("the replay's scene")?;
-    let obstacles = input
+    let mut all: Vec<Obstacle> = input
         .scene
         .collision_obstacles()
-        .context("the replay's scene")?
+        .context("the replay's scene")?;
+    all.extend(input.extra_obstacles.iter().cloned());
+    let checker = ArmCollision::new(robot, &all, &[]).context("the replay's obstacles")?;
+    let obstacles = all
         .iter()
         .map(|o| ObstacleGeometry {
             name: o.name.clone(),
@@ -302,7 +324,7 @@ pub(crate) fn build(input: &ReplayInput<'_>) -> Result<Payload> {
     let modes = input
         .modes
         .iter()
-        .map(|m| mode_payload(robot, &checker, &bodies, m))
+        .map(|m| mode_payload(robot, &all, &checker, &bodies, m))
         .collect::<Result<Vec<_>>>()?;
     Ok(Payload {
         format: FORMAT.to_owned(),
@@ -332,6 +354,7 @@ pub(crate) fn build(input: &ReplayInput<'_>) -> Result<Payload> {
 
 fn mode_payload(
     robot: &Robot,
+    obstacles: &[Obstacle],
     checker: &ArmCollision,
     bodies: &[String],
     m: &ModeTrajectory,
@@ -349,6 +372,15 @@ fn mode_payload(
             m.kinds.len()
         );
     }
+    // With a carried object: a second checker, used from its first step on.
+    let carrying = match &m.carried {
+        None => None,
+        Some(c) => Some(
+            ArmCollision::new(robot, obstacles, std::slice::from_ref(&c.attachment)).with_context(
+                || format!("motion `{}`: the carried `{}`", m.label, c.attachment.name),
+            )?,
+        ),
+    };
     let dof = robot.chain.dof();
     let mut frames = vec![Isometry3::identity(); dof + 1];
     let mut poses = Vec::with_capacity(n);
@@ -374,19 +406,24 @@ fn mode_payload(
                 .cloned()
                 .unwrap_or_else(|| format!("body {b}"))
         };
+        let checker = match (&carrying, &m.carried) {
+            (Some(c), Some(from)) if step >= from.from_step => c,
+            _ => checker,
+        };
         match checker.first_collision(q).with_context(at)? {
             None => {}
             Some(Contact::Obstacle { part, obstacle }) => {
-                let body = match part {
-                    Part::Link(b) => b,
-                    Part::Attached(_) => dof + 1,
+                let (body, link, carried) = match part {
+                    Part::Link(b) => (b, name(b), false),
+                    Part::Attached(_) => (dof + 1, checker.part_name(part).to_owned(), true),
                 };
                 contacts.push(ContactMark {
                     step,
-                    link: name(body),
+                    link,
                     body,
                     obstacle: checker.obstacle_name(obstacle).to_owned(),
                     self_collision: false,
+                    carried,
                 });
             }
             Some(Contact::SelfCollision { a, b }) => contacts.push(ContactMark {
@@ -395,6 +432,7 @@ fn mode_payload(
                 body: a,
                 obstacle: name(b),
                 self_collision: true,
+                carried: false,
             }),
         }
     }
@@ -418,6 +456,12 @@ fn mode_payload(
         poses,
         ee,
         contacts,
+        carried: m.carried.as_ref().map(|c| CarriedGeometry {
+            name: c.attachment.name.clone(),
+            shape: rounded_shape(shape_of(&c.attachment.shape)),
+            pose: pose7(&c.attachment.pose),
+            from_step: c.from_step,
+        }),
     })
 }
 
