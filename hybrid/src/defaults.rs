@@ -17,3 +17,36 @@ pub const BASIS_SEED_MAX_COSINE: f64 = 0.9;
 /// the subspace. Configurations that came from the subspace carry only rounding error (about
 /// 1e-15 per joint); 1e-9 accepts those and refuses anything a person would call off it.
 pub const ON_SUBSPACE_TOLERANCE: f64 = 1e-9;
+
+/// Upright constraint: Gauss–Newton steps before a projection gives up and the state is
+/// rejected. Near the manifold the iteration converges quadratically (two or three steps);
+/// a state that needs 50 is far off it, and the planner does better sampling another. Same as
+/// `rrt`'s Newton projection.
+pub const PROJECTION_MAX_ITERATIONS: usize = 50;
+
+/// Upright constraint: damping λ of the step `Jᵀ(JJᵀ + λI)⁻¹ f`. Only guards the 2 × 2 solve
+/// at a singular configuration (the tool axis parallel to a joint axis); small enough not to
+/// slow convergence anywhere else. Same as `rrt`'s Newton projection.
+pub const PROJECTION_DAMPING: f64 = 1e-10;
+
+// ---- Classification (`classify`) --------------------------------------------------------
+
+/// A step is kept when the fused end-effector position's standard deviation is below this in
+/// every coordinate (m). Grasps and releases must land within about a centimetre (the issue's
+/// 1 cm), and the demonstrations' spread there is 0.1–0.5 mm; in free transfers it is 1–3 cm
+/// (measured by the `classify_signal` example). 2 mm sits a decade from both.
+pub const KEPT_STD_DEV: f64 = 0.002;
+
+/// A kept run continues while every channel's variance stays below this multiple of the
+/// threshold (2× in standard deviation): the variance wobbles at a run's edge, and without the
+/// margin one step above the line would split a grasp into two kept runs.
+pub const KEPT_HYSTERESIS: f64 = 4.0;
+
+/// Kept runs shorter than this many steps are cut: at T = 100 three steps are 3 % of the task,
+/// shorter than any phase a demonstration holds on purpose (a grasp dwell is ~15 %).
+pub const MIN_KEPT_STEPS: usize = 3;
+
+/// Cut runs shorter than this many steps are kept: a re-plan over one or two steps has no room
+/// to go around anything, and a brief bump of the variance inside a held phase is not a new
+/// phase.
+pub const MIN_CUT_STEPS: usize = 3;

@@ -24,6 +24,26 @@ pub enum HybridError {
         /// The length it had.
         got: usize,
     },
+    /// A parameter is out of its range.
+    #[error("parameter `{name}` = {value} is invalid: {reason}")]
+    InvalidParameter {
+        /// Which parameter.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+        /// Why.
+        reason: &'static str,
+    },
+    /// The policy cannot be classified (no steps, mismatched channels, a bad variance).
+    #[error("classifying step {step}, channel {channel}: {reason}")]
+    Classify {
+        /// The step.
+        step: usize,
+        /// The channel.
+        channel: usize,
+        /// What is wrong.
+        reason: String,
+    },
     /// A planning problem file is not a robot problem, or names no robot.
     #[error("problem `{name}` is not a robot problem with a `robot` section")]
     NotARobotProblem {

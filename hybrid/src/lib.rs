@@ -5,6 +5,7 @@
 )]
 
 pub mod arm;
+pub mod classify;
 pub mod defaults;
 pub mod error;
 

@@ -10,30 +10,33 @@
 //! ∂f_k/∂q_j = b_k · (ω_j × w)           (ω_j: angular column j of the geometric Jacobian)
 //! ```
 //!
-//! [`upright_constraint`] wraps it in `rrt`'s Newton projection, which the planner calls on every
-//! explored state (OpenRAVE's constraint-callback semantics); states tilted past the tolerance
-//! or turned upside down (`w · e < 0`) are rejected.
-
-use std::cell::RefCell;
+//! [`upright_constraint`] projects explored states onto `f = 0` by Gauss–Newton steps (the
+//! planner calls it on every explored state: OpenRAVE's constraint-callback semantics); states
+//! tilted past the tolerance or turned upside down (`w · e < 0`) are rejected. With two outputs
+//! the step `Jᵀ(JJᵀ + λI)⁻¹f` needs only a 2 × 2 solve in closed form, and nothing is cached
+//! between calls, so the constraint is `Sync`: the racing planner shares it between its
+//! workers (`rrt::Replanner` asks for `Sync` constraints).
 
 use nalgebra::{Matrix6xX, Vector3};
 use splice_kinematics::{Kinematics, SerialChain};
-use splice_rrt::{Constraint, EqualityFunction, NewtonProjection, ProjectionParams};
+use splice_rrt::{Constraint, EqualityFunction};
 
-use crate::defaults::{BASIS_SEED_MAX_COSINE, PROJECTION_TOLERANCE_FRACTION};
+use crate::defaults::{
+    BASIS_SEED_MAX_COSINE, PROJECTION_DAMPING, PROJECTION_MAX_ITERATIONS,
+    PROJECTION_TOLERANCE_FRACTION,
+};
 use crate::error::{HybridError, Result};
 
 /// The tilt function `f(q)` of the module docs, for one chain and one reference orientation.
 ///
-/// Holds a Jacobian scratch buffer in a `RefCell` (allocated once), so it is not `Sync`: one per
-/// planner thread, like `rrt`'s projection.
+/// Holds no scratch state (each Jacobian is computed into a fresh 6 × n matrix, a few hundred
+/// bytes), so one instance serves every planner thread.
 #[derive(Debug, Clone)]
 pub struct TiltFunction {
     chain: SerialChain,
     axis_in_tool: Vector3<f64>,
     up: Vector3<f64>,
     basis: [Vector3<f64>; 2],
-    jacobian: RefCell<Matrix6xX<f64>>,
 }
 
 impl TiltFunction {
@@ -62,7 +65,6 @@ impl TiltFunction {
         let b1 = up.cross(&seed).normalize();
         let b2 = up.cross(&b1);
         Ok(Self {
-            jacobian: RefCell::new(Matrix6xX::zeros(chain.dof())),
             chain: chain.clone(),
             axis_in_tool,
             up,
@@ -103,10 +105,7 @@ impl EqualityFunction for TiltFunction {
 
     fn jacobian(&self, q: &[f64], out: &mut [f64]) {
         let d = self.chain.dof();
-        let Ok(mut jac) = self.jacobian.try_borrow_mut() else {
-            out.fill(f64::NAN);
-            return;
-        };
+        let mut jac = Matrix6xX::zeros(d);
         let Ok(pose) = self.chain.jacobian_into(q, &mut jac) else {
             out.fill(f64::NAN);
             return;
@@ -122,9 +121,13 @@ impl EqualityFunction for TiltFunction {
 }
 
 /// The upright constraint: projection onto `f = 0`, rejecting upside-down states.
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 pub struct Upright {
-    projection: NewtonProjection<TiltFunction>,
+    function: TiltFunction,
+    /// Projection stops when ‖f‖ is below this.
+    tolerance: f64,
+    /// [`Constraint::is_satisfied`] accepts ‖f‖ up to this (states between projected ones).
+    edge_tolerance: f64,
 }
 
 /// Keeps the tool's pitch and roll at those of `q_ref` (yaw about world `up` free) to within
@@ -152,37 +155,92 @@ pub fn upright_constraint(
     up: [f64; 3],
     tolerance: f64,
 ) -> Result<Upright> {
-    let f = TiltFunction::new(chain, q_ref, up)?;
-    let dof = chain.dof();
+    let function = TiltFunction::new(chain, q_ref, up)?;
+    if !(tolerance.is_finite() && tolerance > 0.0) {
+        return Err(splice_rrt::PlanError::InvalidParameter {
+            name: "tolerance",
+            value: tolerance,
+            reason: "the tilt tolerance must be finite and > 0",
+        }
+        .into());
+    }
     // ‖f‖ = sin(tilt); a tilt tolerance in radians maps to the same bound to first order.
-    let params = ProjectionParams {
+    Ok(Upright {
+        function,
         tolerance: tolerance * PROJECTION_TOLERANCE_FRACTION,
         edge_tolerance: tolerance,
-        ..Default::default()
-    };
-    Ok(Upright {
-        projection: NewtonProjection::new(f, dof, params)?,
     })
 }
 
 impl Upright {
     /// The tilt function.
     pub fn function(&self) -> &TiltFunction {
-        self.projection.function()
+        &self.function
+    }
+
+    /// The tilt tolerance (rad) edges and [`Constraint::is_satisfied`] accept.
+    pub fn edge_tolerance(&self) -> f64 {
+        self.edge_tolerance
     }
 
     fn upside_up(&self, q: &[f64]) -> bool {
-        let f = self.projection.function();
+        let f = &self.function;
         f.axis_direction(q).is_some_and(|w| w.dot(&f.up) > 0.0)
+    }
+
+    fn residual(&self, q: &[f64]) -> Option<[f64; 2]> {
+        let mut f = [0.0; 2];
+        self.function.value(q, &mut f);
+        f.iter().all(|x| x.is_finite()).then_some(f)
+    }
+
+    /// Damped Gauss–Newton projection onto `f = 0`: `q ← q − Jᵀ(JJᵀ + λI)⁻¹ f` with the 2 × 2
+    /// system solved in closed form. `false` when it does not converge.
+    fn project(&self, q: &mut [f64]) -> bool {
+        let d = self.function.chain.dof();
+        if q.len() != d {
+            return false;
+        }
+        let mut jac = vec![0.0; 2 * d];
+        for _ in 0..=PROJECTION_MAX_ITERATIONS {
+            let Some(f) = self.residual(q) else {
+                return false;
+            };
+            if f[0].hypot(f[1]) <= self.tolerance {
+                return true;
+            }
+            self.function.jacobian(q, &mut jac);
+            let (j0, j1) = jac.split_at(d);
+            let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+            let (a, b, c) = (
+                dot(j0, j0) + PROJECTION_DAMPING,
+                dot(j0, j1),
+                dot(j1, j1) + PROJECTION_DAMPING,
+            );
+            let det = a * c - b * b;
+            if !(det.is_finite() && det > 0.0) {
+                return false;
+            }
+            let y0 = (c * f[0] - b * f[1]) / det;
+            let y1 = (a * f[1] - b * f[0]) / det;
+            for (k, qk) in q.iter_mut().enumerate() {
+                *qk -= j0[k] * y0 + j1[k] * y1;
+            }
+        }
+        false
     }
 }
 
 impl Constraint for Upright {
-    fn apply(&self, from: &[f64], q: &mut [f64]) -> bool {
-        self.projection.apply(from, q) && self.upside_up(q)
+    fn apply(&self, _from: &[f64], q: &mut [f64]) -> bool {
+        self.project(q) && self.upside_up(q)
     }
 
     fn is_satisfied(&self, q: &[f64]) -> bool {
-        self.projection.is_satisfied(q) && self.upside_up(q)
+        q.len() == self.function.chain.dof()
+            && self
+                .residual(q)
+                .is_some_and(|f| f[0].hypot(f[1]) <= self.edge_tolerance)
+            && self.upside_up(q)
     }
 }
