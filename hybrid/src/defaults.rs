@@ -50,3 +50,50 @@ pub const MIN_KEPT_STEPS: usize = 3;
 /// to go around anything, and a brief bump of the variance inside a held phase is not a new
 /// phase.
 pub const MIN_CUT_STEPS: usize = 3;
+
+// ---- Splicing (`splice`) ----------------------------------------------------------------
+
+/// The default cup's radius (m): an 8 cm mug. Scene objects have no shape in the scene format,
+/// so a carried object, and a scene object the skill does not know, get this one.
+pub const CUP_RADIUS: f64 = 0.04;
+
+/// The default cup's half height (m): 11 cm modelled, from [`CUP_BASE_CLEARANCE`] above the
+/// object's position (its base, as the synthetic demonstrator places objects) to 12 cm above it.
+pub const CUP_HALF_HEIGHT: f64 = 0.055;
+
+/// The default cup's lowest centimetre is not modelled (m), so a cup standing on the table does
+/// not count as touching it at the grasp, before it is lifted.
+pub const CUP_BASE_CLEARANCE: f64 = 0.01;
+
+/// Largest joint-space step between two checked states of a planned motion (rad): at most 1 cm
+/// of travel at 1 m from a joint axis, finer than any link or obstacle is thick.
+pub const PLAN_MAX_STEP: f64 = 0.01;
+
+/// RRT-Connect iterations per cut before the cut is reported infeasible. The arms' cuts are
+/// solved in tens to hundreds of iterations; a fixed count (not a time limit) keeps a seed's
+/// result the same on every machine.
+pub const PLAN_ITERATIONS: u64 = 20_000;
+
+/// Planning attempts per cut (a new seed each) when a planned path cannot be re-timed without
+/// a chord between two steps touching an obstacle or leaving the constraint.
+pub const PLAN_ATTEMPTS: usize = 3;
+
+/// The tool's pitch and roll count as held by the demonstrations where the tilt's standard
+/// deviation (propagated from the fused joint covariance) is below this (rad, about 6°). The
+/// synthetic demonstrations hold the cup upright; at the end of the grasp the propagated spread
+/// is 0.01–0.04 rad on the Katana and 0.06–0.09 rad on the Panda, whose independent per-joint
+/// GPs overstate it (they do not know that its seven joints vary together).
+pub const TILT_HELD_STD_DEV: f64 = 0.1;
+
+/// The tilt tolerance (rad, about 3°) a constrained cut keeps about the tilt at the end of the
+/// preceding kept segment: a cup of water carried within 3° does not spill.
+pub const TILT_TOLERANCE: f64 = 0.05;
+
+/// A cut's end configuration may be tilted from the reference (the GP's own error); the
+/// tolerance is widened to this multiple of that tilt when it is larger than
+/// [`TILT_TOLERANCE`], and reported as relaxed.
+pub const TILT_END_MARGIN: f64 = 1.5;
+
+/// The widest tilt tolerance handed to the planner (rad, about 11°): a cut that ends tilted
+/// further from the reference turns the tool on purpose, so no constraint is handed over.
+pub const TILT_MAX_TOLERANCE: f64 = 0.2;

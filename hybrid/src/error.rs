@@ -44,6 +44,12 @@ pub enum HybridError {
         /// What is wrong.
         reason: String,
     },
+    /// A scenario cannot be built as asked.
+    #[error("scenario: {reason}")]
+    Scenario {
+        /// Why.
+        reason: String,
+    },
     /// A planning problem file is not a robot problem, or names no robot.
     #[error("problem `{name}` is not a robot problem with a `robot` section")]
     NotARobotProblem {

@@ -8,5 +8,8 @@ pub mod arm;
 pub mod classify;
 pub mod defaults;
 pub mod error;
+pub mod scenario;
+pub mod splice;
 
 pub use error::{HybridError, Result};
+pub use splice::{Replan, Reproduction, SpliceParams, Splicer};
