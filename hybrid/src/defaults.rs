@@ -74,6 +74,11 @@ pub const PLAN_MAX_STEP: f64 = 0.01;
 /// result the same on every machine.
 pub const PLAN_ITERATIONS: u64 = 20_000;
 
+/// A re-timed planned path is verified at this many times finer than [`PLAN_MAX_STEP`] before
+/// it is returned (the acceptance re-checks at 10× finer): a discrete check can miss a
+/// graze between two checked states, and the planner's own checks are at the coarse step.
+pub const VERIFY_REFINEMENT: f64 = 10.0;
+
 /// Planning attempts per cut (a new seed each) when a planned path cannot be re-timed without
 /// a chord between two steps touching an obstacle or leaving the constraint.
 pub const PLAN_ATTEMPTS: usize = 3;

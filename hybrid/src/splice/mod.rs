@@ -718,7 +718,15 @@ impl<P: Replanner> Splicer<P> {
             .simplify(problem, &mut path);
             let started = Instant::now();
             let timed = retime::retime(&path, times);
-            let ok = timed.check(problem).is_ok();
+            // The discrete checks may miss a graze between two checked states; the returned
+            // motion is verified again at a finer resolution.
+            let ok = timed.check(problem).is_ok()
+                && timed
+                    .check_at_resolution(
+                        problem,
+                        self.params.max_step / defaults::VERIFY_REFINEMENT,
+                    )
+                    .is_ok();
             retime_time += started.elapsed();
             if ok {
                 let length = path

@@ -1,6 +1,7 @@
 //! Integration tests of `splice-hybrid`.
 
 mod robot_problem;
+mod splice;
 mod subspace;
 mod upright;
 mod vamp_labels;
