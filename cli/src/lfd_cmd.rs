@@ -298,7 +298,7 @@ pub(crate) enum SpaceChoice {
 pub(crate) enum Mode {
     /// The GP policy alone.
     Gp,
-    /// GP segments spliced with planned ones (not yet available).
+    /// GP segments spliced with planned ones (`splice_hybrid::Splicer`).
     Hybrid,
 }
 
@@ -326,9 +326,15 @@ pub(crate) struct ReproduceArgs {
     /// Which estimates are fused.
     #[arg(long, value_enum, default_value_t = SpaceChoice::Both)]
     space: SpaceChoice,
-    /// gp: the GP policy; hybrid arrives with the hybrid splicer.
+    /// gp: the GP policy; hybrid: kept GP segments spliced with re-planned ones.
     #[arg(long, value_enum, default_value_t = Mode::Gp)]
     mode: Mode,
+    /// --mode hybrid: re-plan every cut segment, or only those whose GP path collides.
+    #[arg(long, value_enum, default_value_t = crate::hybrid_cmd::ReplanChoice::All)]
+    replan: crate::hybrid_cmd::ReplanChoice,
+    /// --mode hybrid: the planner's seed (same seed, same trajectory).
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
     /// Where to write the trajectory CSV: `t`, the channels, `var_<channel>`, `source`.
     #[arg(short = 'o', long = "out")]
     out: PathBuf,
@@ -339,9 +345,6 @@ pub(crate) struct ReproduceArgs {
 
 /// Runs `splice reproduce`.
 pub(crate) fn run_reproduce(args: &ReproduceArgs) -> Result<()> {
-    if args.mode == Mode::Hybrid {
-        bail!("--mode hybrid arrives with the hybrid splicer (not in this version); use --mode gp");
-    }
     let skill = Skill::from_json_str(&read_json_text(&args.skill)?)
         .with_context(|| format!("skill {}", args.skill.display()))?;
     let scene = Scene::from_json_str(&read_json_text(&args.scene)?)
@@ -394,6 +397,16 @@ pub(crate) fn run_reproduce(args: &ReproduceArgs) -> Result<()> {
                 args.scene.display()
             )
         })?;
+    if args.mode == Mode::Hybrid {
+        let run = crate::hybrid_cmd::HybridRun {
+            out: &args.out,
+            json: args.json,
+            seed: args.seed,
+            replan: args.replan,
+            skill_path: &args.skill,
+        };
+        return crate::hybrid_cmd::run(&run, &skill, &policy, robot.as_ref(), &scene);
+    }
     write_trajectory(args, &skill, &policy)?;
     let end = policy
         .steps

@@ -5,6 +5,7 @@ use clap::{Parser, Subcommand};
 mod fk_cmd;
 mod gp_cmd;
 mod hetero_cmd;
+mod hybrid_cmd;
 mod io;
 mod lfd_cmd;
 mod plan_cmd;

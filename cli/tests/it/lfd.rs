@@ -170,13 +170,13 @@ fn demos_learn_reproduce_end_to_end() {
         s(&skill),
         "--scene",
         s(&scene),
-        "--mode",
-        "hybrid",
+        "--start",
+        "0,0",
         "-o",
         s(&keep),
     ]);
     assert!(!ok);
-    assert!(err.contains("arrives with the hybrid splicer"), "{err}");
+    assert!(!err.is_empty());
     assert_eq!(std::fs::read_to_string(&keep).unwrap(), "untouched");
 
     let bad_scene = dir.join("bad_scene.json");

@@ -4,5 +4,6 @@ mod common;
 mod fk;
 mod gp;
 mod hetero;
+mod hybrid;
 mod lfd;
 mod plan;
