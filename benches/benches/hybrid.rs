@@ -4,6 +4,12 @@
 //! `robot_plan/panda_sphere_cage` cycles through seeds 0..100, one solve per iteration, so the
 //! figure is a mean over consecutive seeds; VAMP's reported median on this scene is the far
 //! anchor (`shared/peers/README.md`).
+//!
+//! `hybrid/<robot>/…`: the hybrid reproduction of issue 11 end to end for one scene (a
+//! grasp-and-empty skill from 4 synthetic demonstrations, reproduced where demonstration seed
+//! 1001 put the cup and the trash, a 6 cm box on the GP path in the middle of the transfer), and
+//! its split: GP reproduction, classification, splicing (planning + simplification + re-timing,
+//! the collision checks of kept segments included) and re-timing alone.
 
 #![allow(missing_docs)]
 
@@ -13,7 +19,15 @@ use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use splice_hybrid::arm::{robot_problem, upright_constraint};
-use splice_kinematics::Robot;
+use splice_hybrid::classify::{SegmentClassifier, SegmentKind};
+use splice_hybrid::scenario::obstacle_on_path;
+use splice_hybrid::splice::{Outcome, retime::retime};
+use splice_hybrid::{SpliceParams, Splicer};
+use splice_kinematics::{Kinematics, Robot};
+use splice_lfd::demo::Demonstration;
+use splice_lfd::reproduce::Space;
+use splice_lfd::skill::{LearnConfig, Skill};
+use splice_lfd::synth::{SynthParams, Task, generate_detailed};
 use splice_rrt::{
     Constraint, IterationLimit, Planner, ProblemFile, RrtConnect, RrtConnectParams, ValidityChecker,
 };
@@ -59,5 +73,72 @@ fn upright_projection(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, robot_plan, upright_projection);
+fn hybrid(c: &mut Criterion) {
+    for (robot, params) in [
+        (Robot::katana(), SynthParams::katana(Task::GraspAndEmpty)),
+        (Robot::panda(), SynthParams::panda(Task::GraspAndEmpty)),
+    ] {
+        let demos = generate_detailed(&robot, &params, 4, 7).expect("synthetic demonstrations");
+        let set: Vec<Demonstration> = demos.iter().map(|g| g.demonstration.clone()).collect();
+        let (skill, _) = Skill::learn(&set, Some(&robot), &LearnConfig::default()).expect("learns");
+        let g = generate_detailed(&robot, &params, 1, 1001)
+            .expect("scene")
+            .remove(0);
+        let scene = g.plan.scene(params.task);
+        let start = g.plan.points[0].q.clone();
+        let reproduce = || {
+            skill
+                .reproduce(Some(&robot.chain), &scene, &start, Space::Both)
+                .expect("reproduces")
+        };
+        let policy = reproduce();
+        let mut splicer = Splicer::new(
+            RrtConnect::new(RrtConnectParams::default()),
+            SpliceParams::default(),
+        )
+        .expect("valid parameters");
+        let plain = splicer.splice(&robot, &scene, &policy).expect("splices");
+        let transfer = plain
+            .segments
+            .iter()
+            .find(|s| s.kind == SegmentKind::Cut && s.steps.start > 0)
+            .expect("a transfer cut");
+        let mid = (transfer.steps.start + transfer.steps.end) / 2;
+        let boxed = obstacle_on_path(&policy, &scene, mid, 0.03).expect("box placed");
+        let r = splicer.splice(&robot, &boxed, &policy).expect("splices");
+        assert!(r.infeasible().is_none(), "the bench scene is feasible");
+        // A planned segment to re-time alone: its rows as a polyline, at its steps' times.
+        let (from, to) = r
+            .segments
+            .iter()
+            .find_map(|s| match &s.outcome {
+                Outcome::Planned(p) => Some(p.anchors),
+                _ => None,
+            })
+            .expect("something planned");
+        let rows = r.trajectory.as_ref().expect("trajectory");
+        let path = splice_rrt::Path::from_states(
+            robot.chain.dof(),
+            rows[from..=to].iter().map(|s| s.q.as_slice()),
+        );
+        let times: Vec<f64> = rows[from..=to].iter().map(|s| s.t).collect();
+        let classifier = SegmentClassifier::default();
+
+        let mut g = c.benchmark_group(format!("hybrid/{}", robot.name));
+        g.bench_function("end_to_end", |b| {
+            b.iter(|| black_box(splicer.splice(&robot, &boxed, &reproduce())))
+        });
+        g.bench_function("gp_reproduce", |b| b.iter(|| black_box(reproduce())));
+        g.bench_function("classify", |b| {
+            b.iter(|| black_box(classifier.classify(&policy, Some(&robot.chain))))
+        });
+        g.bench_function("splice", |b| {
+            b.iter(|| black_box(splicer.splice(&robot, &boxed, &policy)))
+        });
+        g.bench_function("retime", |b| b.iter(|| black_box(retime(&path, &times))));
+        g.finish();
+    }
+}
+
+criterion_group!(benches, robot_plan, upright_projection, hybrid);
 criterion_main!(benches);
