@@ -122,9 +122,13 @@ fn tilt_text(p: &Planned) -> String {
         TiltDecision::NotHeld { std_dev } => {
             format!("free orientation (demonstrations' tilt sd {std_dev:.3} rad)")
         }
-        TiltDecision::EndTilted { tilt } => {
+        TiltDecision::EndTilted { tilt, .. } => {
             format!("free orientation (the cut ends tilted {tilt:.3} rad)")
         }
+        TiltDecision::HeldUntil { held, until, .. } => format!(
+            "upright within {:.3} rad up to step {until}, then free (the cup turns)",
+            held.tolerance
+        ),
     }
 }
 

@@ -17,8 +17,10 @@
 //!   tilt's standard deviation at its last step, propagated from the fused joint covariance
 //!   through the tilt Jacobian, below [`TiltParams::held_std_dev`]), the cut is planned under
 //!   [`upright_constraint`] about the tilt there, with [`TiltParams::tolerance`] (widened, and
-//!   reported, when the cut's end is itself tilted further; not handed over when it is tilted
-//!   past [`TiltParams::max_tolerance`]).
+//!   reported, when the cut's end is itself tilted further). A cut that ends tilted past
+//!   [`TiltParams::max_tolerance`] (the demonstrations start turning the cup inside it) is
+//!   split where the GP path leaves the tolerance: held up to there, free after
+//!   ([`TiltDecision::HeldUntil`]).
 //! - **Re-plan what.** [`Replan::All`] re-plans every cut (the paper); [`Replan::Colliding`] only
 //!   cuts whose GP path collides, and keeps the others as they were.
 //! - **Infeasible is an answer.** A cut whose anchor collides, a kept segment that collides, or
@@ -189,10 +191,23 @@ pub enum TiltDecision {
         /// The tilt's standard deviation at the reference (rad).
         std_dev: f64,
     },
-    /// Held, but the cut ends tilted further than the widest tolerance (rad).
+    /// Held, but the cut ends tilted further than the widest tolerance, and no step of the GP
+    /// path splits it into a held part and a free rest.
     EndTilted {
         /// The cut end's tilt from the reference (rad).
         tilt: f64,
+        /// The tilt's standard deviation at the reference (rad).
+        std_dev: f64,
+    },
+    /// Held up to step `until`, where the GP path leaves the tolerance on its way to the cut's
+    /// tilted end; planned without the constraint from there (the motion stops at `until`).
+    HeldUntil {
+        /// The constraint of the held part.
+        held: HeldTilt,
+        /// The step that splits the cut.
+        until: usize,
+        /// The cut end's tilt from the reference (rad).
+        end_tilt: f64,
     },
 }
 
@@ -642,25 +657,65 @@ impl<P: Replanner> Splicer<P> {
             }
         }
         let tilt = self.tilt_decision(robot, policy, cl, index, from, to);
-        let times: Vec<f64> = (from..=to).map(|k| policy.steps[k].time).collect();
-        let space = limits_space(robot).map_err(|e| refused(&e))?;
-        let base = Problem::new(space, Borrowed(checker), q(from).to_vec(), q(to).to_vec())
-            .map_err(|e| refused(&e))?
-            .with_motion_validator(motion);
-        let planned = match &tilt {
+        // The pieces planned: the whole cut, or, when the cut ends tilted on purpose, the held
+        // part up to where the GP path leaves the tolerance and the free rest.
+        let (tilt, pieces) = match tilt {
             TiltDecision::Held(h) => {
-                let c = upright_constraint(
-                    &robot.chain,
-                    q(h.reference_step),
-                    self.params.tilt.up,
-                    h.tolerance,
-                )
-                .map_err(|e| refused(&e))?;
-                let p = base.with_constraint(c).map_err(|e| refused(&e))?;
-                self.plan(&p, index, &times)?
+                let piece = (from, to, Some(h.clone()));
+                (TiltDecision::Held(h), vec![piece])
             }
-            _ => self.plan(&base, index, &times)?,
+            TiltDecision::EndTilted { tilt, std_dev } => {
+                match self.split_point(robot, policy, checker, from, to, std_dev) {
+                    Some((until, held)) => (
+                        TiltDecision::HeldUntil {
+                            held: held.clone(),
+                            until,
+                            end_tilt: tilt,
+                        },
+                        vec![(from, until, Some(held)), (until, to, None)],
+                    ),
+                    None => (
+                        TiltDecision::EndTilted { tilt, std_dev },
+                        vec![(from, to, None)],
+                    ),
+                }
+            }
+            other => (other, vec![(from, to, None)]),
         };
+        let mut path: Option<Path> = None;
+        let (mut waypoints, mut length, mut attempts, mut rt) = (0, 0.0, 0, Duration::ZERO);
+        for (a, b, held) in pieces {
+            let times: Vec<f64> = (a..=b).map(|k| policy.steps[k].time).collect();
+            let space = limits_space(robot).map_err(|e| refused(&e))?;
+            let base = Problem::new(space, Borrowed(checker), q(a).to_vec(), q(b).to_vec())
+                .map_err(|e| refused(&e))?
+                .with_motion_validator(motion);
+            let piece = match held {
+                Some(h) => {
+                    let c = upright_constraint(
+                        &robot.chain,
+                        q(h.reference_step),
+                        self.params.tilt.up,
+                        h.tolerance,
+                    )
+                    .map_err(|e| refused(&e))?;
+                    let p = base.with_constraint(c).map_err(|e| refused(&e))?;
+                    self.plan(&p, index, &times)?
+                }
+                None => self.plan(&base, index, &times)?,
+            };
+            waypoints += piece.1;
+            length += piece.2;
+            attempts = attempts.max(piece.3);
+            rt += piece.4;
+            path = Some(match path {
+                None => piece.0,
+                Some(p) => p.join(&piece.0).map_err(|e| refused(&e))?,
+            });
+        }
+        let path = path.ok_or_else(|| refused(&"nothing was planned"))?;
+        let times: Vec<f64> = (from..=to).map(|k| policy.steps[k].time).collect();
+        let planned = (path, waypoints, length, attempts, rt);
         let (path, waypoints, length, attempts, rt) = planned;
         let inbound = from
             .checked_sub(1)
@@ -779,7 +834,10 @@ impl<P: Replanner> Splicer<P> {
         let end_tilt = f.tilt(&policy.steps[to].mean);
         let tolerance = p.tolerance.max(defaults::TILT_END_MARGIN * end_tilt);
         if tolerance > p.max_tolerance {
-            return TiltDecision::EndTilted { tilt: end_tilt };
+            return TiltDecision::EndTilted {
+                tilt: end_tilt,
+                std_dev,
+            };
         }
         TiltDecision::Held(HeldTilt {
             reference_step: from,
@@ -787,6 +845,50 @@ impl<P: Replanner> Splicer<P> {
             tolerance,
             relaxed: tolerance > p.tolerance,
         })
+    }
+}
+
+impl<P: Replanner> Splicer<P> {
+    /// Where a held cut whose end is tilted splits: the demonstrations start turning the tool
+    /// where the GP path's tilt from the reference (step `from`) first exceeds the widest
+    /// tolerance; the split is the latest collision-free step before that within the
+    /// tolerance (else the latest within the widest tolerance, relaxed), with at least one
+    /// step on each side.
+    #[allow(clippy::too_many_arguments)]
+    fn split_point(
+        &self,
+        robot: &Robot,
+        policy: &Policy,
+        checker: &ArmChecker,
+        from: usize,
+        to: usize,
+        std_dev: f64,
+    ) -> Option<(usize, HeldTilt)> {
+        let p = &self.params.tilt;
+        let f = TiltFunction::new(&robot.chain, &policy.steps[from].mean, p.up).ok()?;
+        let tilt_at = |k: usize| f.tilt(&policy.steps[k].mean);
+        let turn = (from + 1..=to).find(|&k| tilt_at(k) > p.max_tolerance)?;
+        let candidates = || {
+            (from + 2..turn)
+                .rev()
+                .filter(|&k| k + 2 <= to && checker.is_valid(&policy.steps[k].mean))
+        };
+        let until = candidates()
+            .find(|&k| tilt_at(k) <= p.tolerance)
+            .or_else(|| {
+                candidates().find(|&k| defaults::TILT_END_MARGIN * tilt_at(k) <= p.max_tolerance)
+            })?;
+        let tilt = f.tilt(&policy.steps[until].mean);
+        let tolerance = p.tolerance.max(defaults::TILT_END_MARGIN * tilt);
+        Some((
+            until,
+            HeldTilt {
+                reference_step: from,
+                std_dev,
+                tolerance,
+                relaxed: tolerance > p.tolerance,
+            },
+        ))
     }
 }
 

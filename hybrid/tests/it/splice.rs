@@ -218,7 +218,12 @@ fn check_laws(l: &Learned, scene: &Scene, policy: &Policy, r: &Reproduction) -> 
             )
             .map_err(|e| format!("segment {}: {e}", s.index))?;
             // The orientation constraint at every waypoint of a constrained segment.
-            if let TiltDecision::Held(h) = &p.tilt {
+            let held = match &p.tilt {
+                TiltDecision::Held(h) => Some((h, to)),
+                TiltDecision::HeldUntil { held, until, .. } => Some((held, *until)),
+                _ => None,
+            };
+            if let Some((h, to)) = held {
                 let f = splice_hybrid::arm::TiltFunction::new(
                     &l.judge.chain,
                     &q[h.reference_step],
