@@ -417,3 +417,80 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn no_path_within_the_budget_is_an_answer() {
+    let l = learned("katana");
+    let (_, scene, policy) = reproduce(l, 1001);
+    let plain = splicer(0, Replan::All)
+        .splice(&l.robot, &scene, &policy)
+        .unwrap();
+    let mut boxed = obstacle_on_path(&policy, &scene, mid_transfer(&plain), 0.03).unwrap();
+    // A second box where the straight joint-space motion between the transfer's anchors puts
+    // the tool, so that the first greedy connection fails too.
+    let (from, to) = plain
+        .segments
+        .iter()
+        .find_map(|s| match &s.outcome {
+            Outcome::Planned(p) if p.anchors.0 > 0 => Some(p.anchors),
+            _ => None,
+        })
+        .unwrap();
+    let mid: Vec<f64> = policy.steps[from]
+        .mean
+        .iter()
+        .zip(&policy.steps[to].mean)
+        .map(|(a, b)| 0.5 * (a + b))
+        .collect();
+    let at = l.robot.chain.forward(&mid).unwrap().translation.vector;
+    boxed.obstacles.push(splice_kinematics::scene::SceneObstacle {
+        name: "straight".into(),
+        shape: splice_kinematics::scene::Shape::Sphere { radius: 0.03 },
+        position: [at.x, at.y, at.z],
+        rotation_rpy: None,
+        quaternion_xyzw: None,
+    });
+    let mut tiny = Splicer::new(
+        RrtConnect::new(RrtConnectParams::default()),
+        SpliceParams {
+            iterations: 1,
+            attempts: 1,
+            ..SpliceParams::default()
+        },
+    )
+    .unwrap();
+    let r = tiny.splice(&l.robot, &boxed, &policy).unwrap();
+    let (s, why) = r
+        .infeasible()
+        .expect("one iteration cannot go around the box");
+    assert_eq!(s.kind, SegmentKind::Cut);
+    assert!(
+        matches!(
+            why,
+            splice_hybrid::splice::Infeasible::NoPath {
+                iterations: 1,
+                attempts: 1
+            }
+        ),
+        "{why}"
+    );
+    assert!(r.trajectory.is_none());
+    // Bad settings are refused up front.
+    for bad in [
+        SpliceParams {
+            max_step: 0.0,
+            ..SpliceParams::default()
+        },
+        SpliceParams {
+            attempts: 0,
+            ..SpliceParams::default()
+        },
+    ] {
+        assert!(Splicer::new(RrtConnect::new(RrtConnectParams::default()), bad).is_err());
+    }
+    // A robot that is not the policy's is refused with the dimensions.
+    let err = splicer(0, Replan::All)
+        .splice(&Robot::panda(), &scene, &policy)
+        .unwrap_err();
+    assert!(err.to_string().contains("expected 7"), "{err}");
+}
