@@ -774,14 +774,21 @@ impl<P: Replanner> Splicer<P> {
             let started = Instant::now();
             let timed = retime::retime(&path, times);
             // The discrete checks may miss a graze between two checked states; the returned
-            // motion is verified again at a finer resolution.
-            let ok = timed.check(problem).is_ok()
-                && timed
-                    .check_at_resolution(
-                        problem,
-                        self.params.max_step / defaults::VERIFY_REFINEMENT,
-                    )
-                    .is_ok();
+            // motion's collisions are verified again at a finer resolution (the constraint,
+            // smooth and with a margin, at the problem's).
+            let ok = timed.check(problem).is_ok() && {
+                let checker = problem.checker().0;
+                let mut scratch = vec![0.0; timed.dimension()];
+                match DiscreteMotionValidator::with_max_step(
+                    self.params.max_step / defaults::VERIFY_REFINEMENT,
+                ) {
+                    Ok(fine) => timed
+                        .states()
+                        .zip(timed.states().skip(1))
+                        .all(|(a, b)| motion_free(&fine, checker, a, b, &mut scratch)),
+                    Err(_) => false,
+                }
+            };
             retime_time += started.elapsed();
             if ok {
                 let length = path
