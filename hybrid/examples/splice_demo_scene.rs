@@ -3,7 +3,7 @@
 //! then a scene where a box touches the cup at the grasp (infeasible).
 //!
 //! ```sh
-//! cargo run --release -p splice-hybrid --example splice_demo_scene
+//! cargo run --release -p splice-hybrid --example splice_demo_scene [pick-and-place]
 //! ```
 
 use splice_hybrid::classify::SegmentKind;
@@ -18,9 +18,14 @@ use splice_lfd::synth::{SynthParams, Task, generate_detailed};
 use splice_rrt::{RrtConnect, RrtConnectParams};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let task = if std::env::args().nth(1).as_deref() == Some("pick-and-place") {
+        Task::PickAndPlace
+    } else {
+        Task::GraspAndEmpty
+    };
     for (robot, params) in [
-        (Robot::katana(), SynthParams::katana(Task::GraspAndEmpty)),
-        (Robot::panda(), SynthParams::panda(Task::GraspAndEmpty)),
+        (Robot::katana(), SynthParams::katana(task)),
+        (Robot::panda(), SynthParams::panda(task)),
     ] {
         let demos = generate_detailed(&robot, &params, 4, 7)?;
         let set: Vec<Demonstration> = demos.iter().map(|g| g.demonstration.clone()).collect();
@@ -69,7 +74,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 Outcome::Kept => println!("  {} {:?} kept", s.index, s.steps),
             }
         }
-        let touching = obstacle_touching(&scene, "cup", 0.01)?;
+        let touching = obstacle_touching(&scene, task.object_names()[0], 0.01)?;
         let r = splicer.splice(&robot, &touching, &policy)?;
         match r.infeasible() {
             Some((s, why)) => println!("  touching: segment {} {:?}: {why}", s.index, s.steps),

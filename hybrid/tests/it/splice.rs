@@ -443,13 +443,15 @@ fn no_path_within_the_budget_is_an_answer() {
         .map(|(a, b)| 0.5 * (a + b))
         .collect();
     let at = l.robot.chain.forward(&mid).unwrap().translation.vector;
-    boxed.obstacles.push(splice_kinematics::scene::SceneObstacle {
-        name: "straight".into(),
-        shape: splice_kinematics::scene::Shape::Sphere { radius: 0.03 },
-        position: [at.x, at.y, at.z],
-        rotation_rpy: None,
-        quaternion_xyzw: None,
-    });
+    boxed
+        .obstacles
+        .push(splice_kinematics::scene::SceneObstacle {
+            name: "straight".into(),
+            shape: splice_kinematics::scene::Shape::Sphere { radius: 0.03 },
+            position: [at.x, at.y, at.z],
+            rotation_rpy: None,
+            quaternion_xyzw: None,
+        });
     let mut tiny = Splicer::new(
         RrtConnect::new(RrtConnectParams::default()),
         SpliceParams {
