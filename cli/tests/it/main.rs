@@ -4,6 +4,7 @@ mod common;
 mod fk;
 mod gp;
 mod hetero;
+mod hybrid;
 mod lfd;
 mod plan;
 mod replay;
