@@ -36,6 +36,8 @@ pub(crate) struct HybridRun<'a> {
     pub replan: ReplanChoice,
     /// The skill file, for messages.
     pub skill_path: &'a Path,
+    /// `--report DIR`: the figures and `replay.html` with both motions.
+    pub report: Option<&'a Path>,
 }
 
 /// Splices `policy` and writes the trajectory; an infeasible segment is an error naming the
@@ -78,10 +80,35 @@ pub(crate) fn run(
         );
     }
     write(run.out, skill, policy, &r)?;
+    let report = match run.report {
+        Some(dir) => crate::report::hybrid::write(
+            dir,
+            skill,
+            policy,
+            robot,
+            scene,
+            &r,
+            format!(
+                "{} on {}: GP only and hybrid",
+                run.skill_path.file_name().map_or_else(
+                    || run.skill_path.display().to_string(),
+                    |n| n.to_string_lossy().into_owned()
+                ),
+                robot.name
+            ),
+        )?,
+        None => Vec::new(),
+    };
+    let report: Vec<String> = report.iter().map(|p| p.display().to_string()).collect();
     if run.json {
-        println!("{}", summary(run, robot, &r));
+        let mut v = summary(run, robot, &r);
+        v["report"] = json!(report);
+        println!("{v}");
     } else {
         print_table(run, robot, &r);
+        if !report.is_empty() {
+            println!("report    {}", report.join(", "));
+        }
     }
     Ok(())
 }

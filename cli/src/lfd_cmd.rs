@@ -409,6 +409,7 @@ pub(crate) fn run_reproduce(args: &ReproduceArgs) -> Result<()> {
             seed: args.seed,
             replan: args.replan,
             skill_path: &args.skill,
+            report: args.report.as_deref(),
         };
         return crate::hybrid_cmd::run(&run, &skill, &policy, robot.as_ref(), &scene);
     }

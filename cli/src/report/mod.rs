@@ -8,6 +8,7 @@
 //! hybrid splicer passes its own segments and low-variance marks.
 
 pub(crate) mod geometry;
+pub(crate) mod hybrid;
 pub(crate) mod policies;
 pub(crate) mod policy;
 pub(crate) mod replay;

@@ -5,7 +5,7 @@
 //! fails (never skips) when Chromium is missing: `.ci/run` installs it.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 use crate::common::{scratch, splice};
@@ -33,8 +33,16 @@ fn run(args: &[&str]) -> String {
     String::from_utf8_lossy(&out.stdout).into_owned()
 }
 
-/// Runs Chromium headless, offline, with a fresh profile; kills it after a minute.
-fn chromium(dir: &Path, tag: &str, extra: &[String], url: &str) -> (Output, Duration) {
+/// What Chromium printed and how it ended.
+struct Run {
+    ok: bool,
+    stdout: String,
+    stderr: String,
+}
+
+/// Runs Chromium headless, offline, with a fresh profile; kills it after a minute. Its output
+/// goes to files (a pipe nobody reads while waiting would fill up and stall a large DOM dump).
+fn chromium(dir: &Path, tag: &str, extra: &[String], url: &str) -> (Run, Duration) {
     assert!(
         Path::new(CHROMIUM).exists(),
         "{CHROMIUM} is missing: the replay test needs Debian's chromium \
@@ -61,8 +69,8 @@ fn chromium(dir: &Path, tag: &str, extra: &[String], url: &str) -> (Output, Dura
     .args(extra)
     .arg(url)
     .stdin(Stdio::null())
-    .stdout(Stdio::piped())
-    .stderr(Stdio::piped());
+    .stdout(std::fs::File::create(dir.join(format!("{tag}.stdout"))).unwrap())
+    .stderr(std::fs::File::create(dir.join(format!("{tag}.stderr"))).unwrap());
     let start = Instant::now();
     let mut child = cmd.spawn().unwrap();
     let deadline = start + Duration::from_secs(60);
@@ -73,10 +81,19 @@ fn chromium(dir: &Path, tag: &str, extra: &[String], url: &str) -> (Output, Dura
         }
         std::thread::sleep(Duration::from_millis(50));
     }
-    let out = child.wait_with_output().unwrap();
+    let ok = child.wait().unwrap().success();
     let took = start.elapsed();
     let _ = std::fs::remove_dir_all(&profile);
-    (out, took)
+    let read = |ext: &str| {
+        String::from_utf8_lossy(&std::fs::read(dir.join(format!("{tag}.{ext}"))).unwrap())
+            .into_owned()
+    };
+    let run = Run {
+        ok,
+        stdout: read("stdout"),
+        stderr: read("stderr"),
+    };
+    (run, took)
 }
 
 /// Lines of the page's console in Chromium's log (the page itself logs nothing, so any such
@@ -128,14 +145,14 @@ fn dump_dom(dir: &Path, page: &Path, fragment: &str) -> (Dom, Duration) {
         ],
         &url(page, fragment),
     );
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(out.status.success(), "chromium --dump-dom failed: {stderr}");
+    let stderr = &out.stderr;
+    assert!(out.ok, "chromium --dump-dom failed: {stderr}");
     assert_eq!(
-        console_lines(&stderr),
+        console_lines(stderr),
         Vec::<&str>::new(),
         "the page wrote to the console"
     );
-    let text = String::from_utf8_lossy(&out.stdout).into_owned();
+    let text = out.stdout;
     let at = text.find("<body").expect("a <body> in the DOM");
     let end = at + text[at..].find('>').unwrap();
     (
@@ -159,13 +176,10 @@ fn screenshot(dir: &Path, page: &Path, fragment: &str, file: &Path) -> Vec<[u8; 
         ],
         &url(page, fragment),
     );
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(
-        out.status.success(),
-        "chromium --screenshot failed: {stderr}"
-    );
+    let stderr = &out.stderr;
+    assert!(out.ok, "chromium --screenshot failed: {stderr}");
     assert_eq!(
-        console_lines(&stderr),
+        console_lines(stderr),
         Vec::<&str>::new(),
         "the page wrote to the console"
     );
@@ -194,7 +208,7 @@ fn payload(html: &str) -> serde_json::Value {
     serde_json::from_str(&html[open..close]).unwrap()
 }
 
-fn katana_replay(dir: &Path) -> PathBuf {
+fn katana_replay(dir: &Path, mode: &str) -> PathBuf {
     let demos = dir.join("demos");
     run(&[
         "demos",
@@ -236,6 +250,8 @@ fn katana_replay(dir: &Path) -> PathBuf {
         s(&dir.join("traj.csv")),
         "--report",
         s(&report),
+        "--mode",
+        mode,
     ]);
     assert!(out.contains("replay.html"), "{out}");
     report.join("replay.html")
@@ -244,7 +260,7 @@ fn katana_replay(dir: &Path) -> PathBuf {
 #[test]
 fn replay_plays_the_katana_in_headless_chromium() {
     let dir = scratch("replay-chromium");
-    let page = katana_replay(&dir);
+    let page = katana_replay(&dir, "gp");
     let html = std::fs::read_to_string(&page).unwrap();
     // Self-contained and small.
     assert!(html.len() < 2_000_000, "{} bytes", html.len());
@@ -346,4 +362,37 @@ fn replay_plays_the_katana_in_headless_chromium() {
             times[b]
         );
     }
+}
+
+#[test]
+fn hybrid_replay_shows_both_motions_and_only_the_gp_one_touches() {
+    let dir = scratch("replay-hybrid");
+    let page = katana_replay(&dir, "hybrid");
+    let html = std::fs::read_to_string(&page).unwrap();
+    assert!(html.len() < 2_000_000, "{} bytes", html.len());
+    let p = payload(&html);
+    let modes = p["modes"].as_array().unwrap();
+    let labels: Vec<_> = modes.iter().map(|m| m["label"].as_str().unwrap()).collect();
+    assert_eq!(labels, ["GP only", "hybrid"]);
+    // The splicer's world: the GP-only motion hits the box, the spliced one touches nothing,
+    // and both carry the cup from the same step.
+    assert!(!modes[0]["contacts"].as_array().unwrap().is_empty());
+    assert_eq!(modes[1]["contacts"], serde_json::json!([]));
+    assert_eq!(modes[0]["carried"], modes[1]["carried"]);
+    assert_eq!(modes[1]["carried"]["name"], "cup");
+    let kinds: std::collections::HashSet<_> = modes[1]["kinds"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|k| k.as_str().unwrap())
+        .collect();
+    assert_eq!(kinds, ["kept", "planned"].into_iter().collect());
+    // It opens: the hybrid motion with the GP-only ghost, in the transfer.
+    let mid = modes[1]["times"].as_array().unwrap().len() / 2;
+    let (dom, _) = dump_dom(&dir, &page, &format!("step={mid}&mode=1"));
+    assert_eq!(dom.attr("data-status"), Some("ok"), "{}", dom.body);
+    assert!(
+        dom.text.contains("· hybrid"),
+        "the step line names the motion"
+    );
 }

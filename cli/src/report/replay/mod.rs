@@ -7,6 +7,7 @@
 //! only); a command with a splicer passes two (GP only and hybrid), which the page switches
 //! between or shows as a ghost arm beside the other.
 
+pub(crate) mod hybrid;
 pub(crate) mod payload;
 
 use std::path::{Path, PathBuf};
