@@ -136,15 +136,22 @@ fn url(page: &Path, fragment: &str) -> String {
 }
 
 fn dump_dom(dir: &Path, page: &Path, fragment: &str) -> (Dom, Duration) {
-    let (out, took) = chromium(
-        dir,
-        "dom",
-        &[
-            format!("--window-size={WIDTH},{HEIGHT}"),
-            "--dump-dom".into(),
-        ],
-        &url(page, fragment),
-    );
+    dump_dom_after(dir, page, fragment, None)
+}
+
+/// The DOM after load, or after `virtual_ms` of virtual time (animation frames run).
+fn dump_dom_after(
+    dir: &Path,
+    page: &Path,
+    fragment: &str,
+    virtual_ms: Option<u32>,
+) -> (Dom, Duration) {
+    let mut flags = vec![
+        format!("--window-size={WIDTH},{HEIGHT}"),
+        "--dump-dom".into(),
+    ];
+    flags.extend(virtual_ms.map(|ms| format!("--virtual-time-budget={ms}")));
+    let (out, took) = chromium(dir, "dom", &flags, &url(page, fragment));
     let stderr = &out.stderr;
     assert!(out.ok, "chromium --dump-dom failed: {stderr}");
     assert_eq!(
@@ -324,6 +331,26 @@ fn replay_plays_the_katana_in_headless_chromium() {
         let colours: std::collections::HashSet<_> = shot.iter().collect();
         assert!(colours.len() > 50, "step {step}: {} colours", colours.len());
     }
+    // Without a step in the fragment it plays: after 3 s of virtual time it is past step 0.
+    let (dom, _) = dump_dom_after(&dir, &page, "", Some(3000));
+    assert_eq!(dom.attr("data-status"), Some("ok"), "{}", dom.body);
+    let playing: usize = dom.attr("data-step").unwrap().parse().unwrap();
+    assert!(playing > 0, "still at step 0 after 3 s of play");
+    // A payload of another version is refused in the page, visibly, not drawn wrong.
+    let future = dir.join("future.html");
+    std::fs::write(
+        &future,
+        html.replacen("\"version\":1,", "\"version\":99,", 1),
+    )
+    .unwrap();
+    let (out, _) = chromium(&dir, "future", &["--dump-dom".into()], &url(&future, ""));
+    assert!(
+        out.stdout
+            .contains("data-status=\"error: payload version 99"),
+        "{}",
+        out.stdout
+    );
+
     // The arm moves: its box on screen changes, and the pixels inside the two boxes differ.
     for (a, b) in [(0, 1), (1, 2), (0, 2)] {
         assert_ne!(boxes[a], boxes[b], "the arm did not move on screen");
