@@ -109,7 +109,22 @@ pub const SKILL_TIGHT_FRACTION: f64 = 0.1;
 pub const SKILL_SEED: u64 = 0;
 /// Skill: the `format` field of a skill file.
 pub const SKILL_FORMAT: &str = "splice-skill";
-/// Skill: the version of the skill file this crate writes and reads.
-pub const SKILL_VERSION: u32 = 1;
+/// Skill: the version of the skill file this crate writes (2: with the start coupling).
+pub const SKILL_VERSION: u32 = 2;
+/// Skill: the versions of the skill file this crate reads (1: without a start coupling).
+pub const SKILL_VERSIONS_READ: [u64; 2] = [1, 2];
 /// Skill: the robot name a robot-free skill records.
 pub const SKILL_NO_ROBOT: &str = "none";
+
+// ---- Start coupling (`coupling`) -----------------------------------------------------------
+
+/// Coupling: whether [`crate::skill::Skill::learn`] learns the start coupling by default.
+pub const COUPLING_ENABLED: bool = true;
+/// Coupling: shrinkage of the demonstrations' cross-time covariance toward the per-step model.
+pub const COUPLING_SHRINKAGE: crate::coupling::Shrinkage = crate::coupling::Shrinkage::Auto;
+/// Coupling: what each frame is conditioned on.
+pub const COUPLING_CONTEXT: crate::coupling::Context = crate::coupling::Context::OwnAndJoint;
+/// Coupling: relative jitter added to the start block of the covariance before it is inverted,
+/// `COUPLING_JITTER · (r₀ + v₀)`: the start is known exactly, but demonstrations that all start
+/// at one point give a singular block.
+pub const COUPLING_JITTER: f64 = 1e-9;

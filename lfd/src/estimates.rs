@@ -17,6 +17,7 @@
 
 use nalgebra::{DMatrix, DVector};
 
+use crate::coupling::ModelCoupling;
 use crate::error::ReproduceError;
 
 /// The name [`ReproduceError`] and [`crate::reproduce::Dominant`] use for the joint policy.
@@ -159,6 +160,7 @@ pub struct StepModel {
     duration: f64,
     frames: Vec<FramePolicy>,
     joint: Option<JointPolicy>,
+    coupling: Option<ModelCoupling>,
 }
 
 impl StepModel {
@@ -218,7 +220,52 @@ impl StepModel {
             duration,
             frames,
             joint,
+            coupling: None,
         })
+    }
+
+    /// The same model with a start coupling ([`crate::coupling`]): reproduction then conditions
+    /// every frame on its value at the start.
+    ///
+    /// # Errors
+    /// [`ReproduceError::NoEstimates`] if the coupling has a joint part and the model no joint
+    /// policy (or the other way round), [`ReproduceError::StepCount`] (also for a frame count
+    /// that differs, reported for the `coupling` part), [`ReproduceError::Dimension`],
+    /// [`ReproduceError::NonFinite`], [`ReproduceError::BadVariance`] (a negative variance).
+    pub fn with_coupling(mut self, coupling: ModelCoupling) -> Result<Self, ReproduceError> {
+        let t = self.steps();
+        match (&self.joint, &coupling.joint) {
+            (Some(j), Some(cj)) => {
+                let columns = context_dim(&self, &coupling, None);
+                cj.validate(JOINT, t, j.steps[0].dim(), columns)?
+            }
+            (None, None) => {}
+            _ => return Err(ReproduceError::NoEstimates),
+        }
+        if coupling.frames.len() != self.frames.len() {
+            return Err(ReproduceError::StepCount {
+                frame: "coupling (frames)".into(),
+                expected: self.frames.len(),
+                got: coupling.frames.len(),
+            });
+        }
+        for (i, (f, c)) in self.frames.iter().zip(&coupling.frames).enumerate() {
+            let columns = context_dim(&self, &coupling, Some(i));
+            c.validate(&f.object, t, f.steps[0].dim(), columns)?;
+        }
+        self.coupling = Some(coupling);
+        Ok(self)
+    }
+
+    /// The start coupling, if the model has one.
+    pub fn coupling(&self) -> Option<&ModelCoupling> {
+        self.coupling.as_ref()
+    }
+
+    /// The same model without its start coupling.
+    pub fn without_coupling(mut self) -> Self {
+        self.coupling = None;
+        self
     }
 
     /// The grid s_k ∈ [0, 1].
@@ -250,6 +297,88 @@ impl StepModel {
     pub fn frame_dim(&self) -> Option<usize> {
         self.frames.first().map(|f| f.steps[0].dim())
     }
+
+    /// The model conditioned on the start ([`crate::coupling`]): the joint frame's step-0
+    /// value is `joint_z0`, frame i's `frame_z0[i]` (each in the frame's own coordinates;
+    /// `None` for a frame the scene lacks). A frame whose context lacks a value is left as it
+    /// is. The result has no coupling of its own. Without a coupling, a clone.
+    pub(crate) fn conditioned(
+        &self,
+        joint_z0: Option<&[f64]>,
+        frame_z0: &[Option<Vec<f64>>],
+    ) -> Self {
+        let Some(c) = &self.coupling else {
+            return self.clone();
+        };
+        let has_joint = self.joint.is_some();
+        // The value and model mean at step 0 of a frame (None: the joint frame).
+        let value = |f: Option<usize>| -> Option<(Vec<f64>, &[f64])> {
+            match f {
+                None => {
+                    let j = self.joint.as_ref()?;
+                    let z = joint_z0?;
+                    (z.len() == j.steps[0].dim()).then(|| (z.to_vec(), j.steps[0].mean.as_slice()))
+                }
+                Some(i) => {
+                    let z = frame_z0.get(i)?.as_ref()?;
+                    let e = &self.frames.get(i)?.steps[0];
+                    (z.len() == e.dim()).then(|| (z.clone(), e.mean.as_slice()))
+                }
+            }
+        };
+        let conditioned =
+            |f: Option<usize>, steps: &[StepEstimate], fc: &crate::coupling::FrameCoupling| {
+                let members = c.context_of(f, self.frames.len(), has_joint);
+                let mut z = Vec::new();
+                let mut mu0 = Vec::new();
+                for m in members {
+                    let Some((zm, mm)) = value(m) else {
+                        return steps.to_vec();
+                    };
+                    z.extend(zm);
+                    mu0.extend_from_slice(mm);
+                }
+                if fc.gain.first().is_some_and(|g| g.ncols() != z.len()) {
+                    return steps.to_vec();
+                }
+                crate::coupling::condition(steps, fc, &z, &mu0)
+            };
+        let joint = match (&self.joint, &c.joint) {
+            (Some(j), Some(cj)) => Some(JointPolicy {
+                steps: conditioned(None, &j.steps, cj),
+            }),
+            (j, _) => j.clone(),
+        };
+        let frames = self
+            .frames
+            .iter()
+            .zip(&c.frames)
+            .enumerate()
+            .map(|(i, (f, cf))| FramePolicy {
+                object: f.object.clone(),
+                steps: conditioned(Some(i), &f.steps, cf),
+            })
+            .collect();
+        Self {
+            s: self.s.clone(),
+            duration: self.duration,
+            frames,
+            joint,
+            coupling: None,
+        }
+    }
+}
+
+/// The length of frame `f`'s context (None: the joint frame).
+fn context_dim(model: &StepModel, coupling: &ModelCoupling, f: Option<usize>) -> usize {
+    coupling
+        .context_of(f, model.frames.len(), model.joint.is_some())
+        .into_iter()
+        .map(|m| match m {
+            None => model.joint.as_ref().map_or(0, |j| j.steps[0].dim()),
+            Some(i) => model.frames[i].steps[0].dim(),
+        })
+        .sum()
 }
 
 fn check_steps(

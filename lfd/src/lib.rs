@@ -5,11 +5,13 @@
 )]
 #![deny(rustdoc::broken_intra_doc_links)]
 
+pub mod coupling;
 pub mod defaults;
 pub mod demo;
 pub mod error;
 pub mod estimates;
 pub mod fusion;
+pub mod lasa;
 pub mod product;
 pub mod reproduce;
 pub mod skill;

@@ -32,6 +32,30 @@ impl Placed {
     }
 }
 
+impl Placed {
+    /// A world point seen in the frame's coordinates: A'ᵀ(x − o').
+    pub(crate) fn local(&self, x: &DVector<f64>) -> Vec<f64> {
+        (self.rotation.transpose() * (x - &self.origin))
+            .iter()
+            .copied()
+            .collect()
+    }
+}
+
+/// Each model frame's step-0 value for a start at world position `x0` (`None` for frames the
+/// scene lacks), in the model's frame order.
+pub(crate) fn start_values(
+    model: &StepModel,
+    placed: &[Placed],
+    x0: &DVector<f64>,
+) -> Vec<Option<Vec<f64>>> {
+    let mut out = vec![None; model.frames().len()];
+    for p in placed {
+        out[p.frame] = Some(p.local(x0));
+    }
+    out
+}
+
 /// The model's frames whose object the scene has, and the names of those it lacks (in the
 /// model's order). Scene objects the model does not know are ignored.
 ///

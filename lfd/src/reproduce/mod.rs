@@ -199,6 +199,7 @@ pub struct Policy {
 pub struct Reproducer {
     model: StepModel,
     iterations: usize,
+    coupled: bool,
 }
 
 impl Reproducer {
@@ -207,7 +208,26 @@ impl Reproducer {
         Self {
             model,
             iterations: 1,
+            coupled: true,
         }
+    }
+
+    /// The same reproducer with the model's start coupling ([`crate::coupling`]) used (`true`,
+    /// the default: every frame is conditioned on its value at the start) or ignored (`false`:
+    /// the independent per-step product). A model without a coupling ignores this.
+    pub fn with_coupling(mut self, coupled: bool) -> Self {
+        self.coupled = coupled;
+        self
+    }
+
+    /// The model conditioned on the start, if the model has a coupling and it is used.
+    fn conditioned(
+        &self,
+        joint_z0: Option<&[f64]>,
+        frame_z0: &[Option<Vec<f64>>],
+    ) -> Option<StepModel> {
+        (self.coupled && self.model.coupling().is_some())
+            .then(|| self.model.conditioned(joint_z0, frame_z0))
     }
 
     /// The same reproducer re-linearising each robot step `iterations` times (at least 1; 1,

@@ -4,7 +4,7 @@
 use nalgebra::{DMatrix, DVector};
 use splice_kinematics::{Kinematics, Scene};
 
-use super::frames::{Placed, place};
+use super::frames::{Placed, place, start_values};
 use super::{
     Clamp, Dominant, FrameStep, Policy, PolicyKind, PolicyStep, Reproducer, Space, argmax,
 };
@@ -95,6 +95,11 @@ impl Reproducer {
         if space == Space::Task && placed.is_empty() {
             return Err(ReproduceError::NoFramesLeft { skipped });
         }
+        // The start coupling: every frame conditioned on its value at θ₀.
+        let (x0, _) = kin(robot, &DVector::from_column_slice(start), 0)?;
+        let conditioned = self.conditioned(Some(start), &start_values(model, &placed, &x0));
+        let model = conditioned.as_ref().unwrap_or(model);
+        let joint = joint.and(model.joint());
         let prior_cov = DMatrix::identity(dof, dof) * JOINT_PRIOR_VARIANCE;
         let limits = robot.limits();
         let mut theta = DVector::from_column_slice(start);

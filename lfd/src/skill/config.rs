@@ -49,6 +49,8 @@ pub struct LearnConfig {
     /// A frame is tight where its total variance is below this fraction of its maximum
     /// ([`crate::skill::FrameVariance::tight`]); in (0, 1).
     pub tight_fraction: f64,
+    /// The start coupling ([`crate::coupling`]).
+    pub coupling: crate::coupling::CouplingConfig,
 }
 
 impl Default for LearnConfig {
@@ -61,6 +63,7 @@ impl Default for LearnConfig {
             restarts: None,
             seed: defaults::SKILL_SEED,
             tight_fraction: defaults::SKILL_TIGHT_FRACTION,
+            coupling: crate::coupling::CouplingConfig::default(),
         }
     }
 }

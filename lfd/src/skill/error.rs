@@ -113,11 +113,11 @@ pub enum SkillError {
         found: String,
     },
     /// The version is not one this crate reads.
-    #[error("skill file version {found}, this build reads version {supported}")]
+    #[error("skill file version {found}, this build reads versions 1 to {supported}")]
     Version {
         /// The version found.
         found: u64,
-        /// The version supported.
+        /// The newest version supported.
         supported: u32,
     },
     /// The file's numbers are inconsistent (lengths of channel lists and estimates).

@@ -1,14 +1,21 @@
 //! The skill file: versioned JSON.
 //!
 //! ```text
-//! { "format": "splice-skill", "version": 1,
+//! { "format": "splice-skill", "version": 2,
 //!   "robot": "katana" | "none", "steps": T, "s": [..T], "duration": seconds,
 //!   "channels": ["q0", ..], "frames": ["cup", ..],
 //!   "joint": { "mean": [[..dof] ×T], "latent_var": [...], "noise_var": [...] } | null,
 //!   "objects": [ { "object": "cup", "mean": [[..3] ×T], "latent_var": ..., "noise_var": ... } ],
 //!   "fits": [ { "frame": "joint", "channel": "q0", "lml": .., "n_points": ..,
-//!               "hyperparameters": [ { "name": "length_scale", "value": .. }, .. ] } ] }
+//!               "hyperparameters": [ { "name": "length_scale", "value": .. }, .. ] } ],
+//!   "coupling": { "context": "own" | "own_and_joint" | "all", "shrinkage": [λ per frame],
+//!                 "joint": { "gain": [[[..d] ×d] ×T], "cov": [[[..d] ×d] ×T] } | null,
+//!                 "objects": [ { "object": "cup", "gain": .., "cov": .. } ] }   (optional) }
 //! ```
+//!
+//! `coupling` (version 2) is the start coupling of [`crate::coupling`]: per frame and step the
+//! gain G_k and the covariance left given the start, matrices as rows. Version 1 files (no
+//! coupling) are still read; they reproduce with the independent per-step product.
 //!
 //! Numbers are written with serde_json's shortest round-trip representation and read back with
 //! `float_roundtrip`, so a loaded skill holds the same bits and reproduces exactly what the
@@ -20,7 +27,10 @@ use serde::{Deserialize, Serialize};
 
 use super::error::{Result, SkillError};
 use super::{ChannelFit, Skill};
-use crate::defaults::{SKILL_FORMAT, SKILL_VERSION};
+use nalgebra::DMatrix;
+
+use crate::coupling::{Context, FrameCoupling, ModelCoupling};
+use crate::defaults::{SKILL_FORMAT, SKILL_VERSION, SKILL_VERSIONS_READ};
 use crate::estimates::{FramePolicy, JointPolicy, StepEstimate, StepModel};
 
 /// The first two fields, read before anything else so a foreign file is named as such.
@@ -44,6 +54,65 @@ struct ObjectEstimates {
     estimates: Estimates,
 }
 
+/// A d × d matrix per step, each as its rows.
+type Mats = Vec<Vec<Vec<f64>>>;
+
+#[derive(Serialize, Deserialize)]
+struct CouplingMats {
+    gain: Mats,
+    cov: Mats,
+}
+
+#[derive(Serialize, Deserialize)]
+struct ObjectCoupling {
+    object: String,
+    #[serde(flatten)]
+    mats: CouplingMats,
+}
+
+#[derive(Serialize, Deserialize)]
+struct CouplingFile {
+    context: String,
+    shrinkage: Vec<f64>,
+    joint: Option<CouplingMats>,
+    objects: Vec<ObjectCoupling>,
+}
+
+fn rows(m: &DMatrix<f64>) -> Vec<Vec<f64>> {
+    m.row_iter().map(|r| r.iter().copied().collect()).collect()
+}
+
+fn matrix(rows: &[Vec<f64>], what: &str) -> Result<DMatrix<f64>> {
+    let (n, m) = (rows.len(), rows.first().map_or(0, Vec::len));
+    if rows.iter().any(|r| r.len() != m) {
+        return Err(SkillError::Inconsistent(format!(
+            "{what}: the rows of a coupling matrix differ in length"
+        )));
+    }
+    Ok(DMatrix::from_fn(n, m, |i, j| rows[i][j]))
+}
+
+impl CouplingMats {
+    fn of(c: &FrameCoupling) -> Self {
+        Self {
+            gain: c.gain.iter().map(rows).collect(),
+            cov: c.cov.iter().map(rows).collect(),
+        }
+    }
+
+    fn coupling(&self, what: &str) -> Result<FrameCoupling> {
+        let all = |m: &Mats| {
+            m.iter()
+                .map(|r| matrix(r, what))
+                .collect::<Result<Vec<_>>>()
+        };
+        Ok(FrameCoupling {
+            gain: all(&self.gain)?,
+            cov: all(&self.cov)?,
+        })
+    }
+}
+
 #[derive(Serialize, Deserialize)]
 struct File {
     format: String,
@@ -57,6 +126,8 @@ struct File {
     joint: Option<Estimates>,
     objects: Vec<ObjectEstimates>,
     fits: Vec<ChannelFit>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    coupling: Option<CouplingFile>,
 }
 
 impl Estimates {
@@ -110,6 +181,20 @@ impl Skill {
                 })
                 .collect(),
             fits: self.fits.clone(),
+            coupling: m.coupling().map(|c| CouplingFile {
+                context: c.context.name().to_owned(),
+                shrinkage: c.shrinkage.clone(),
+                joint: c.joint.as_ref().map(CouplingMats::of),
+                objects: m
+                    .frames()
+                    .iter()
+                    .zip(&c.frames)
+                    .map(|(f, fc)| ObjectCoupling {
+                        object: f.object.clone(),
+                        mats: CouplingMats::of(fc),
+                    })
+                    .collect(),
+            }),
         };
         // Plain data (strings, finite numbers, vectors): serialisation cannot fail.
         serde_json::to_string_pretty(&file).unwrap_or_default()
@@ -130,7 +215,7 @@ impl Skill {
                 found: header.format,
             });
         }
-        if header.version != u64::from(SKILL_VERSION) {
+        if !SKILL_VERSIONS_READ.contains(&header.version) {
             return Err(SkillError::Version {
                 found: header.version,
                 supported: SKILL_VERSION,
@@ -178,7 +263,33 @@ impl Skill {
                 })
             })
             .collect::<Result<Vec<_>>>()?;
-        let model = StepModel::new(file.s, file.duration, frames, joint)?;
+        let mut model = StepModel::new(file.s, file.duration, frames, joint)?;
+        if let Some(c) = file.coupling {
+            let names: Vec<&str> = c.objects.iter().map(|o| o.object.as_str()).collect();
+            if names != file.frames.iter().map(String::as_str).collect::<Vec<_>>() {
+                return Err(SkillError::Inconsistent(format!(
+                    "frames {:?} but a coupling for {names:?}",
+                    file.frames
+                )));
+            }
+            let context = Context::from_name(&c.context).ok_or_else(|| {
+                SkillError::Inconsistent(format!(
+                    "coupling context `{}` is none of own, own_and_joint, all",
+                    c.context
+                ))
+            })?;
+            let coupling = ModelCoupling {
+                context,
+                shrinkage: c.shrinkage,
+                joint: c.joint.map(|j| j.coupling("joint")).transpose()?,
+                frames: c
+                    .objects
+                    .iter()
+                    .map(|o| o.mats.coupling(&o.object))
+                    .collect::<Result<_>>()?,
+            };
+            model = model.with_coupling(coupling)?;
+        }
         Ok(Self {
             robot: file.robot,
             channel_names: file.channels,

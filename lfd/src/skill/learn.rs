@@ -14,6 +14,7 @@ use super::channels::{FrameData, frames};
 use super::config::LearnConfig;
 use super::error::{Result, SkillError};
 use super::report::{ChannelFit, FrameVariance, LearnReport};
+use crate::coupling::{self, FrameSamples, ModelCoupling, Shrinkage};
 use crate::defaults::SKILL_NO_ROBOT;
 use crate::demo::{Demonstration, prepare};
 use crate::estimates::{FramePolicy, JointPolicy, StepEstimate, StepModel};
@@ -28,6 +29,15 @@ pub(crate) fn learn(
             name: "tight_fraction",
             value: config.tight_fraction,
             reason: "must lie in (0, 1)",
+        });
+    }
+    if let Shrinkage::Fixed(lambda) = config.coupling.shrinkage
+        && !(0.0..=1.0).contains(&lambda)
+    {
+        return Err(SkillError::Config {
+            name: "coupling.shrinkage",
+            value: lambda,
+            reason: "must lie in [0, 1]",
         });
     }
     let prepared = prepare(demos, config.steps, &config.alignment)?;
@@ -118,7 +128,54 @@ pub(crate) fn learn(
             steps,
         })
         .collect();
-    let model = StepModel::new(s, duration, frame_policies, joint)?;
+    let mut model = StepModel::new(s, duration, frame_policies, joint)?;
+    if config.coupling.enabled {
+        let shape = ModelCoupling {
+            context: config.coupling.context,
+            shrinkage: Vec::new(),
+            joint: None,
+            frames: Vec::new(),
+        };
+        let all: Vec<FrameSamples<'_>> = std::iter::once(model.joint().map(|j| &j.steps))
+            .flatten()
+            .chain(model.frames().iter().map(|f| &f.steps))
+            .zip(&data)
+            .map(|(steps, fd)| samples(fd, steps))
+            .collect();
+        let has_joint = model.joint().is_some();
+        let index = |f: Option<usize>| match f {
+            None => 0,
+            Some(i) => i + usize::from(has_joint),
+        };
+        let mut shrinkage = Vec::new();
+        let mut of = |f: Option<usize>| {
+            let members = shape.context_of(f, model.frames().len(), has_joint);
+            let context: Vec<FrameSamples<'_>> = members.iter().map(|&m| all[index(m)]).collect();
+            let offset: usize = members
+                .iter()
+                .take_while(|&&m| m != f)
+                .map(|&m| all[index(m)].columns.len())
+                .sum();
+            let (c, lambda) = coupling::estimate(
+                all[index(f)],
+                &context,
+                offset,
+                set.len(),
+                config.coupling.shrinkage,
+            );
+            shrinkage.push(lambda);
+            c
+        };
+        let joint = has_joint.then(|| of(None));
+        let frames = (0..model.frames().len()).map(|i| of(Some(i))).collect();
+        let c = ModelCoupling {
+            shrinkage,
+            joint,
+            frames,
+            ..shape
+        };
+        model = model.with_coupling(c)?;
+    }
 
     let fits: Vec<ChannelFit> = models
         .iter()
@@ -156,4 +213,12 @@ pub(crate) fn learn(
         fits,
     };
     Ok((skill, report))
+}
+
+/// A frame's training data and per-step estimates, for the start coupling.
+fn samples<'a>(fd: &'a FrameData, steps: &'a [StepEstimate]) -> FrameSamples<'a> {
+    FrameSamples {
+        columns: &fd.columns,
+        steps,
+    }
 }

@@ -5,6 +5,7 @@ mod demo_io;
 mod demo_validate;
 mod fusion;
 mod lasa;
+mod lasa_loo;
 mod product_errors;
 mod product_props;
 mod reproduce;

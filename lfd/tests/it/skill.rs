@@ -30,6 +30,12 @@ fn katana() -> &'static Learned {
     CELL.get_or_init(|| learned(Robot::katana(), SynthParams::katana(Task::GraspAndEmpty)))
 }
 
+/// The Panda grasp-and-empty skill, learned once for all tests (heteroscedastic, T = 100).
+fn panda() -> &'static Learned {
+    static CELL: OnceLock<Learned> = OnceLock::new();
+    CELL.get_or_init(|| learned(Robot::panda(), SynthParams::panda(Task::GraspAndEmpty)))
+}
+
 fn learned(robot: Robot, params: SynthParams) -> Learned {
     let demos = generate_detailed(&robot, &params, DEMOS, SEED).unwrap();
     let set: Vec<Demonstration> = demos.iter().map(|g| g.demonstration.clone()).collect();
@@ -248,11 +254,11 @@ fn errors(l: &Learned, g: &Generated, policy: &Policy) -> (f64, f64) {
 
 #[test]
 fn panda_skill_grasps_in_a_new_scene() {
-    let l = learned(Robot::panda(), SynthParams::panda(Task::GraspAndEmpty));
+    let l = panda();
     let params = SynthParams::panda(Task::GraspAndEmpty);
     let g = &generate_detailed(&l.robot, &params, 1, 201).unwrap()[0];
-    let policy = reproduce_in(&l, &g.plan.scene(Task::GraspAndEmpty), &g.plan.points[0].q);
-    let (grasp, end) = errors(&l, g, &policy);
+    let policy = reproduce_in(l, &g.plan.scene(Task::GraspAndEmpty), &g.plan.points[0].q);
+    let (grasp, end) = errors(l, g, &policy);
     println!("panda: grasp {grasp:.4} m, end {end:.4} m");
     assert!(grasp < 0.01 && end < 0.02, "{grasp} {end}");
 }
@@ -290,6 +296,13 @@ fn json_round_trip_reproduces_bit_for_bit() {
         Skill::from_json_str(&format!("\u{feff}{text}")).unwrap(),
         l.skill
     );
+    // A version-1 file (no start coupling) is still read, as the same model without one.
+    assert!(l.skill.model().coupling().is_some());
+    let mut v1: serde_json::Value = serde_json::from_str(&text).unwrap();
+    v1["version"] = 1.into();
+    v1.as_object_mut().unwrap().remove("coupling");
+    let old = Skill::from_json_str(&v1.to_string()).unwrap();
+    assert_eq!(old.model(), &l.skill.model().clone().without_coupling());
 }
 
 #[test]
@@ -301,12 +314,12 @@ fn bad_skill_files_are_typed_errors() {
         Skill::from_json_str(&other),
         Err(SkillError::Format { found }) if found == "splice-scene"
     ));
-    let v2 = text.replacen("\"version\": 1", "\"version\": 2", 1);
+    let v3 = text.replacen("\"version\": 2", "\"version\": 3", 1);
     assert!(matches!(
-        Skill::from_json_str(&v2),
+        Skill::from_json_str(&v3),
         Err(SkillError::Version {
-            found: 2,
-            supported: 1
+            found: 3,
+            supported: 2
         })
     ));
     let truncated = &text[..text.len() / 2];
