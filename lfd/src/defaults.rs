@@ -123,7 +123,7 @@ pub const COUPLING_ENABLED: bool = true;
 /// Coupling: shrinkage of the demonstrations' cross-time covariance toward the per-step model.
 pub const COUPLING_SHRINKAGE: crate::coupling::Shrinkage = crate::coupling::Shrinkage::Auto;
 /// Coupling: what each frame is conditioned on.
-pub const COUPLING_CONTEXT: crate::coupling::Context = crate::coupling::Context::OwnAndJoint;
+pub const COUPLING_CONTEXT: crate::coupling::Context = crate::coupling::Context::All;
 /// Coupling: relative jitter added to the start block of the covariance before it is inverted,
 /// `COUPLING_JITTER · (r₀ + v₀)`: the start is known exactly, but demonstrations that all start
 /// at one point give a singular block.

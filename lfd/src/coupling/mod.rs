@@ -50,6 +50,18 @@
 //! of several frames, so an object frame also learns how the route depends on where the
 //! *other* objects and the start are; Ŝ(k, 0) is then d × c and Ŝ(0, 0) c × c.
 //!
+//! # Measured (why it is on by default, with [`Context::All`] and [`Shrinkage::Auto`])
+//! LASA leave-one-out (`examples/lasa_loo.rs`, 21 reproductions, RMSE median / p90 in mm):
+//! uncoupled 3.63 / 4.98; own start only, λ auto 3.01 / 4.73; own and joint 2.69 / 4.36; all
+//! 2.66 / 4.78 (`Multi_Models_1` 1.15 / 1.56 against ProMP's 1.00 / 1.57); fixed λ = 0 2.93 /
+//! 6.33, λ = 0.5 2.67 / 4.28. Synthetic grasp-and-empty, 4 demonstrations differing in their
+//! objects only, own scene (`examples/own_scene.rs`, worst step): Katana 17.6 mm uncoupled,
+//! 15.7 own and joint, 9.7 all; Panda 16.6, 13.8, 11.1. New scenes (`examples/generalise.rs`,
+//! 50 scenes, max grasp error): Katana 0.8 → 1.03 mm, Panda 0.6 → 1.72 mm with the coupling
+//! (still far inside the 1 cm the issue asks). Fixed λ = 0 over-fits the 6–7 LASA
+//! demonstrations (p90 up); the data-driven λ lands at 0.5–0.9 on the robots' 4
+//! demonstrations.
+//!
 //! [`FrameCoupling`] stores G_k and D_k C_k D_k per step, so reproduction needs neither the
 //! demonstrations nor the estimator; [`ModelCoupling`] holds one per frame, in the model's
 //! order; the skill file keeps them (format version 2).
