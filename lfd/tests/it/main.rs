@@ -1,5 +1,6 @@
 //! Integration tests of `splice-lfd` (one binary, one module per topic).
 
+mod coupling;
 mod demo_align;
 mod demo_io;
 mod demo_validate;
