@@ -39,6 +39,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             enabled: true,
             shrinkage,
             context,
+            ..CouplingConfig::default()
         },
         ..LearnConfig::default()
     };
@@ -57,6 +58,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             "ours default (both)".into(),
             LearnConfig::default(),
             Space::Both,
+        ),
+        (
+            "ours default, GP-mean intercept (task)".into(),
+            LearnConfig {
+                coupling: CouplingConfig {
+                    intercept: false,
+                    ..CouplingConfig::default()
+                },
+                ..LearnConfig::default()
+            },
+            Space::Task,
         ),
         (
             "ours uncoupled (task)".into(),

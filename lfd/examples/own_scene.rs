@@ -83,6 +83,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                                             enabled: true,
                                             shrinkage,
                                             context,
+                                            ..CouplingConfig::default()
                                         },
                                     )
                                 })

@@ -128,3 +128,5 @@ pub const COUPLING_CONTEXT: crate::coupling::Context = crate::coupling::Context:
 /// `COUPLING_JITTER · (r₀ + v₀)`: the start is known exactly, but demonstrations that all start
 /// at one point give a singular block.
 pub const COUPLING_JITTER: f64 = 1e-9;
+/// Coupling: whether the regression on the start is centred on the demonstrations' sample means.
+pub const COUPLING_INTERCEPT: bool = true;

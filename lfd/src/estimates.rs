@@ -312,17 +312,17 @@ impl StepModel {
         };
         let has_joint = self.joint.is_some();
         // The value and model mean at step 0 of a frame (None: the joint frame).
-        let value = |f: Option<usize>| -> Option<(Vec<f64>, &[f64])> {
+        let value = |f: Option<usize>| -> Option<Vec<f64>> {
             match f {
                 None => {
                     let j = self.joint.as_ref()?;
                     let z = joint_z0?;
-                    (z.len() == j.steps[0].dim()).then(|| (z.to_vec(), j.steps[0].mean.as_slice()))
+                    (z.len() == j.steps[0].dim()).then(|| z.to_vec())
                 }
                 Some(i) => {
                     let z = frame_z0.get(i)?.as_ref()?;
                     let e = &self.frames.get(i)?.steps[0];
-                    (z.len() == e.dim()).then(|| (z.clone(), e.mean.as_slice()))
+                    (z.len() == e.dim()).then(|| z.clone())
                 }
             }
         };
@@ -330,18 +330,18 @@ impl StepModel {
             |f: Option<usize>, steps: &[StepEstimate], fc: &crate::coupling::FrameCoupling| {
                 let members = c.context_of(f, self.frames.len(), has_joint);
                 let mut z = Vec::new();
-                let mut mu0 = Vec::new();
                 for m in members {
-                    let Some((zm, mm)) = value(m) else {
+                    let Some(zm) = value(m) else {
                         return steps.to_vec();
                     };
                     z.extend(zm);
-                    mu0.extend_from_slice(mm);
                 }
-                if fc.gain.first().is_some_and(|g| g.ncols() != z.len()) {
+                if fc.gain.first().is_some_and(|g| g.ncols() != z.len())
+                    || fc.context_mean.len() != z.len()
+                {
                     return steps.to_vec();
                 }
-                crate::coupling::condition(steps, fc, &z, &mu0)
+                crate::coupling::condition(steps, fc, &z)
             };
         let joint = match (&self.joint, &c.joint) {
             (Some(j), Some(cj)) => Some(JointPolicy {

@@ -89,6 +89,7 @@ pub(crate) fn estimate(
     own_offset: usize,
     demos: usize,
     shrinkage: Shrinkage,
+    intercept: bool,
 ) -> (FrameCoupling, f64) {
     let t = own.steps.len();
     let d = own.columns.len();
@@ -96,9 +97,38 @@ pub(crate) fn estimate(
     let fits =
         |f: &FrameSamples<'_>| f.steps.len() == t && f.columns.iter().all(|c| c.len() == demos * t);
     let c: usize = context.iter().map(|f| f.columns.len()).sum();
+    let model_mean0: Vec<f64> = context
+        .iter()
+        .flat_map(|f| f.steps.first().map(|e| e.mean.clone()).unwrap_or_default())
+        .collect();
     if demos < 2 || t == 0 || !fits(&own) || !context.iter().all(fits) || own_offset + d > c {
-        return (FrameCoupling::none(&noise), 1.0);
+        return (FrameCoupling::none(&noise, model_mean0), 1.0);
     }
+    // Sample mean of a frame's channel at step k.
+    let sample_mean = |f: &FrameSamples<'_>, ch: usize, k: usize| {
+        (0..demos).map(|i| f.columns[ch][i * t + k]).sum::<f64>() / demos as f64
+    };
+    let (offset, context_mean): (Vec<Vec<f64>>, Vec<f64>) = if intercept {
+        (
+            (0..t)
+                .map(|k| {
+                    (0..d)
+                        .map(|ch| sample_mean(&own, ch, k) - own.steps[k].mean[ch])
+                        .collect()
+                })
+                .collect(),
+            context
+                .iter()
+                .flat_map(|f| {
+                    (0..f.columns.len())
+                        .map(|ch| sample_mean(f, ch, 0))
+                        .collect::<Vec<_>>()
+                })
+                .collect(),
+        )
+    } else {
+        (vec![vec![0.0; d]; t], model_mean0.clone())
+    };
     let scale = 1.0 / (demos - 1) as f64;
     let diag = |v: &[f64]| DMatrix::from_diagonal(&DVector::from_column_slice(v));
     // The context at step 0: residuals (n × c), its noise terms and latent variances.
@@ -135,7 +165,7 @@ pub(crate) fn estimate(
     let a = &s00 + diag(&jitter);
     let a = (&a + a.transpose()) * 0.5;
     let Some(chol) = a.cholesky() else {
-        return (FrameCoupling::none(&noise), lambda);
+        return (FrameCoupling::none(&noise, model_mean0), lambda);
     };
     let mut gain = Vec::with_capacity(t);
     let mut cov = Vec::with_capacity(t);
@@ -171,5 +201,13 @@ pub(crate) fn estimate(
         gain.push(g);
         cov.push(ck);
     }
-    (FrameCoupling { gain, cov }, lambda)
+    (
+        FrameCoupling {
+            gain,
+            cov,
+            offset,
+            context_mean,
+        },
+        lambda,
+    )
 }

@@ -30,13 +30,13 @@
 //! configuration θ₀ for the joint frame, A'ᵀ(FK(θ₀) − o') for an object frame; for a
 //! robot-free skill the fused step-0 estimate of the scene (the start point when a frame pins
 //! it, as LASA's `start` frame does). Gaussian conditioning of the deviation on
-//! g(t₀) = z₀ − μ₀ gives, for every step k,
+//! g(t₀) = z₀ − z̄₀ gives, for every step k,
 //!
 //! ```text
 //! A    = Ŝ(0, 0) + ε·diag(r₀ + v₀)                 (ε = COUPLING_JITTER: the start is exact)
 //! G_k  = Ŝ(k, 0) A⁻¹                               (gain, d × c)
 //! C_k  = Ŝ(k, k) − G_k Ŝ(0, k)                     (deviation covariance left, PSD)
-//! mean = μ_k + G_k (z₀ − μ₀),   cov = diag(v_k) + D_k C_k D_k
+//! mean = ȳ_k + G_k (z₀ − z̄₀),   cov = diag(v_k) + D_k C_k D_k      (ȳ, z̄: sample means)
 //! ```
 //!
 //! where D_k = diag(√(r_k / Ŝ(k, k)ᵢᵢ)) rescales C_k to the GP's own noise term r_k, so that a
@@ -50,17 +50,24 @@
 //! of several frames, so an object frame also learns how the route depends on where the
 //! *other* objects and the start are; Ŝ(k, 0) is then d × c and Ŝ(0, 0) c × c.
 //!
-//! # Measured (why it is on by default, with [`Context::All`] and [`Shrinkage::Auto`])
+//! # Measured (why it is on by default, with [`Context::All`], [`Shrinkage::Auto`] and the
+//! sample-mean intercept)
 //! LASA leave-one-out (`examples/lasa_loo.rs`, 21 reproductions, RMSE median / p90 in mm):
-//! uncoupled 3.63 / 4.98; own start only, λ auto 3.01 / 4.73; own and joint 2.69 / 4.36; all
-//! 2.66 / 4.78 (`Multi_Models_1` 1.15 / 1.56 against ProMP's 1.00 / 1.57); fixed λ = 0 2.93 /
-//! 6.33, λ = 0.5 2.67 / 4.28. Synthetic grasp-and-empty, 4 demonstrations differing in their
-//! objects only, own scene (`examples/own_scene.rs`, worst step): Katana 17.6 mm uncoupled,
-//! 15.7 own and joint, 9.7 all; Panda 16.6, 13.8, 11.1. New scenes (`examples/generalise.rs`,
-//! 50 scenes, max grasp error): Katana 0.8 → 1.03 mm, Panda 0.6 → 1.72 mm with the coupling
-//! (still far inside the 1 cm the issue asks). Fixed λ = 0 over-fits the 6–7 LASA
-//! demonstrations (p90 up); the data-driven λ lands at 0.5–0.9 on the robots' 4
-//! demonstrations.
+//! uncoupled 3.63 / 4.98; own start only 3.01 / 4.73; own and joint 2.69 / 4.36; all 2.66 /
+//! 4.78 with the GP-mean intercept, 2.62 / 4.38 with the sample-mean one (the default;
+//! `Multi_Models_1` 1.12 / 1.56 against ProMP's 1.00 / 1.57); fixed λ = 0 2.93 / 6.33 (it
+//! over-fits 6 demonstrations), λ = 0.5 2.67 / 4.28. Synthetic grasp-and-empty, 4
+//! demonstrations differing in their objects only, own scene (`examples/own_scene.rs`, worst
+//! step): Katana 17.6 mm uncoupled, 15.7 own and joint, 9.7 all with the GP-mean intercept,
+//! 10.8 with the sample-mean one; Panda 16.6, 13.8, 11.1, 10.0. New scenes
+//! (`examples/generalise.rs`, 50 scenes, max grasp error): Katana 0.8 → 1.0 mm, Panda 0.6 →
+//! 1.6 mm with the coupling (far inside the 1 cm the issue asks). The data-driven λ lands at
+//! 0.5–0.9 on the robots' 4 demonstrations.
+//!
+//! The intercept: the GP shrinks its mean toward the prior where r(t) is large, but much of
+//! that r(t) is what the start explains; the regression on the start is the least-squares line
+//! through the demonstrations, so it is centred on their sample means ȳ_k and z̄₀ and the
+//! conditioned mean is ȳ_k + G_k (z₀ − z̄₀) (stored as the offset ȳ_k − μ_k and z̄₀).
 //!
 //! [`FrameCoupling`] stores G_k and D_k C_k D_k per step, so reproduction needs neither the
 //! demonstrations nor the estimator; [`ModelCoupling`] holds one per frame, in the model's
@@ -152,6 +159,11 @@ pub struct CouplingConfig {
     pub shrinkage: Shrinkage,
     /// What each frame is conditioned on ([`defaults::COUPLING_CONTEXT`]).
     pub context: Context,
+    /// Whether the regression on the start is centred on the demonstrations' sample means
+    /// (`true`: mean = ȳ_k + G_k(z₀ − z̄₀), the least-squares line through the data) or on the
+    /// GP means (`false`: μ_k + G_k(z₀ − μ₀); the GP shrinks its mean toward the prior where
+    /// r(t) is large, which the start may explain) ([`defaults::COUPLING_INTERCEPT`]).
+    pub intercept: bool,
 }
 
 impl Default for CouplingConfig {
@@ -160,6 +172,7 @@ impl Default for CouplingConfig {
             enabled: defaults::COUPLING_ENABLED,
             shrinkage: defaults::COUPLING_SHRINKAGE,
             context: defaults::COUPLING_CONTEXT,
+            intercept: defaults::COUPLING_INTERCEPT,
         }
     }
 }
@@ -182,12 +195,20 @@ pub struct FrameCoupling {
     pub gain: Vec<DMatrix<f64>>,
     /// D_k C_k D_k (d × d, symmetric positive semidefinite), one per step.
     pub cov: Vec<DMatrix<f64>>,
+    /// The regression's intercept relative to the GP mean, m_k − μ_k (d), one per step:
+    /// zero, or the demonstrations' sample mean less the GP mean ([`CouplingConfig::intercept`]).
+    pub offset: Vec<Vec<f64>>,
+    /// The context's mean z̄₀ (c) the gain multiplies the start's deviation from.
+    pub context_mean: Vec<f64>,
 }
 
 impl FrameCoupling {
-    /// A coupling that changes nothing: G_k = 0 and C_k = diag(r_k) (the noise terms given).
-    pub fn none(noise: &[Vec<f64>]) -> Self {
+    /// A coupling that changes nothing: G_k = 0, no offset and C_k = diag(r_k) (the noise terms
+    /// given), with the context mean `context_mean`.
+    pub fn none(noise: &[Vec<f64>], context_mean: Vec<f64>) -> Self {
         Self {
+            offset: noise.iter().map(|r| vec![0.0; r.len()]).collect(),
+            context_mean,
             gain: noise
                 .iter()
                 .map(|r| DMatrix::zeros(r.len(), r.len()))
@@ -238,6 +259,47 @@ impl FrameCoupling {
                         value: g[index],
                     });
                 }
+            }
+        }
+        if self.offset.len() != steps {
+            return Err(ReproduceError::StepCount {
+                frame: format!("{frame} (coupling.offset)"),
+                expected: steps,
+                got: self.offset.len(),
+            });
+        }
+        for (step, o) in self.offset.iter().enumerate() {
+            if o.len() != dim {
+                return Err(ReproduceError::Dimension {
+                    frame: frame.to_owned(),
+                    step,
+                    part: "coupling.offset",
+                    expected: dim,
+                    got: o.len(),
+                });
+            }
+        }
+        if self.context_mean.len() != columns {
+            return Err(ReproduceError::Dimension {
+                frame: frame.to_owned(),
+                step: 0,
+                part: "coupling.context_mean",
+                expected: columns,
+                got: self.context_mean.len(),
+            });
+        }
+        for (part, v) in [
+            ("coupling.offset", self.offset.concat()),
+            ("coupling.context_mean", self.context_mean.clone()),
+        ] {
+            if let Some(index) = v.iter().position(|x| !x.is_finite()) {
+                return Err(ReproduceError::NonFinite {
+                    frame: frame.to_owned(),
+                    step: 0,
+                    part,
+                    index,
+                    value: v[index],
+                });
             }
         }
         for (step, c) in self.cov.iter().enumerate() {

@@ -9,7 +9,8 @@
 //!   "fits": [ { "frame": "joint", "channel": "q0", "lml": .., "n_points": ..,
 //!               "hyperparameters": [ { "name": "length_scale", "value": .. }, .. ] } ],
 //!   "coupling": { "context": "own" | "own_and_joint" | "all", "shrinkage": [λ per frame],
-//!                 "joint": { "gain": [[[..d] ×d] ×T], "cov": [[[..d] ×d] ×T] } | null,
+//!                 "joint": { "gain": [[[..c] ×d] ×T], "cov": [[[..d] ×d] ×T],
+//!                            "offset": [[..d] ×T], "context_mean": [..c] } | null,
 //!                 "objects": [ { "object": "cup", "gain": .., "cov": .. } ] }   (optional) }
 //! ```
 //!
@@ -61,6 +62,8 @@ type Mats = Vec<Vec<Vec<f64>>>;
 struct CouplingMats {
     gain: Mats,
     cov: Mats,
+    offset: Vec<Vec<f64>>,
+    context_mean: Vec<f64>,
 }
 
 #[derive(Serialize, Deserialize)]
@@ -97,6 +100,8 @@ impl CouplingMats {
         Self {
             gain: c.gain.iter().map(rows).collect(),
             cov: c.cov.iter().map(rows).collect(),
+            offset: c.offset.clone(),
+            context_mean: c.context_mean.clone(),
         }
     }
 
@@ -109,6 +114,8 @@ impl CouplingMats {
         Ok(FrameCoupling {
             gain: all(&self.gain)?,
             cov: all(&self.cov)?,
+            offset: self.offset.clone(),
+            context_mean: self.context_mean.clone(),
         })
     }
 }

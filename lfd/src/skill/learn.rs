@@ -162,6 +162,7 @@ pub(crate) fn learn(
                 offset,
                 set.len(),
                 config.coupling.shrinkage,
+                config.coupling.intercept,
             );
             shrinkage.push(lambda);
             c

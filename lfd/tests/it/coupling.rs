@@ -75,6 +75,7 @@ fn conditioning_on_the_start_recovers_a_start_dependent_route() {
                 enabled: true,
                 shrinkage,
                 context,
+                ..CouplingConfig::default()
             },
             ..LearnConfig::default()
         };
@@ -94,8 +95,9 @@ fn conditioning_on_the_start_recovers_a_start_dependent_route() {
         // context only it cannot learn how its route depends on the start: `Own` helps less.
         // Without shrinkage the conditioning is exact; the data-driven λ (≈ 0.2 for 5
         // demonstrations even of an exactly linear coupling) keeps part of the independent
-        // model. Measured: 0.81 (All), 1.48 (OwnAndJoint) against 5.23 uncoupled, 0.000 with
-        // λ = 0; on a change of route of up to 27. (With its own start only, the `start`
+        // model. Measured (GP-mean intercept; see the output for the current figures): 0.81
+        // (All), 1.48 (OwnAndJoint) against 5.23 uncoupled, 0.000 with λ = 0; on a change of
+        // route of up to 27. (With its own start only, the `start`
         // frame, 0 at step 0 in every demonstration, cannot learn how its route depends on
         // the start: `Own` gives 5.43.)
         let ratio = match (context, shrinkage) {

@@ -46,14 +46,18 @@ fn lasa_leave_one_out_beats_the_best_peer_pooled() {
             "{shape}: RMSE median {med:.2} p90 {p:.2} mm (ProMP {promp_med} / {promp_p90}, best peer {best_med} / {best_p90})"
         );
         // Per shape, against ProMP-start (measured with the default configuration, RMSE
-        // median / p90 in mm): Angle 4.29 / 7.91 (ProMP 4.24 / 9.71), Multi_Models_1 1.15 /
-        // 1.56 (1.00 / 1.57), Sshape 3.29 / 4.10 (3.22 / 7.32). The 90th percentile is
-        // ProMP's or better on every shape (on Multi_Models_1 by 0.01 mm: guarded at 5 %);
-        // ProMP's median stays ahead on every shape, by 1-2 % on Angle and Sshape and by 15 %
-        // on Multi_Models_1: guarded at 20 %, not won.
-        let p90_slack = if shape == "Multi_Models_1" { 1.05 } else { 1.0 };
+        // median / p90 in mm): Angle 4.09 / 7.53 (ProMP 4.24 / 9.71), Multi_Models_1 1.12 /
+        // 1.56 (1.00 / 1.57), Sshape 3.21 / 4.38 (3.22 / 7.32). Ours is ahead on both figures
+        // on Angle and Sshape (the Sshape median by 0.01 mm) and on Multi_Models_1's p90 (by
+        // 0.01 mm); ProMP's Multi_Models_1 median stays ahead by 12 %. The near ties are
+        // guarded at 5 %, Multi_Models_1's median at 20 %: not won there.
+        let (med_slack, p90_slack) = match shape {
+            "Multi_Models_1" => (1.2, 1.05),
+            "Sshape" => (1.05, 1.0),
+            _ => (1.0, 1.0),
+        };
         assert!(
-            med <= 1.2 * promp_med,
+            med <= med_slack * promp_med,
             "{shape}: median {med} vs ProMP {promp_med}"
         );
         assert!(
