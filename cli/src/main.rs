@@ -2,6 +2,7 @@
 
 use clap::{Parser, Subcommand};
 
+mod demo_cmd;
 mod fk_cmd;
 mod gp_cmd;
 mod hetero_cmd;
@@ -20,6 +21,9 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
+    /// The whole method on synthetic data: demonstrations, skill, a new scene with an unknown
+    /// obstacle, GP-only and hybrid reproductions compared, the report written.
+    Demo(demo_cmd::DemoArgs),
     /// Solve a planning problem (JSON) with RRT-Connect.
     Plan(plan_cmd::PlanArgs),
     /// Forward kinematics: tool pose (and with --frames every link frame) at a configuration.
@@ -38,6 +42,7 @@ enum Command {
 fn main() -> std::process::ExitCode {
     let cli = Cli::parse();
     let result: anyhow::Result<()> = match cli.command {
+        Command::Demo(args) => demo_cmd::run(&args),
         Command::Plan(args) => plan_cmd::run(&args),
         Command::Fk(args) => fk_cmd::run(&args),
         Command::Gp(cmd) => gp_cmd::run(&cmd),
