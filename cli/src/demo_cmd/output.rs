@@ -39,17 +39,6 @@ fn kind_name(k: SegmentKind) -> &'static str {
     }
 }
 
-/// The row sources of the hybrid trajectory: each step's segment kind.
-fn sources(segments: &[Segment], n: usize) -> Vec<SegmentKind> {
-    let mut out = vec![SegmentKind::Kept; n];
-    for s in segments {
-        for t in s.steps.clone().filter(|&t| t < n) {
-            out[t] = s.kind;
-        }
-    }
-    out
-}
-
 /// `t`, the channels, `var_<channel>`, `source` (docs/ARCHITECTURE.md's trajectory CSV).
 fn write_trajectory(
     path: &Path,
@@ -99,11 +88,11 @@ pub(crate) fn write_report(dir: &Path, o: &mut Outcome) -> Result<()> {
         .collect();
     match &o.hybrid.trajectory {
         Some(traj) => {
-            let kinds = sources(&o.hybrid.segments, n);
+            let kinds = &o.hybrid.rows;
             for (j, c) in fused.channels.iter_mut().enumerate() {
                 c.mean = traj.iter().map(|q| q[j]).collect();
                 // A planned motion is no GP prediction: no band there.
-                for (v, k) in c.var.iter_mut().zip(&kinds) {
+                for (v, k) in c.var.iter_mut().zip(kinds) {
                     if *k != SegmentKind::Kept {
                         *v = 0.0;
                     }
@@ -131,7 +120,7 @@ pub(crate) fn write_report(dir: &Path, o: &mut Outcome) -> Result<()> {
                 .collect::<Result<Vec<[f64; 3]>>>()?;
             scene_plot.paths.push(EePath {
                 label: "hybrid".into(),
-                kinds: sources(&o.hybrid.segments, n),
+                kinds: o.hybrid.rows.clone(),
                 points,
             });
             scene_plot.subtitle = format!(
@@ -152,10 +141,7 @@ pub(crate) fn write_report(dir: &Path, o: &mut Outcome) -> Result<()> {
     write_trajectory(&gp_path, o, &gp_q, &vec!["gp"; n])?;
     o.files.push(gp_path);
     if let Some(traj) = o.hybrid.trajectory.clone() {
-        let src: Vec<&str> = sources(&o.hybrid.segments, n)
-            .into_iter()
-            .map(kind_name)
-            .collect();
+        let src: Vec<&str> = o.hybrid.rows.iter().map(|&k| kind_name(k)).collect();
         let path = dir.join(TRAJECTORY_CSV);
         write_trajectory(&path, o, &traj, &src)?;
         o.files.push(path);

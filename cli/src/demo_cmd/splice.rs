@@ -68,6 +68,8 @@ pub(crate) struct Spliced {
     /// One configuration per step of the policy; `None` when a segment is infeasible (no
     /// trajectory that collides is ever returned).
     pub(crate) trajectory: Option<Vec<Vec<f64>>>,
+    /// Per step: kept or planned (the trajectory CSV's `source`; a cut's anchors are kept).
+    pub(crate) rows: Vec<SegmentKind>,
     /// The partition of the steps.
     pub(crate) segments: Vec<Segment>,
     /// Per channel, per step: low-variance.
@@ -395,8 +397,15 @@ pub(crate) fn splice(
         }
         timings.retime += t_retime.elapsed();
     }
+    let mut rows = vec![SegmentKind::Kept; policy.steps.len()];
+    for seg in &segments {
+        for r in &mut rows[seg.steps.clone()] {
+            *r = seg.kind;
+        }
+    }
     Ok(Spliced {
         trajectory: feasible.then_some(trajectory),
+        rows,
         segments,
         low_variance,
         timings,
