@@ -78,7 +78,12 @@ fn demo_writes_every_file_and_hybrid_avoids_the_box_that_gp_only_hits() {
     assert_eq!(s["format"], "splice-demo-summary");
     assert_eq!(s["robot"], "katana");
     assert!(s["gp"]["collision_steps"].as_u64().unwrap() >= 1, "{s:#}");
-    assert_eq!(s["gp"]["touches"][0]["obstacle"], "box", "{s:#}");
+    // GP-only touches the one obstacle the scene added.
+    assert_eq!(s["scene"]["obstacles"].as_array().unwrap().len(), 1);
+    assert_eq!(
+        s["gp"]["touches"][0]["obstacle"], s["scene"]["obstacles"][0]["name"],
+        "{s:#}"
+    );
     assert_eq!(s["hybrid"]["feasible"], true);
     assert_eq!(s["hybrid"]["figures"]["collision_steps"], 0, "{s:#}");
     assert!(s["hybrid"]["figures"]["min_clearance_m"].as_f64().unwrap() > 0.0);
@@ -110,8 +115,21 @@ fn demo_writes_every_file_and_hybrid_avoids_the_box_that_gp_only_hits() {
     let (ok, _, err) = demo(&again, &["--seed", "1", "--json"]);
     assert!(ok, "{err}");
     assert_eq!(figures(&summary(&again)), figures(&s));
-    let scene = std::fs::read_to_string(dir.join("scene.json")).unwrap();
-    assert!(scene.contains("\"box\""));
+    // The skill and scene files are the formats the other commands read.
+    let out = splice()
+        .arg("reproduce")
+        .arg(dir.join("skill.json"))
+        .arg("--scene")
+        .arg(dir.join("scene.json"))
+        .arg("-o")
+        .arg(dir.join("again.csv"))
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     std::fs::remove_dir_all(&dir).ok();
     std::fs::remove_dir_all(&again).ok();
 }
