@@ -105,7 +105,7 @@ pub(crate) fn write_report(dir: &Path, o: &mut Outcome) -> Result<()> {
                     .collect(),
             });
             fused.subtitle = format!(
-                "Hybrid on {}: kept (green, GP band) where the demonstrations agree, re-planned (orange, no band) elsewhere; dots: each joint's low-variance steps; dashed: GP only.",
+                "Hybrid on {}: kept (GP band) where the demonstrations agree, re-planned elsewhere; dots: low variance; dashed: GP only.",
                 o.robot.name
             );
             let points = traj
@@ -124,7 +124,7 @@ pub(crate) fn write_report(dir: &Path, o: &mut Outcome) -> Result<()> {
                 points,
             });
             scene_plot.subtitle = format!(
-                "{} among the moved objects and an unknown box: GP only (blue) and hybrid, kept (green) and planned (orange) parts.",
+                "{} among the moved objects and an unknown box: GP only and hybrid (kept and planned parts).",
                 o.robot.name
             );
         }
