@@ -6,6 +6,7 @@ mod demo_cmd;
 mod fk_cmd;
 mod gp_cmd;
 mod hetero_cmd;
+mod hybrid_cmd;
 mod io;
 mod lfd_cmd;
 mod plan_cmd;

@@ -5,6 +5,7 @@ mod demo;
 mod fk;
 mod gp;
 mod hetero;
+mod hybrid;
 mod lfd;
 mod plan;
 mod report;
