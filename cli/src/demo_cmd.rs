@@ -108,15 +108,6 @@ fn configuration(robot: SynthRobot, task: Task) -> Result<(Robot, SynthParams)> 
     })
 }
 
-/// The end effector's path of a policy.
-fn positions(policy: &Policy) -> Vec<[f64; 3]> {
-    policy
-        .steps
-        .iter()
-        .map(|s| std::array::from_fn(|k| s.position.get(k).copied().unwrap_or(0.0)))
-        .collect()
-}
-
 /// Runs `splice demo`.
 pub(crate) fn run(args: &DemoArgs) -> Result<()> {
     let started = Instant::now();
@@ -165,14 +156,14 @@ pub(crate) fn run(args: &DemoArgs) -> Result<()> {
         .reproduce(Some(&robot.chain), &objects, &start, Space::Both)
         .context("reproducing the skill among the moved objects")?;
     let probe_q: Vec<Vec<f64>> = probe.steps.iter().map(|s| s.mean.clone()).collect();
-    let replanned = splice::replanned_intervals(&probe);
+    let replanned = splice::replanned_intervals(&robot, &probe)?;
     let (scene, box_step) = world::with_box_on_path(
         |t| replanned.get(t).copied().unwrap_or(false),
         &robot,
         &objects,
         skill.s(),
         &probe_q,
-        &positions(&probe),
+        &probe,
         &facts,
     )?;
     let scene_path = args.out.join("scene.json");
@@ -192,7 +183,7 @@ pub(crate) fn run(args: &DemoArgs) -> Result<()> {
     let gp_judge = Judge::new(&robot, &scene, grasped, &gp_trajectory[grasp_step])?;
 
     let t = Instant::now();
-    let hybrid = splice::splice(&robot, &gp_judge, &facts, &gp, args.seed)?;
+    let hybrid = splice::splice(&robot, &scene, &gp, args.seed)?;
     phases.hybrid = t.elapsed();
 
     let t = Instant::now();

@@ -1,28 +1,25 @@
 //! The demo's new scene: the objects moved within the demonstrated range, an unknown box
-//! placed on the GP-only path in the middle of the transfer, and the collision models a
-//! reproduction is judged with (the arm alone, and the arm holding the cup).
+//! placed on the GP-only path in the transfer (`hybrid::scenario`), and the collision models a
+//! reproduction is judged with (the arm alone, and the arm holding the cup: the splicer's cup
+//! model, held from the demonstrations' grasp on).
 
 use anyhow::{Context, Result, bail};
-use nalgebra::{Isometry3, Translation3, UnitQuaternion};
+use splice_hybrid::scenario::obstacle_on_path;
+use splice_hybrid::splice::world::{cup_pose, cup_shape};
 use splice_kinematics::collision::{ArmCollision, Attachment};
-use splice_kinematics::scene::{SceneObstacle, Shape};
-use splice_kinematics::shape::Primitive;
 use splice_kinematics::{Kinematics, Robot, Scene};
+use splice_lfd::reproduce::Policy;
 use splice_lfd::synth::{self, SynthParams};
 
 use super::task::{TaskFacts, nearest_step};
 
 /// Seed offset of the new scene's object placement (a seed the demonstrations did not use).
 const SCENE_SEED_OFFSET: u64 = 1_000;
-/// The grasped object, as the collision checker sees it: a cylinder of this radius (m)…
-pub(crate) const CUP_RADIUS: f64 = 0.035;
-/// … and this half height (m), standing on its base (the object's position).
-pub(crate) const CUP_HALF_HEIGHT: f64 = 0.05;
-/// Half extents of the unknown box (m): an 8 cm cube, wider than the hand and the cup, so the
+/// Half size of the unknown box (m): an 8 cm cube, wider than the hand and the cup, so the
 /// GP-only path cannot slip past it, small enough for the Katana to reach around.
-const BOX_HALF_EXTENTS: [f64; 3] = [0.04, 0.04, 0.04];
+const BOX_HALF: f64 = 0.04;
 /// The unknown box's name in the scene and in contacts.
-pub(crate) const BOX_NAME: &str = "box";
+const BOX_NAME: &str = "box";
 
 /// The new scene's objects: where one more synthetic demonstration (a seed none of the four
 /// used) would have found them, so they are moved within the demonstrated range.
@@ -34,21 +31,6 @@ pub(crate) fn moved_objects(robot: &Robot, params: &SynthParams, seed: u64) -> R
         .context("placing the objects of the new scene")?;
     let plan = &g.first().context("no scene plan")?.plan;
     Ok(plan.scene(params.task))
-}
-
-/// The box at `at` in a copy of `scene`.
-fn with_box(scene: &Scene, at: [f64; 3]) -> Scene {
-    let mut out = scene.clone();
-    out.obstacles.push(SceneObstacle {
-        name: BOX_NAME.to_owned(),
-        shape: Shape::Box {
-            half_extents: BOX_HALF_EXTENTS,
-        },
-        position: at,
-        rotation_rpy: None,
-        quaternion_xyzw: None,
-    });
-    out
 }
 
 /// `scene` with the unknown box centred on the end effector's GP-only path in the free
@@ -66,7 +48,7 @@ pub(crate) fn with_box_on_path(
     scene: &Scene,
     grid: &[f64],
     trajectory: &[Vec<f64>],
-    positions: &[[f64; 3]],
+    policy: &Policy,
     facts: &TaskFacts,
 ) -> Result<(Scene, usize)> {
     let [grasped, _] = facts.task.object_names();
@@ -77,10 +59,13 @@ pub(crate) fn with_box_on_path(
     candidates.sort_by_key(|&t| t.abs_diff(middle));
     let q_grasp = &trajectory[nearest_step(grid, facts.grasp_s)];
     for step in candidates {
-        let Some(&at) = positions.get(step) else {
+        // Too close to an object (the builder refuses): try the next step.
+        let Ok(mut candidate) = obstacle_on_path(policy, scene, step, BOX_HALF) else {
             continue;
         };
-        let candidate = with_box(scene, at);
+        if let Some(o) = candidate.obstacles.last_mut() {
+            o.name = BOX_NAME.to_owned();
+        }
         let judge = Judge::new(robot, &candidate, grasped, q_grasp)?;
         let hits = super::measure::colliding_steps(&judge, facts, grid, trajectory)?;
         let inside = hits.iter().any(|t| (first..last).contains(t));
@@ -93,16 +78,6 @@ pub(crate) fn with_box_on_path(
     bail!(
         "no point of the GP-only path in the transfer (steps {first}-{last}) takes a box that only re-planned steps meet"
     )
-}
-
-/// The cup's pose in the world (a cylinder along z standing on the object's position).
-fn cup_pose(scene: &Scene, name: &str) -> Option<Isometry3<f64>> {
-    let p = &scene.object(name)?.position;
-    let (x, y, z) = (*p.first()?, *p.get(1)?, p.get(2).copied().unwrap_or(0.0));
-    Some(Isometry3::from_parts(
-        Translation3::new(x, y, z + CUP_HALF_HEIGHT),
-        UnitQuaternion::identity(),
-    ))
 }
 
 /// The collision models of one reproduction: the arm against the scene's obstacles, and the
@@ -126,15 +101,15 @@ impl Judge {
             .chain
             .forward(q_grasp)
             .context("the tool pose at the grasp")?;
-        let cup = cup_pose(scene, object)
-            .with_context(|| format!("the scene has no object `{object}` to grasp"))?;
+        let position = &scene
+            .object(object)
+            .with_context(|| format!("the scene has no object `{object}` to grasp"))?
+            .position;
+        // The splicer's cup model, so both modes are judged with the body the planner saw.
         let attachment = Attachment {
             name: object.to_owned(),
-            shape: Primitive::Cylinder {
-                radius: CUP_RADIUS,
-                half_length: CUP_HALF_HEIGHT,
-            },
-            pose: tool.inverse() * cup,
+            shape: cup_shape(),
+            pose: tool.inverse() * cup_pose(position),
         };
         let held =
             ArmCollision::from_scene(robot, scene, &[attachment]).context("the held object")?;
