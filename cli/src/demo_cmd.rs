@@ -18,7 +18,7 @@ use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result, bail};
-use clap::Args;
+use clap::{Args, ValueEnum};
 use splice_kinematics::{Robot, Scene};
 use splice_lfd::demo::read_set;
 use splice_lfd::reproduce::{Policy, Space};
@@ -35,6 +35,16 @@ use world::Judge;
 /// Demonstrations the demo synthesises (the paper's four).
 const DEMONSTRATIONS: usize = 4;
 
+/// What the unknown obstacle of the new scene is built to show.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub(crate) enum ObstacleChoice {
+    /// A box on the GP-only path in the transfer: GP-only collides, hybrid goes around it.
+    OnPath,
+    /// A box touching the cup where it is grasped: the hybrid reproduction is infeasible and
+    /// says which segment and why (exit status 0 when it does).
+    AtGrasp,
+}
+
 /// Arguments of `splice demo`.
 #[derive(Debug, Args)]
 pub(crate) struct DemoArgs {
@@ -44,6 +54,9 @@ pub(crate) struct DemoArgs {
     /// The robot.
     #[arg(long, value_enum, default_value_t = SynthRobot::Katana)]
     robot: SynthRobot,
+    /// The unknown obstacle: on the GP path (the default), or at the grasp (infeasible).
+    #[arg(long, value_enum, default_value_t = ObstacleChoice::OnPath)]
+    obstacle: ObstacleChoice,
     /// Seed of everything random: demonstrations, the new scene, the planner.
     #[arg(long, default_value_t = 1)]
     seed: u64,
@@ -85,8 +98,10 @@ pub(crate) struct Outcome {
     pub(crate) skill: Skill,
     /// The new scene.
     pub(crate) scene: Scene,
-    /// The step whose GP-only end-effector position the box was centred on.
-    pub(crate) box_step: usize,
+    /// What the obstacle was built to show.
+    pub(crate) obstacle: ObstacleChoice,
+    /// The step whose GP-only end-effector position the box was centred on (on the path).
+    pub(crate) box_step: Option<usize>,
     /// The GP-only reproduction.
     pub(crate) gp: Policy,
     /// Its figures.
@@ -155,17 +170,23 @@ pub(crate) fn run(args: &DemoArgs) -> Result<()> {
     let probe = skill
         .reproduce(Some(&robot.chain), &objects, &start, Space::Both)
         .context("reproducing the skill among the moved objects")?;
-    let probe_q: Vec<Vec<f64>> = probe.steps.iter().map(|s| s.mean.clone()).collect();
-    let replanned = splice::replanned_intervals(&robot, &probe)?;
-    let (scene, box_step) = world::with_box_on_path(
-        |t| replanned.get(t).copied().unwrap_or(false),
-        &robot,
-        &objects,
-        skill.s(),
-        &probe_q,
-        &probe,
-        &facts,
-    )?;
+    let (scene, box_step) = match args.obstacle {
+        ObstacleChoice::OnPath => {
+            let replanned = splice::replanned_intervals(&robot, &probe)?;
+            let probe_q: Vec<Vec<f64>> = probe.steps.iter().map(|s| s.mean.clone()).collect();
+            let (scene, step) = world::with_box_on_path(
+                |t| replanned.get(t).copied().unwrap_or(false),
+                &robot,
+                &objects,
+                skill.s(),
+                &probe_q,
+                &probe,
+                &facts,
+            )?;
+            (scene, Some(step))
+        }
+        ObstacleChoice::AtGrasp => (world::with_box_at_grasp(&objects, task)?, None),
+    };
     let scene_path = args.out.join("scene.json");
     let scene_text = scene.to_json_string();
     write_atomic(&scene_path, |tmp| Ok(std::fs::write(tmp, &scene_text)?))?;
@@ -205,6 +226,7 @@ pub(crate) fn run(args: &DemoArgs) -> Result<()> {
         seed: args.seed,
         skill,
         scene,
+        obstacle: args.obstacle,
         box_step,
         gp,
         gp_figures,
@@ -221,14 +243,20 @@ pub(crate) fn run(args: &DemoArgs) -> Result<()> {
     } else {
         output::print_table(&outcome, &args.out);
     }
-    if let Some(seg) = outcome.hybrid.infeasible() {
-        bail!(
-            "the hybrid reproduction is infeasible in steps {}-{}: {} (the demo's scene is built to be feasible; the GP-only pictures are in {})",
+    let expected = args.obstacle == ObstacleChoice::AtGrasp;
+    match (outcome.hybrid.infeasible(), expected) {
+        (Some(seg), false) => bail!(
+            "the hybrid reproduction is infeasible in steps {}-{}: {} (the scene was built for the hybrid to go around the box; the GP-only pictures are in {})",
             seg.steps.start,
             seg.steps.end.saturating_sub(1),
             seg.why.as_deref().unwrap_or("no reason given"),
             args.out.display()
-        );
+        ),
+        (None, true) => bail!(
+            "the scene was built to be infeasible (a box touching the {} at the grasp), but the hybrid reproduction found a collision-free trajectory",
+            task.object_names()[0]
+        ),
+        _ => {}
     }
     Ok(())
 }

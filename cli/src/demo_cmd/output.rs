@@ -140,11 +140,17 @@ pub(crate) fn write_report(dir: &Path, o: &mut Outcome) -> Result<()> {
     let gp_path = dir.join(GP_TRAJECTORY_CSV);
     write_trajectory(&gp_path, o, &gp_q, &vec!["gp"; n])?;
     o.files.push(gp_path);
-    if let Some(traj) = o.hybrid.trajectory.clone() {
-        let src: Vec<&str> = o.hybrid.rows.iter().map(|&k| kind_name(k)).collect();
-        let path = dir.join(TRAJECTORY_CSV);
-        write_trajectory(&path, o, &traj, &src)?;
-        o.files.push(path);
+    let path = dir.join(TRAJECTORY_CSV);
+    match o.hybrid.trajectory.clone() {
+        Some(traj) => {
+            let src: Vec<&str> = o.hybrid.rows.iter().map(|&k| kind_name(k)).collect();
+            write_trajectory(&path, o, &traj, &src)?;
+            o.files.push(path);
+        }
+        // An earlier run's trajectory would contradict this summary.
+        None if path.is_file() => std::fs::remove_file(&path)
+            .with_context(|| format!("removing the earlier {}", path.display()))?,
+        None => {}
     }
     Ok(())
 }
@@ -188,6 +194,10 @@ pub(crate) fn summary_json(o: &Outcome, total: Duration) -> Value {
         "scene": {
             "objects": o.scene.objects.iter().map(|ob| json!({"name": ob.name, "position": ob.position})).collect::<Vec<_>>(),
             "obstacles": o.scene.obstacles.iter().map(|ob| json!({"name": ob.name, "position": ob.position})).collect::<Vec<_>>(),
+            "built_to_show": match o.obstacle {
+                super::ObstacleChoice::OnPath => "avoidance",
+                super::ObstacleChoice::AtGrasp => "infeasible",
+            },
             "box_step": o.box_step,
         },
         "gp": figures_json(&o.gp_figures),
@@ -226,7 +236,7 @@ pub(crate) fn write_summary(dir: &Path, o: &mut Outcome, total: Duration) -> Res
 }
 
 fn millimetres(x: f64) -> String {
-    format!("{:.1} mm", 1e3 * x)
+    format!("{:.2} mm", 1e3 * x)
 }
 
 fn clearance(x: f64) -> String {
@@ -262,12 +272,14 @@ pub(crate) fn print_table(o: &Outcome, dir: &Path) {
     }
     for ob in &o.scene.obstacles {
         let p: Vec<String> = ob.position.iter().map(|x| format!("{x:.3}")).collect();
-        println!(
-            "  obstacle  {:<6} at ({}), on the GP-only path at step {}",
-            ob.name,
-            p.join(", "),
-            o.box_step
-        );
+        let where_ = match o.box_step {
+            Some(step) => format!("on the GP-only path at step {step}"),
+            None => format!(
+                "touching the {} where it is grasped",
+                o.task.object_names()[0]
+            ),
+        };
+        println!("  obstacle  {:<6} at ({}), {where_}", ob.name, p.join(", "));
     }
     println!();
     let g = &o.gp_figures;
@@ -327,8 +339,23 @@ pub(crate) fn print_table(o: &Outcome, dir: &Path) {
         })
         .collect();
     println!("  segments: {}", segs.join(", "));
-    for s in o.hybrid.segments.iter().filter_map(|s| s.why.as_ref()) {
-        println!("  infeasible: {s}");
+    for s in o.hybrid.segments.iter().filter(|s| s.why.is_some()) {
+        println!(
+            "  hybrid infeasible in steps {}-{}: {}",
+            s.steps.start,
+            s.steps.end.saturating_sub(1),
+            s.why.as_deref().unwrap_or_default()
+        );
+    }
+    if o.hybrid.infeasible().is_some() {
+        println!(
+            "  no trajectory.csv (a trajectory that collides is never written){}",
+            if o.obstacle == super::ObstacleChoice::AtGrasp {
+                "; infeasible is what this scene was built to show"
+            } else {
+                ""
+            }
+        );
     }
     let p = &o.phases;
     println!(

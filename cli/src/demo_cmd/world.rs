@@ -4,12 +4,12 @@
 //! model, held from the demonstrations' grasp on).
 
 use anyhow::{Context, Result, bail};
-use splice_hybrid::scenario::obstacle_on_path;
+use splice_hybrid::scenario::{obstacle_on_path, obstacle_touching};
 use splice_hybrid::splice::world::{cup_pose, cup_shape};
 use splice_kinematics::collision::{ArmCollision, Attachment};
 use splice_kinematics::{Kinematics, Robot, Scene};
 use splice_lfd::reproduce::Policy;
-use splice_lfd::synth::{self, SynthParams};
+use splice_lfd::synth::{self, SynthParams, Task};
 
 use super::task::{TaskFacts, nearest_step};
 
@@ -18,6 +18,8 @@ const SCENE_SEED_OFFSET: u64 = 1_000;
 /// Half size of the unknown box (m): an 8 cm cube, wider than the hand and the cup, so the
 /// GP-only path cannot slip past it, small enough for the Katana to reach around.
 const BOX_HALF: f64 = 0.04;
+/// How far the box at the grasp reaches into the cup (m).
+const TOUCH_OVERLAP: f64 = 0.01;
 /// The unknown box's name in the scene and in contacts.
 const BOX_NAME: &str = "box";
 
@@ -78,6 +80,23 @@ pub(crate) fn with_box_on_path(
     bail!(
         "no point of the GP-only path in the transfer (steps {first}-{last}) takes a box that only re-planned steps meet"
     )
+}
+
+/// `scene` with the box standing right beside the grasped object, overlapping it by
+/// [`TOUCH_OVERLAP`] on the side away from the robot (`hybrid::scenario::obstacle_touching`):
+/// the carried cup touches it from the grasp on, so no reproduction can be collision-free.
+///
+/// # Errors
+/// The builder refusing the scene (an object on the robot's axis).
+pub(crate) fn with_box_at_grasp(scene: &Scene, task: Task) -> Result<Scene> {
+    let [grasped, _] = task.object_names();
+    let mut out = obstacle_touching(scene, grasped, TOUCH_OVERLAP)
+        .with_context(|| format!("a box touching the {grasped}"))?;
+    if let Some(o) = out.obstacles.last_mut() {
+        o.name = BOX_NAME.to_owned();
+    }
+    out.validate().context("the new scene")?;
+    Ok(out)
 }
 
 /// The collision models of one reproduction: the arm against the scene's obstacles, and the

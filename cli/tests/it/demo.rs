@@ -173,3 +173,38 @@ fn bad_arguments_give_one_clear_line_and_fail() {
     assert!(err.contains("taken"), "{err}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn a_box_at_the_grasp_is_reported_infeasible_and_no_trajectory_is_written() {
+    let dir = scratch("demo-at-grasp");
+    let (ok, out, err) = demo(&dir, &["--obstacle", "at-grasp", "--seed", "2"]);
+    // Infeasible is what this scene is built to show: exit status 0, the reason on the table.
+    assert!(ok, "{err}");
+    assert!(out.contains("hybrid infeasible in steps"), "{out}");
+    assert!(out.contains("`box`"), "{out}");
+    let s = summary(&dir);
+    assert_eq!(s["scene"]["built_to_show"], "infeasible");
+    assert_eq!(s["hybrid"]["feasible"], false);
+    assert!(s["hybrid"]["figures"].is_null());
+    let why: Vec<&str> = s["hybrid"]["segments"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|seg| seg["kind"] == "infeasible")
+        .map(|seg| seg["why"].as_str().unwrap())
+        .collect();
+    assert!(!why.is_empty(), "{s:#}");
+    assert!(why[0].contains("cup") && why[0].contains("box"), "{why:?}");
+    // GP-only runs the cup into the box; its pictures and trajectory are still written.
+    assert!(s["gp"]["collision_steps"].as_u64().unwrap() >= 1);
+    for f in [
+        "policies.svg",
+        "policy.svg",
+        "scene.svg",
+        "trajectory_gp.csv",
+    ] {
+        assert!(dir.join(f).is_file(), "{f} not written");
+    }
+    assert!(!dir.join("trajectory.csv").exists());
+    std::fs::remove_dir_all(&dir).ok();
+}
