@@ -129,6 +129,10 @@ pub(crate) fn write_report(dir: &Path, o: &mut Outcome) -> Result<()> {
             );
         }
         None => {
+            scene_plot.subtitle = format!(
+                "{}: GP only (blue); the hybrid reproduction is infeasible here (see summary.json).",
+                o.robot.name
+            );
             fused.subtitle = format!(
                 "GP only on {} (the hybrid reproduction is infeasible: red); low-variance marks along the bottom.",
                 o.robot.name
@@ -187,6 +191,11 @@ pub(crate) fn summary_json(o: &Outcome, total: Duration) -> Value {
         "task": task_name(o),
         "robot": o.robot.name,
         "seed": o.seed,
+        "seeds": {
+            "demonstrations": o.seed,
+            "scene": o.seed.wrapping_add(super::world::SCENE_SEED_OFFSET),
+            "planner": o.seed,
+        },
         "demonstrations": super::DEMONSTRATIONS,
         "steps": o.gp.steps.len(),
         "duration_s": o.gp.duration,

@@ -14,7 +14,7 @@ use splice_lfd::synth::{self, SynthParams, Task};
 use super::task::{TaskFacts, nearest_step};
 
 /// Seed offset of the new scene's object placement (a seed the demonstrations did not use).
-const SCENE_SEED_OFFSET: u64 = 1_000;
+pub(crate) const SCENE_SEED_OFFSET: u64 = 1_000;
 /// Half size of the unknown box (m): an 8 cm cube, wider than the hand and the cup, so the
 /// GP-only path cannot slip past it, small enough for the Katana to reach around.
 const BOX_HALF: f64 = 0.04;
