@@ -141,6 +141,15 @@ pub(crate) fn write_report(dir: &Path, o: &mut Outcome) -> Result<()> {
     }
     o.files
         .extend(crate::report::write(dir, &policies, &fused, &scene_plot)?);
+    let title = format!("splice demo on {}: GP only and hybrid", o.robot.name);
+    let replay = crate::report::replay::hybrid::replay_input(
+        &o.robot,
+        &o.scene,
+        &o.gp,
+        &o.hybrid.reproduction,
+        title,
+    )?;
+    o.files.push(crate::report::replay::write(dir, &replay)?);
     let gp_path = dir.join(GP_TRAJECTORY_CSV);
     write_trajectory(&gp_path, o, &gp_q, &vec!["gp"; n])?;
     o.files.push(gp_path);

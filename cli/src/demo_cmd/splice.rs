@@ -9,7 +9,7 @@ use std::time::Duration;
 use anyhow::{Context, Result};
 use splice_hybrid::classify::{SegmentClassifier, SegmentKind as Class};
 use splice_hybrid::splice::Outcome;
-use splice_hybrid::{SpliceParams, Splicer};
+use splice_hybrid::{Reproduction, SpliceParams, Splicer};
 use splice_kinematics::{Robot, Scene};
 use splice_lfd::reproduce::Policy;
 use splice_rrt::{RrtConnect, RrtConnectParams};
@@ -53,6 +53,8 @@ pub(crate) struct Spliced {
     pub(crate) low_variance: Vec<Vec<bool>>,
     /// Phase times.
     pub(crate) timings: Timings,
+    /// The splicer's own result, for the replay (which checks what the splicer checked).
+    pub(crate) reproduction: Reproduction,
 }
 
 impl Spliced {
@@ -128,7 +130,8 @@ pub(crate) fn splice(robot: &Robot, scene: &Scene, policy: &Policy, seed: u64) -
     Ok(Spliced {
         trajectory: r
             .trajectory
-            .map(|t| t.into_iter().map(|row| row.q).collect()),
+            .as_ref()
+            .map(|t| t.iter().map(|row| row.q.clone()).collect()),
         rows,
         segments,
         low_variance: vec![r.classification.low.clone(); channels],
@@ -137,5 +140,6 @@ pub(crate) fn splice(robot: &Robot, scene: &Scene, policy: &Policy, seed: u64) -
             planning: r.timings.plan,
             retime: r.timings.retime,
         },
+        reproduction: r,
     })
 }

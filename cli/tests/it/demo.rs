@@ -65,9 +65,13 @@ fn demo_writes_every_file_and_hybrid_avoids_the_box_that_gp_only_hits() {
         "trajectory.csv",
         "trajectory_gp.csv",
         "summary.json",
+        "replay.html",
     ] {
         assert!(dir.join(f).is_file(), "{f} not written");
     }
+    // The replay holds both motions (its payload names them).
+    let replay = std::fs::read_to_string(dir.join("replay.html")).unwrap();
+    assert!(replay.contains("\"GP only\"") && replay.contains("\"hybrid\""));
     for f in ["policies.svg", "policy.svg", "scene.svg"] {
         let text = std::fs::read_to_string(dir.join(f)).unwrap();
         let doc = roxmltree::Document::parse(&text)
