@@ -102,3 +102,8 @@ pub const TILT_END_MARGIN: f64 = 1.5;
 /// The widest tilt tolerance handed to the planner (rad, about 11°): a cut that ends tilted
 /// further from the reference turns the tool on purpose, so no constraint is handed over.
 pub const TILT_MAX_TOLERANCE: f64 = 0.2;
+
+/// The carried object counts from the first step of its kept grasp segment where its frame's
+/// precision reaches this fraction of the segment's peak: the frame tightens as the tool closes
+/// on the object and stays tight until the lift, so half the peak marks the grasp's start.
+pub const GRASP_PRECISION_FRACTION: f64 = 0.5;

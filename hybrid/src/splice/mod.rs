@@ -65,11 +65,13 @@ pub enum Replan {
 #[derive(Debug, Clone, PartialEq, Eq, Default)]
 pub enum Carry {
     /// The object whose frame is the tightest (largest precision) at the last step of the first
-    /// kept segment (the grasp), attached from that step on.
+    /// kept segment (the grasp dwell), attached from the grasp's start in that segment on (the
+    /// first step where the frame's precision reaches
+    /// [`defaults::GRASP_PRECISION_FRACTION`] of its peak there).
     #[default]
     Auto,
-    /// This object, attached from the end of the first kept segment where its frame is the
-    /// tightest.
+    /// This object, attached as `Auto` attaches, in the first kept segment at whose end its
+    /// frame is the tightest.
     Object(String),
     /// Nothing is carried.
     Nothing,
@@ -553,9 +555,13 @@ impl<P: Replanner> Splicer<P> {
                     .frames
                     .iter()
                     .max_by(|a, b| a.precision_trace.total_cmp(&b.precision_trace))?;
-                wanted
-                    .is_none_or(|w| w == frame.object)
-                    .then(|| (frame.object.clone(), last))
+                if wanted.is_some_and(|w| w != frame.object) {
+                    return None;
+                }
+                Some((
+                    frame.object.clone(),
+                    grasp_step(policy, s.steps.clone(), &frame.object),
+                ))
             })
     }
 
@@ -988,4 +994,25 @@ fn junction_jump(
         worst = worst.max(jump(&kept, &planned));
     }
     worst
+}
+
+/// The step the grasp begins inside the kept segment `steps` that ends holding `object`: the
+/// first step where that frame's precision reaches half its largest value in the segment. The
+/// segment's end is the lift, not the grasp, and the object must already count from the grasp
+/// on, so that the lift itself is checked with the object in the hand (a check from the end
+/// would let an obstacle beside the object go unseen while it is lifted).
+fn grasp_step(policy: &Policy, steps: Range<usize>, object: &str) -> usize {
+    let precision = |k: usize| {
+        policy.steps[k]
+            .frames
+            .iter()
+            .find(|f| f.object == object)
+            .map_or(0.0, |f| f.precision_trace)
+    };
+    let last = steps.end - 1;
+    let peak = steps.clone().map(precision).fold(0.0, f64::max);
+    steps
+        .into_iter()
+        .find(|&k| precision(k) >= defaults::GRASP_PRECISION_FRACTION * peak)
+        .unwrap_or(last)
 }
