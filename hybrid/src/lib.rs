@@ -7,5 +7,6 @@
 pub mod arm;
 pub mod defaults;
 pub mod error;
+pub mod evaluate;
 
 pub use error::{HybridError, Result};

@@ -1,5 +1,6 @@
 //! Integration tests of `splice-hybrid`.
 
+mod evaluate;
 mod robot_problem;
 mod subspace;
 mod upright;
