@@ -2,6 +2,7 @@
 
 use clap::{Parser, Subcommand};
 
+mod evaluate_cmd;
 mod fk_cmd;
 mod gp_cmd;
 mod hetero_cmd;
@@ -30,6 +31,8 @@ enum Command {
     Learn(lfd_cmd::LearnArgs),
     /// Reproduce a skill in a scene and write the trajectory.
     Reproduce(lfd_cmd::ReproduceArgs),
+    /// Success rates over random scenes: GP only, hybrid and plan only, judged independently.
+    Evaluate(evaluate_cmd::EvaluateArgs),
     /// Gaussian-process regression on a CSV file.
     #[command(subcommand)]
     Gp(gp_cmd::GpCommand),
@@ -44,6 +47,7 @@ fn main() -> std::process::ExitCode {
         Command::Demos(args) => lfd_cmd::run_demos(&args),
         Command::Learn(args) => lfd_cmd::run_learn(&args),
         Command::Reproduce(args) => lfd_cmd::run_reproduce(&args),
+        Command::Evaluate(args) => evaluate_cmd::run(&args),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

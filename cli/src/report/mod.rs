@@ -7,6 +7,7 @@
 //! any command can feed them: [`gp_report`] builds all three from a GP-only reproduction; the
 //! hybrid splicer passes its own segments and low-variance marks.
 
+pub(crate) mod evaluation;
 pub(crate) mod geometry;
 pub(crate) mod policies;
 pub(crate) mod policy;

@@ -171,8 +171,10 @@ pub fn evaluate(
             learn_time_s: setup.learn_time.as_secs_f64(),
             total_time_s: started.elapsed().as_secs_f64(),
             criteria: setup.criteria.clone(),
+            start: setup.start.clone(),
             modes: summaries,
             records,
+            skill: setup.skill.clone(),
         })
     })
 }

@@ -272,9 +272,15 @@ pub struct Evaluation {
     pub total_time_s: f64,
     /// The success criteria used.
     pub criteria: super::criteria::Criteria,
+    /// The start configuration of every scene (rad): `splice reproduce --start` replays a
+    /// scene from it.
+    pub start: Vec<f64>,
     /// Per mode key.
     pub modes: BTreeMap<String, ModeSummary>,
     /// Every scene (left out of the JSON summary).
     #[serde(skip)]
     pub records: Vec<SceneRecord>,
+    /// The skill every scene was reproduced with (to save and replay scenes).
+    #[serde(skip)]
+    pub skill: splice_lfd::skill::Skill,
 }

@@ -412,12 +412,12 @@ fn a_small_run_tallies_rates_causes_and_segments() {
     assert_eq!((eval.scenes, eval.feasible), (10, 9));
     let gp = &eval.modes["gp"];
     // Every obstacle is on the GP path.
-    assert_eq!(gp.collision_rate, 1.0);
-    assert_eq!(gp.success_rate, 0.0);
+    assert_eq!(gp.collisions, 9);
+    assert_eq!(gp.successes, 0);
     assert_eq!(gp.causes.get("collision"), Some(&9));
     assert_eq!(gp.false_success, 10, "GP-only claims every scene");
     let p = &eval.modes["plan_only"];
-    assert_eq!(p.success_rate, 0.0);
+    assert_eq!(p.successes, 0);
     let grasp_or_tilt =
         p.causes.get("lost_grasp").unwrap_or(&0) + p.causes.get("tilt").unwrap_or(&0);
     assert!(grasp_or_tilt >= 5, "{:?}", p.causes);
