@@ -1,6 +1,7 @@
 //! Integration tests of the `splice` binary (one test binary).
 
 mod common;
+mod evaluate;
 mod fk;
 mod gp;
 mod hetero;

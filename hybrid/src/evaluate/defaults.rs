@@ -56,9 +56,14 @@ pub const OBSTACLE_OFFSET_FRACTION: f64 = 0.5;
 /// feasible scene must leave the task's constrained poses free.
 pub const OBJECT_CLEARANCE: f64 = 0.06;
 
+/// Scene generation: obstacles are centred on GP steps in the transfer less this fraction of
+/// it at each end: its ends are next to the lift and the release, where an obstacle would
+/// touch the constrained steps or come too near the objects and be redrawn.
+pub const TRANSFER_MARGIN: f64 = 0.15;
+
 /// Scene generation: draws per obstacle before it is left out (the scene then has fewer;
 /// the count is recorded).
-pub const OBSTACLE_TRIES: usize = 40;
+pub const OBSTACLE_TRIES: usize = 100;
 
 /// Impossible scenes: the blocking obstacle's radius exceeds the check's tolerance plus the
 /// hand's reach from the tool point by this much (m), so every configuration that passes

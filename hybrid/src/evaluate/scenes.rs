@@ -6,13 +6,14 @@
 //! ([`Setup::object_range`]). The skill is reproduced there without obstacles; each unknown
 //! obstacle (a box with a random yaw, an upright cylinder or a sphere, sizes uniform in
 //! [`OBSTACLE_SIZE`]) is centred on the end effector at a random step of that reproduction in
-//! the free transfer ([`Criteria::transfer`]), moved off it by up to
+//! the free transfer ([`Criteria::transfer`], less [`TRANSFER_MARGIN`] of it at each end), moved off it by up to
 //! [`OBSTACLE_OFFSET_FRACTION`] of its size, so it blocks the GP path. A draw is refused and
 //! redrawn (at most [`OBSTACLE_TRIES`] times, then the obstacle is left out and the scene has
 //! fewer) when its bounding sphere comes within [`OBJECT_CLEARANCE`] of an object, the grasp
-//! point or the target point, or when it touches the arm (the cup attached while held) at a
-//! step of the GP path outside the transfer: the start, the grasp and the release stay free,
-//! so a path around the obstacle may exist. Whether one does is what the modes find out.
+//! point or the target point, when it touches the arm (the cup attached while held) at a
+//! step of the GP path outside the transfer (the start, the grasp and the release stay free,
+//! so a path around the obstacle may exist; whether one does is what the modes find out), or
+//! when it does not touch it at any step inside: every obstacle blocks the GP path.
 //!
 //! # Impossible scenes
 //! Scene `i` with `i % IMPOSSIBLE_EVERY == IMPOSSIBLE_EVERY − 1` is impossible, of the kind
@@ -42,7 +43,7 @@ use super::check::cup_attachment;
 use super::criteria::Criteria;
 use super::defaults::{
     IMPOSSIBLE_EVERY, IMPOSSIBLE_MARGIN, OBJECT_CLEARANCE, OBSTACLE_OFFSET_FRACTION, OBSTACLE_SIZE,
-    OBSTACLE_TRIES, OUT_OF_REACH_MARGIN,
+    OBSTACLE_TRIES, OUT_OF_REACH_MARGIN, TRANSFER_MARGIN,
 };
 use super::error::EvalError;
 use super::setup::Setup;
@@ -186,14 +187,14 @@ fn to_collision(o: &SceneObstacle) -> Obstacle {
     )
 }
 
-/// Whether `candidate` touches the arm (with the cup attached while held) at a step of the
-/// free policy outside the transfer.
-fn blocks_constrained_steps(
+/// Where `candidate` touches the arm (with the cup attached while held) along the free
+/// policy: (at a step outside the transfer, at a step inside it).
+fn touches(
     setup: &Setup,
     policy: &Policy,
     cup: Option<&Attachment>,
     candidate: &SceneObstacle,
-) -> Result<bool, EvalError> {
+) -> Result<(bool, bool), EvalError> {
     let c = &setup.criteria;
     let obstacle = [to_collision(candidate)];
     let free = ArmCollision::new(&setup.robot, &obstacle, &[])?;
@@ -205,8 +206,10 @@ fn blocks_constrained_steps(
         )?),
         None => None,
     };
+    let (mut outside, mut inside) = (false, false);
     for step in &policy.steps {
-        if step.s >= c.transfer.0 && step.s <= c.transfer.1 {
+        let in_transfer = step.s >= c.transfer.0 && step.s <= c.transfer.1;
+        if (in_transfer && inside) || (!in_transfer && outside) {
             continue;
         }
         let held = step.s >= c.held.0 && step.s <= c.held.1;
@@ -215,10 +218,15 @@ fn blocks_constrained_steps(
             _ => &free,
         };
         if !checker.is_free(&step.mean) {
-            return Ok(true);
+            if in_transfer {
+                inside = true;
+            } else {
+                outside = true;
+                break;
+            }
         }
     }
-    Ok(false)
+    Ok((outside, inside))
 }
 
 /// Generates scene `index` from its `seed` with up to `obstacles` unknown obstacles.
@@ -258,10 +266,12 @@ pub fn generate(
         .chain([grasp, target])
         .collect();
     let cup = cup_attachment(setup, &scene, &free_policy_at(&free_policy, c.grasp_s));
+    // The middle of the transfer: its ends are next to the lift and the release.
+    let margin = TRANSFER_MARGIN * (c.transfer.1 - c.transfer.0);
     let transfer: Vec<usize> = (0..free_policy.steps.len())
         .filter(|&k| {
             let s = free_policy.steps[k].s;
-            s >= c.transfer.0 && s <= c.transfer.1
+            s >= c.transfer.0 + margin && s <= c.transfer.1 - margin
         })
         .collect();
     let mut placed = 0;
@@ -285,7 +295,8 @@ pub fn generate(
                 continue;
             }
             let candidate = obstacle(format!("obstacle{}", j + 1), shape, rpy, centre);
-            if blocks_constrained_steps(setup, &free_policy, cup.as_ref(), &candidate)? {
+            let (outside, inside) = touches(setup, &free_policy, cup.as_ref(), &candidate)?;
+            if outside || !inside {
                 continue;
             }
             scene.obstacles.push(candidate);
