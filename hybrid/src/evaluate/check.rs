@@ -3,8 +3,8 @@
 //!
 //! - **Collisions** are re-checked at 10× finer resolution: between consecutive samples at
 //!   least [`FINE_SUBSTEPS`] configurations (linear in joint space, as the trajectory is
-//!   executed), and more where a step is longer than [`FINE_STEP_FRACTION`] of the joint space's
-//!   extent (a tenth of the planner's own motion resolution). The collision model is built
+//!   executed), and more where a step is longer than [`FINE_MAX_STEP`] (a tenth of the
+//!   planners' own motion resolution). The collision model is built
 //!   afresh from the scene ([`ArmCollision::from_scene`]), with the cup attached to the tool
 //!   while it is held ([`Criteria::held`]), rigidly where the trajectory itself held it at the
 //!   grasp time; joint limits are checked at the same configurations.
@@ -25,7 +25,9 @@ use splice_kinematics::collision::{ArmCollision, Attachment, Contact, Part};
 use splice_kinematics::{Kinematics, Primitive, Scene};
 
 use super::criteria::tilt;
-use super::defaults::{CUP_HALF_HEIGHT, CUP_RADIUS, FINE_STEP_FRACTION, FINE_SUBSTEPS};
+use super::defaults::{
+    CUP_BASE_CLEARANCE, CUP_HALF_HEIGHT, CUP_RADIUS, FINE_MAX_STEP, FINE_SUBSTEPS,
+};
 use super::error::EvalError;
 use super::report::CauseKind;
 use super::setup::Setup;
@@ -98,7 +100,7 @@ pub fn cup_attachment(setup: &Setup, scene: &Scene, q_grasp: &[f64]) -> Option<A
         return None;
     }
     let cup = Isometry3::from_parts(
-        Translation3::new(p[0], p[1], p[2] + CUP_HALF_HEIGHT),
+        Translation3::new(p[0], p[1], p[2] + CUP_BASE_CLEARANCE + CUP_HALF_HEIGHT),
         UnitQuaternion::identity(),
     );
     let tool = setup.robot.chain.forward(q_grasp).ok()?;
@@ -178,14 +180,6 @@ pub fn check(setup: &Setup, scene: &Scene, trajectory: &Trajectory) -> Result<Ve
         _ => &free,
     };
     let up = Vector3::from(c.tool_up);
-    let extent = chain
-        .limits()
-        .iter()
-        .map(|l| (l.hi - l.lo).powi(2))
-        .sum::<f64>()
-        .sqrt();
-    let fine_step = (FINE_STEP_FRACTION * extent).max(f64::MIN_POSITIVE);
-
     let mut collision = None;
     let mut out_of_limits = None;
     let mut max_tilt: f64 = 0.0;
@@ -219,7 +213,7 @@ pub fn check(setup: &Setup, scene: &Scene, trajectory: &Trajectory) -> Result<Ve
             .map(|(x, y)| (y - x).powi(2))
             .sum::<f64>()
             .sqrt();
-        let sub = FINE_SUBSTEPS.max((length / fine_step).ceil() as usize);
+        let sub = FINE_SUBSTEPS.max((length / FINE_MAX_STEP).ceil() as usize);
         for j in 1..sub {
             let f = j as f64 / sub as f64;
             visit(ta + (tb - ta) * f, &lerp(a, b, f));

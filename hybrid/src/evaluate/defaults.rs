@@ -22,24 +22,29 @@ pub const TARGET_TOLERANCE: f64 = 0.02;
 pub const TILT_MARGIN: f64 = 0.05;
 
 /// Success check: sub-samples per trajectory interval for the collision re-check (10× the
-/// trajectory's own resolution, issue 12). Intervals longer than the planner's motion
-/// resolution get proportionally more (see [`FINE_STEP_FRACTION`]).
+/// trajectory's own resolution, issue 12). Longer intervals get more (see [`FINE_MAX_STEP`]).
 pub const FINE_SUBSTEPS: usize = 10;
 
-/// Success check: the longest joint-space step between two re-checked configurations, as a
-/// fraction of the joint space's extent: a tenth of `rrt`'s motion resolution
-/// (`rrt::defaults::SEGMENT_FRACTION` = 0.01), so a re-planned edge is checked 10× finer than
-/// the planner checked it.
-pub const FINE_STEP_FRACTION: f64 = 0.001;
+/// Success check: the longest joint-space step (rad, Euclidean over the joints) between two
+/// re-checked configurations: a tenth of the splicer's planning step
+/// (`hybrid::defaults::PLAN_MAX_STEP`, 0.01 rad) and of `rrt`'s default motion resolution on
+/// these arms (1 % of a joint-space extent of about 10 rad), so every motion is checked 10×
+/// finer than any planner here checked it.
+pub const FINE_MAX_STEP: f64 = 0.001;
 
 /// Reproduction: Gauss–Newton iterations per step (the lfd tests' setting, which keeps the
 /// grasp within 1 cm on the Katana and the Panda).
 pub const REPRODUCE_ITERATIONS: usize = 3;
 
-/// The carried cup, as a collision shape: a cylinder of this radius (m)…
-pub const CUP_RADIUS: f64 = 0.035;
-/// … and this half height (m), standing on the object's position.
-pub const CUP_HALF_HEIGHT: f64 = 0.05;
+/// The carried cup, as a collision shape: a cylinder of this radius (m)… (the scene format
+/// gives objects no shape; these are the dimensions of the mug the splicer carries, an 8 cm
+/// mug 11 cm high, written here again so that the check does not share the splicer's code)
+pub const CUP_RADIUS: f64 = 0.04;
+/// … this half height (m) …
+pub const CUP_HALF_HEIGHT: f64 = 0.055;
+/// … standing this far (m) above the object's position (its lowest centimetre is not
+/// modelled, so a cup on the table does not touch it).
+pub const CUP_BASE_CLEARANCE: f64 = 0.01;
 
 /// Scene generation: unknown obstacles' sizes (sphere and cylinder radius, box half extent,
 /// cylinder half height) are drawn uniformly in this range (m): big enough to block a hand

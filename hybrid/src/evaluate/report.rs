@@ -21,6 +21,8 @@ use super::scenes::Label;
 pub enum CauseKind {
     /// A configuration where a cut (or the whole plan) must start or end is in collision.
     BoundaryInCollision,
+    /// A kept segment (where the demonstrations agree) is blocked: its GP path collides.
+    KeptInCollision,
     /// No path was found within the planning budget.
     NoPathInBudget,
     /// The mode found an object out of the arm's reach.
@@ -46,6 +48,7 @@ impl CauseKind {
     pub fn name(self) -> &'static str {
         match self {
             CauseKind::BoundaryInCollision => "boundary_in_collision",
+            CauseKind::KeptInCollision => "kept_in_collision",
             CauseKind::NoPathInBudget => "no_path_in_budget",
             CauseKind::OutOfReach => "out_of_reach",
             CauseKind::ReproductionError => "reproduction_error",
