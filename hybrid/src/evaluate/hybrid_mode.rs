@@ -81,7 +81,10 @@ impl Mode for HybridMode {
             let cause = |kind| Cause {
                 kind,
                 segment: Some(segment.index),
-                detail: format!("segment {} (steps {:?}): {why}", segment.index, segment.steps),
+                detail: format!(
+                    "segment {} (steps {:?}): {why}",
+                    segment.index, segment.steps
+                ),
             };
             let reported = match why {
                 Infeasible::StartCollides { .. } | Infeasible::EndCollides { .. } => {
@@ -91,9 +94,7 @@ impl Mode for HybridMode {
                     Reported::Infeasible(cause(CauseKind::KeptInCollision))
                 }
                 Infeasible::NoPath { .. } => Reported::Failed(cause(CauseKind::NoPathInBudget)),
-                Infeasible::Refused { .. } => {
-                    Reported::Failed(cause(CauseKind::ReproductionError))
-                }
+                Infeasible::Refused { .. } => Reported::Failed(cause(CauseKind::ReproductionError)),
             };
             return done(reported, None);
         }
