@@ -6,13 +6,13 @@
 //!   executed), and more where a step is longer than [`FINE_MAX_STEP`] (a tenth of the
 //!   planners' own motion resolution). The collision model is built
 //!   afresh from the scene ([`ArmCollision::from_scene`]), with the cup attached to the tool
-//!   while it is held ([`Criteria::held`]), rigidly where the trajectory itself held it at the
+//!   while it is held ([`Criteria::held`](super::Criteria::held)), rigidly where the trajectory itself held it at the
 //!   grasp time; joint limits are checked at the same configurations.
-//! - **Grasp**: the tool point within [`Criteria::grasp_tolerance`] of the grasp pose (the
+//! - **Grasp**: the tool point within [`Criteria::grasp_tolerance`](super::Criteria::grasp_tolerance) of the grasp pose (the
 //!   demonstrations' cup-relative grasp point on the scene's cup) at the grasp time.
-//! - **Tilt**: the tool's up axis within [`Criteria::tilt_tolerance`] of world up at every
+//! - **Tilt**: the tool's up axis within [`Criteria::tilt_tolerance`](super::Criteria::tilt_tolerance) of world up at every
 //!   re-checked configuration in the carry interval.
-//! - **Target**: the last configuration's tool point within [`Criteria::target_tolerance`] of
+//! - **Target**: the last configuration's tool point within [`Criteria::target_tolerance`](super::Criteria::target_tolerance) of
 //!   the target pose.
 //!
 //! The minimum clearance is taken at the trajectory's own samples (a parry distance query per

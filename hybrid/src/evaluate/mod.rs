@@ -1,12 +1,12 @@
 //! How well a skill generalises, scene by scene (issue 12): synthesise demonstrations, learn
 //! once, generate N random scenes (some impossible by construction), reproduce each in every
-//! [`Mode`], and judge every trajectory with an [independent check](check) rather than the
+//! [`Mode`], and judge every trajectory with an [independent check](check()) rather than the
 //! mode's own report.
 //!
 //! Modules, one job each: [`setup`] (demonstrations, skill, criteria, reach; shared by all
 //! scenes), [`criteria`] (what success means, read from the demonstrations), [`scenes`]
 //! (seeded scene generation and the impossible kinds), [`modes`] (the [`Mode`] trait, GP-only
-//! and plan-only), [`check`] (the independent check), [`trajectory`] (what a mode returns),
+//! and plan-only), [`check`](mod@check) (the independent check), [`trajectory`] (what a mode returns),
 //! [`report`] (records, tallies and rates), [`seed`] (derived seeds).
 //!
 //! # Determinism

@@ -1,6 +1,6 @@
 //! The ways of reproducing a scene that the evaluation compares, behind one trait: each
 //! [`Mode`] gets the scene and the GP policy among its objects and returns a trajectory with
-//! its own report of how it went. The check ([`super::check`]) then judges the trajectory
+//! its own report of how it went. The check ([`super::check()`]) then judges the trajectory
 //! without looking at the report.
 //!
 //! - [`GpMode`]: the learned policy alone. It knows nothing of obstacles, so it always reports
