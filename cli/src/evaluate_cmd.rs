@@ -10,7 +10,7 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::Value;
 use splice_hybrid::evaluate::{
-    self, EvalConfig, Evaluation, GpMode, Mode, ModeSummary, PlanOnlyMode, SceneRecord,
+    self, EvalConfig, Evaluation, GpMode, HybridMode, Mode, ModeSummary, PlanOnlyMode, SceneRecord,
 };
 use splice_kinematics::Robot;
 use splice_lfd::synth::{SynthParams, Task};
@@ -51,7 +51,11 @@ pub(crate) struct EvaluateArgs {
 
 /// The modes compared, in report order.
 fn modes() -> Vec<Box<dyn Mode>> {
-    vec![Box::new(GpMode), Box::new(PlanOnlyMode::default())]
+    vec![
+        Box::new(GpMode),
+        Box::new(HybridMode::default()),
+        Box::new(PlanOnlyMode::default()),
+    ]
 }
 
 /// Runs `splice evaluate`.

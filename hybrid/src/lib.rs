@@ -5,8 +5,12 @@
 )]
 
 pub mod arm;
+pub mod classify;
 pub mod defaults;
 pub mod error;
 pub mod evaluate;
+pub mod scenario;
+pub mod splice;
 
 pub use error::{HybridError, Result};
+pub use splice::{Replan, Reproduction, SpliceParams, Splicer};

@@ -5,6 +5,7 @@ mod evaluate;
 mod fk;
 mod gp;
 mod hetero;
+mod hybrid;
 mod lfd;
 mod plan;
 mod report;

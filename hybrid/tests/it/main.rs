@@ -2,6 +2,7 @@
 
 mod evaluate;
 mod robot_problem;
+mod splice;
 mod subspace;
 mod upright;
 mod vamp_labels;
