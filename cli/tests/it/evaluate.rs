@@ -32,7 +32,7 @@ fn json_has_the_issues_shape() {
     assert_eq!(v["scenes"], 10);
     assert_eq!(v["feasible"], 9);
     let modes = v["modes"].as_object().unwrap();
-    for key in ["gp", "plan_only"] {
+    for key in ["gp", "hybrid", "plan_only"] {
         let m = &modes[key];
         for rate in ["success_rate", "collision_rate"] {
             let r = m[rate].as_f64().unwrap();
@@ -66,13 +66,16 @@ fn report_writes_the_table_the_figure_and_replayable_failures() {
         s(&report),
     ]);
     assert_eq!(code, Some(0), "{err}");
-    assert!(out.contains("gp") && out.contains("plan_only"), "{out}");
+    assert!(
+        out.contains("gp") && out.contains("hybrid") && out.contains("plan_only"),
+        "{out}"
+    );
     let svg = std::fs::read_to_string(report.join("evaluation.svg")).unwrap();
     assert!(svg.starts_with("<svg") && svg.contains("collision rate"));
     let csv = std::fs::read_to_string(report.join("scenes.csv")).unwrap();
     let rows: Vec<&str> = csv.lines().collect();
     assert!(rows[0].starts_with("scene,seed,label,obstacles"));
-    assert_eq!(rows.len(), 1 + 4 * 2, "one row per scene and mode");
+    assert_eq!(rows.len(), 1 + 4 * 3, "one row per scene and mode");
     // GP-only fails scene 0 (its obstacles are on its path): the scene is written, and
     // `splice reproduce` replays it from the evaluation's start.
     let scene = report.join("failures/scene-000.json");

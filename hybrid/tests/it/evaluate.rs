@@ -7,9 +7,9 @@ use std::time::Duration;
 
 use nalgebra::Vector3;
 use splice_hybrid::evaluate::{
-    self, Attempt, Cause, CauseKind, EvalConfig, GpMode, Impossibility, Label, Mode, PlanOnlyMode,
-    Reported, ReportedKind, SceneInput, SceneSpec, Setup, Trajectory, check, modes, outcome,
-    scenes, seed,
+    self, Attempt, Cause, CauseKind, EvalConfig, GpMode, HybridMode, Impossibility, Label, Mode,
+    PlanOnlyMode, Reported, ReportedKind, SceneInput, SceneSpec, Setup, Trajectory, check, modes,
+    outcome, scenes, seed,
 };
 use splice_kinematics::scene::{SceneObstacle, Shape};
 use splice_kinematics::{Kinematics, Robot, Scene};
@@ -400,7 +400,8 @@ impl Mode for SegmentRefuser {
 #[test]
 fn a_small_run_tallies_rates_causes_and_segments() {
     let plan_only = PlanOnlyMode::default();
-    let modes: [&dyn Mode; 3] = [&GpMode, &plan_only, &SegmentRefuser];
+    let hybrid = HybridMode::default();
+    let modes: [&dyn Mode; 4] = [&GpMode, &hybrid, &plan_only, &SegmentRefuser];
     let eval = evaluate::evaluate(
         &Robot::katana(),
         &SynthParams::katana(Task::GraspAndEmpty),
@@ -421,6 +422,11 @@ fn a_small_run_tallies_rates_causes_and_segments() {
     let grasp_or_tilt =
         p.causes.get("lost_grasp").unwrap_or(&0) + p.causes.get("tilt").unwrap_or(&0);
     assert!(grasp_or_tilt >= 5, "{:?}", p.causes);
+    let h = &eval.modes["hybrid"];
+    println!("hybrid: {h:?}");
+    assert_eq!(h.infeasible_reported, 1, "the impossible scene");
+    assert!(h.successes >= 8, "{h:?}");
+    assert_eq!(h.collisions, 0);
     let r = &eval.modes["refuser"];
     assert_eq!(r.infeasible_reported, 1);
     assert_eq!(r.infeasible_reported_feasible, 9);
@@ -433,7 +439,8 @@ fn a_small_run_tallies_rates_causes_and_segments() {
 #[test]
 fn the_result_does_not_depend_on_the_thread_count() {
     let plan_only = PlanOnlyMode::default();
-    let modes: [&dyn Mode; 2] = [&GpMode, &plan_only];
+    let hybrid = HybridMode::default();
+    let modes: [&dyn Mode; 3] = [&GpMode, &hybrid, &plan_only];
     let run = |threads| {
         let mut e = evaluate::evaluate(
             &Robot::katana(),
@@ -498,4 +505,134 @@ fn obstacles_stay_clear_of_the_objects() {
             assert!((at - grasp).norm() > 0.06, "scene {index}: {o:?}");
         }
     }
+}
+
+#[test]
+fn the_hybrid_mode_reports_every_impossible_scene_infeasible() {
+    let setup = katana();
+    for (kind, causes) in [
+        (
+            Impossibility::GraspBlocked,
+            &[CauseKind::BoundaryInCollision, CauseKind::KeptInCollision][..],
+        ),
+        (
+            Impossibility::TargetEnclosed,
+            &[CauseKind::BoundaryInCollision, CauseKind::KeptInCollision],
+        ),
+        (Impossibility::OutOfReach, &[CauseKind::OutOfReach]),
+    ] {
+        let spec = impossible(kind);
+        let attempt = run(&HybridMode::default(), setup, &spec.scene);
+        let Reported::Infeasible(cause) = &attempt.reported else {
+            panic!("{kind:?}: {:?}", attempt.reported);
+        };
+        assert!(causes.contains(&cause.kind), "{kind:?}: {cause:?}");
+        assert!(attempt.trajectory.is_none());
+        if kind != Impossibility::OutOfReach {
+            // The splicer names the segment and what touches what.
+            assert!(cause.segment.is_some(), "{cause:?}");
+            assert!(cause.detail.contains("touches"), "{cause:?}");
+        }
+    }
+}
+
+#[test]
+fn hybrid_succeeds_where_gp_collides() {
+    let setup = katana();
+    for index in [0, 1, 2] {
+        let spec = scene(index);
+        let gp = outcome(setup, &spec.scene, &run(&GpMode, setup, &spec.scene)).unwrap();
+        let hybrid = run(&HybridMode::default(), setup, &spec.scene);
+        let h = outcome(setup, &spec.scene, &hybrid).unwrap();
+        assert!(gp.collided, "scene {index}");
+        assert!(h.success, "scene {index}: {h:?}");
+        assert!(h.min_clearance.unwrap() > 0.0);
+    }
+}
+
+/// A tiny ball on the tool at an interior step of a kept segment that moves (the lift), clear
+/// of the segment's first and last steps: the splicer finds the kept GP path blocked.
+#[test]
+fn a_blocked_kept_segment_is_reported() {
+    use splice_hybrid::classify::SegmentKind;
+    use splice_hybrid::splice::{SpliceParams, Splicer};
+    use splice_kinematics::collision::ArmCollision;
+    use splice_rrt::{RrtConnect, RrtConnectParams};
+    let setup = katana();
+    let spec = scene(1);
+    let free = without_obstacles(&spec.scene);
+    let mut splicer = Splicer::new(
+        RrtConnect::new(RrtConnectParams::default()),
+        SpliceParams::default(),
+    )
+    .unwrap();
+    let r = splicer
+        .splice(&setup.robot, &free, &spec.free_policy)
+        .unwrap();
+    let steps = &spec.free_policy.steps;
+    let grasp_time = setup.criteria.grasp_s * setup.skill.duration();
+    let q_grasp = Trajectory::from_policy(&spec.free_policy).at(grasp_time);
+    let cup = evaluate::check::cup_attachment(setup, &free, &q_grasp).unwrap();
+    let probe = ArmCollision::from_scene(&setup.robot, &free, &[]).unwrap();
+    let mut found = None;
+    'search: for seg in r.segments.iter().filter(|s| s.kind == SegmentKind::Kept) {
+        let (a, b) = (seg.steps.start, seg.steps.end - 1);
+        for m in a + 1..b {
+            // Points of the hand's shapes and of the held cup's rim at step m.
+            let tool = setup.robot.chain.forward(&steps[m].mean).unwrap();
+            let rim = [(0.04, 0.0), (-0.04, 0.0), (0.0, 0.04), (0.0, -0.04)]
+                .into_iter()
+                .flat_map(|(x, y)| [(x, y, -0.05), (x, y, 0.05)])
+                .map(|(x, y, z)| {
+                    let w = tool * cup.pose * nalgebra::Point3::new(x, y, z);
+                    [w.x, w.y, w.z]
+                });
+            let points: Vec<[f64; 3]> = probe
+                .shape_positions(&steps[m].mean)
+                .unwrap()
+                .into_iter()
+                .chain(rim)
+                .collect();
+            for p in points {
+                let mut blocked = free.clone();
+                blocked.obstacles.push(SceneObstacle {
+                    name: "pebble".into(),
+                    shape: Shape::Sphere { radius: 0.003 },
+                    position: p,
+                    rotation_rpy: None,
+                    quaternion_xyzw: None,
+                });
+                let bare = ArmCollision::from_scene(&setup.robot, &blocked, &[]).unwrap();
+                let held =
+                    ArmCollision::from_scene(&setup.robot, &blocked, std::slice::from_ref(&cup))
+                        .unwrap();
+                // Clear of the segment's ends and of every other kept step, with and without
+                // the cup (cut steps are re-planned, so their GP configurations do not matter).
+                let clear = r
+                    .segments
+                    .iter()
+                    .filter(|s| s.kind == SegmentKind::Kept)
+                    .flat_map(|s| s.steps.clone())
+                    .filter(|&k| k <= a || k >= b)
+                    .all(|k| bare.is_free(&steps[k].mean) && held.is_free(&steps[k].mean));
+                if clear && !held.is_free(&steps[m].mean) {
+                    found = Some(blocked);
+                    break 'search;
+                }
+            }
+        }
+    }
+    let kept: Vec<_> = r
+        .segments
+        .iter()
+        .map(|s| (s.kind, s.steps.clone()))
+        .collect();
+    let blocked = found.unwrap_or_else(|| panic!("no kept segment that moves: {kept:?}"));
+    let attempt = run(&HybridMode::default(), setup, &blocked);
+    let Reported::Infeasible(cause) = &attempt.reported else {
+        panic!("{:?}", attempt.reported);
+    };
+    assert_eq!(cause.kind, CauseKind::KeptInCollision, "{cause:?}");
+    assert!(cause.detail.contains("kept GP path collides"), "{cause:?}");
+    assert_eq!(cause.segment, Some(3));
 }
