@@ -10,7 +10,7 @@
 //!   configuration against every obstacle, no demonstration: what a planner alone does. It
 //!   reports infeasible when the start or goal is in collision, and failure when no path is
 //!   found within [`PLAN_ONLY_ITERATIONS`].
-//! - the hybrid splicer, once it lands.
+//! - [`HybridMode`](super::HybridMode): the hybrid splicer (its own module).
 
 use std::time::{Duration, Instant};
 
