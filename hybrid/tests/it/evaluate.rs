@@ -405,34 +405,36 @@ fn a_small_run_tallies_rates_causes_and_segments() {
     let eval = evaluate::evaluate(
         &Robot::katana(),
         &SynthParams::katana(Task::GraspAndEmpty),
-        &config(10, 2),
+        &config(40, 2),
         &modes,
         &|_| {},
     )
     .unwrap();
-    assert_eq!((eval.scenes, eval.feasible), (10, 9));
+    assert_eq!((eval.scenes, eval.feasible), (40, 36));
     let gp = &eval.modes["gp"];
     // Every obstacle is on the GP path.
-    assert_eq!(gp.collisions, 9);
+    assert_eq!(gp.collisions, 36);
     assert_eq!(gp.successes, 0);
-    assert_eq!(gp.causes.get("collision"), Some(&9));
-    assert_eq!(gp.false_success, 10, "GP-only claims every scene");
+    assert_eq!(gp.causes.get("collision"), Some(&36));
+    assert_eq!(gp.false_success, 40, "GP-only claims every scene");
     let p = &eval.modes["plan_only"];
     assert_eq!(p.successes, 0);
     let grasp_or_tilt =
         p.causes.get("lost_grasp").unwrap_or(&0) + p.causes.get("tilt").unwrap_or(&0);
-    assert!(grasp_or_tilt >= 5, "{:?}", p.causes);
+    assert!(grasp_or_tilt >= 30, "{:?}", p.causes);
     let h = &eval.modes["hybrid"];
     println!("hybrid: {h:?}");
-    assert_eq!(h.infeasible_reported, 1, "the impossible scene");
-    assert!(h.successes >= 8, "{h:?}");
+    assert_eq!(h.infeasible_reported, 4, "every impossible scene");
+    // Measured (seed 3): 36 of 36, no false success; the issue asks for 95 %.
+    assert!(h.successes >= 33, "{h:?}");
+    assert_eq!(h.false_success, 0, "{h:?}");
     assert_eq!(h.collisions, 0);
     let r = &eval.modes["refuser"];
-    assert_eq!(r.infeasible_reported, 1);
-    assert_eq!(r.infeasible_reported_feasible, 9);
+    assert_eq!(r.infeasible_reported, 4);
+    assert_eq!(r.infeasible_reported_feasible, 36);
     assert_eq!(r.false_success, 0);
-    assert_eq!(r.segments.get("segment 2"), Some(&9));
-    assert_eq!(r.causes.get("boundary_in_collision"), Some(&9));
+    assert_eq!(r.segments.get("segment 2"), Some(&36));
+    assert_eq!(r.causes.get("boundary_in_collision"), Some(&36));
     assert!((r.planning_time_s.median - 0.001).abs() < 1e-9);
 }
 
