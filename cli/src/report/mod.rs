@@ -9,8 +9,10 @@
 
 pub(crate) mod evaluation;
 pub(crate) mod geometry;
+pub(crate) mod hybrid;
 pub(crate) mod policies;
 pub(crate) mod policy;
+pub(crate) mod replay;
 pub(crate) mod scene;
 pub(crate) mod style;
 

@@ -8,4 +8,5 @@ mod hetero;
 mod hybrid;
 mod lfd;
 mod plan;
+mod replay;
 mod report;

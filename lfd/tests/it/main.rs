@@ -1,10 +1,12 @@
 //! Integration tests of `splice-lfd` (one binary, one module per topic).
 
+mod coupling;
 mod demo_align;
 mod demo_io;
 mod demo_validate;
 mod fusion;
 mod lasa;
+mod lasa_loo;
 mod product_errors;
 mod product_props;
 mod reproduce;
