@@ -8,6 +8,7 @@ pub mod arm;
 pub mod classify;
 pub mod defaults;
 pub mod error;
+pub mod evaluate;
 pub mod scenario;
 pub mod splice;
 

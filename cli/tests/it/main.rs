@@ -2,6 +2,7 @@
 
 mod common;
 mod demo;
+mod evaluate;
 mod fk;
 mod gp;
 mod hetero;
