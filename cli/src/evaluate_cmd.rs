@@ -17,7 +17,9 @@ use splice_lfd::synth::{SynthParams, Task};
 
 use crate::io::write_atomic;
 use crate::lfd_cmd::{SynthRobot, TaskChoice};
+use crate::report::SegmentKind;
 use crate::report::evaluation::EvaluationPlot;
+use crate::report::replay::{self, ModeTrajectory, ReplayInput};
 
 /// Arguments of `splice evaluate`.
 #[derive(Debug, Args)]
@@ -120,7 +122,7 @@ pub(crate) fn run(args: &EvaluateArgs) -> Result<()> {
     bar.finish_and_clear();
     let summary = serde_json::to_value(&eval).context("serialising the evaluation")?;
     if let Some(dir) = &args.report {
-        write_report(dir, &eval, &summary)?;
+        write_report(dir, &robot, &eval, &summary)?;
     }
     if args.json {
         println!("{}", serde_json::to_string_pretty(&summary)?);
@@ -191,7 +193,48 @@ fn failure_path(dir: &Path, index: usize) -> PathBuf {
     dir.join("failures").join(format!("scene-{index:03}.json"))
 }
 
-fn write_report(dir: &Path, eval: &Evaluation, summary: &Value) -> Result<()> {
+/// The replay of scene `index` under `dir/failures`.
+fn failure_replay_path(dir: &Path, index: usize) -> PathBuf {
+    dir.join("failures").join(format!("scene-{index:03}.html"))
+}
+
+/// The replay of a failed scene: every mode that produced a trajectory, checked against the
+/// scene's obstacles (the carried cup is not drawn: the check attaches it, the replay does not).
+fn failure_replay(robot: &Robot, record: &SceneRecord) -> Result<String> {
+    let modes = record
+        .modes
+        .iter()
+        .filter_map(|(key, o)| {
+            let t = o.trajectory.as_ref()?;
+            let kind = if key == "gp" {
+                SegmentKind::Gp
+            } else {
+                SegmentKind::Planned
+            };
+            Some(ModeTrajectory {
+                label: key.clone(),
+                times: t.times.clone(),
+                q: t.q.clone(),
+                kinds: vec![kind; t.q.len()],
+                carried: None,
+            })
+        })
+        .collect::<Vec<_>>();
+    let input = ReplayInput {
+        robot,
+        scene: &record.scene,
+        title: format!(
+            "splice evaluate: scene {} ({})",
+            record.index,
+            record.label.name()
+        ),
+        modes,
+        extra_obstacles: Vec::new(),
+    };
+    replay::render(&input).with_context(|| format!("the replay of scene {}", record.index))
+}
+
+fn write_report(dir: &Path, robot: &Robot, eval: &Evaluation, summary: &Value) -> Result<()> {
     let failures = dir.join("failures");
     std::fs::create_dir_all(&failures)
         .with_context(|| format!("creating the report folder {}", failures.display()))?;
@@ -206,6 +249,9 @@ fn write_report(dir: &Path, eval: &Evaluation, summary: &Value) -> Result<()> {
     for r in &eval.records {
         if r.modes.values().any(|o| !o.success) {
             text(failure_path(dir, r.index), r.scene.to_json_string())?;
+            if r.modes.values().any(|o| o.trajectory.is_some()) {
+                text(failure_replay_path(dir, r.index), failure_replay(robot, r)?)?;
+            }
         }
     }
     write_atomic(&dir.join("scenes.csv"), |tmp| {
@@ -229,15 +275,21 @@ fn write_report(dir: &Path, eval: &Evaluation, summary: &Value) -> Result<()> {
             "min_clearance_m",
             "time_s",
             "scene_file",
+            "replay_file",
             "detail",
         ])?;
         let opt = |x: Option<f64>| x.map_or_else(String::new, |v| v.to_string());
         for r in &eval.records {
             for (key, o) in &r.modes {
-                let file = if o.success {
-                    String::new()
+                let (file, replay_file) = if o.success {
+                    (String::new(), String::new())
                 } else {
-                    format!("failures/scene-{:03}.json", r.index)
+                    let replay = if r.modes.values().any(|m| m.trajectory.is_some()) {
+                        format!("failures/scene-{:03}.html", r.index)
+                    } else {
+                        String::new()
+                    };
+                    (format!("failures/scene-{:03}.json", r.index), replay)
                 };
                 let reported = serde_json::to_value(o.reported)?;
                 w.write_record([
@@ -259,6 +311,7 @@ fn write_report(dir: &Path, eval: &Evaluation, summary: &Value) -> Result<()> {
                     opt(o.min_clearance),
                     o.time_s.to_string(),
                     file,
+                    replay_file,
                     o.detail.clone(),
                 ])?;
             }

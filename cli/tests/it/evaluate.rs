@@ -80,6 +80,16 @@ fn report_writes_the_table_the_figure_and_replayable_failures() {
     // `splice reproduce` replays it from the evaluation's start.
     let scene = report.join("failures/scene-000.json");
     assert!(rows[1].contains("failures/scene-000.json"), "{}", rows[1]);
+    // ... and its replay, linked from the same row, holds every mode that made a trajectory,
+    // with the contact the independent check found for GP-only.
+    assert!(rows[1].contains("failures/scene-000.html"), "{}", rows[1]);
+    let html = std::fs::read_to_string(report.join("failures/scene-000.html")).unwrap();
+    assert!(html.contains("splice-replay") && html.contains("\"gp\""));
+    assert!(html.contains("\"plan_only\""));
+    assert!(
+        html.contains("\"contacts\":[{\"step\""),
+        "no contact marked"
+    );
     let summary: Value =
         serde_json::from_str(&std::fs::read_to_string(report.join("evaluation.json")).unwrap())
             .unwrap();

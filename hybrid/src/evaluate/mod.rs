@@ -275,5 +275,6 @@ pub fn outcome(setup: &Setup, scene: &Scene, attempt: &Attempt) -> Result<ModeOu
         max_tilt: verdict.as_ref().and_then(|v| finite(v.max_tilt)),
         min_clearance: verdict.as_ref().and_then(|v| finite(v.min_clearance)),
         time_s: attempt.time.as_secs_f64(),
+        trajectory: attempt.trajectory.clone(),
     })
 }

@@ -101,6 +101,9 @@ pub struct ModeOutcome {
     pub min_clearance: Option<f64>,
     /// Wall-clock time of the mode's work (s). Not deterministic.
     pub time_s: f64,
+    /// The trajectory the mode would execute (none when it refused), for replays of failures.
+    #[serde(skip)]
+    pub trajectory: Option<super::trajectory::Trajectory>,
 }
 
 /// One scene with every mode's outcome.
