@@ -200,22 +200,27 @@ fn failure_replay_path(dir: &Path, index: usize) -> PathBuf {
 
 /// The replay of a failed scene: every mode that produced a trajectory, checked against the
 /// scene's obstacles (the carried cup is not drawn: the check attaches it, the replay does not).
+/// A hybrid row is `kept` where it is the GP row bit for bit (the splicer keeps kept segments
+/// unchanged), else `planned`; plan-only rows are all `planned`.
 fn failure_replay(robot: &Robot, record: &SceneRecord) -> Result<String> {
+    let gp = record.modes.get("gp").and_then(|o| o.trajectory.as_ref());
     let modes = record
         .modes
         .iter()
         .filter_map(|(key, o)| {
             let t = o.trajectory.as_ref()?;
-            let kind = if key == "gp" {
-                SegmentKind::Gp
-            } else {
-                SegmentKind::Planned
-            };
+            let kinds = (0..t.q.len())
+                .map(|i| match (key.as_str(), gp.and_then(|g| g.q.get(i))) {
+                    ("gp", _) => SegmentKind::Gp,
+                    ("hybrid", Some(g)) if *g == t.q[i] => SegmentKind::Kept,
+                    _ => SegmentKind::Planned,
+                })
+                .collect();
             Some(ModeTrajectory {
                 label: key.clone(),
                 times: t.times.clone(),
                 q: t.q.clone(),
-                kinds: vec![kind; t.q.len()],
+                kinds,
                 carried: None,
             })
         })
