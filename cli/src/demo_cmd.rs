@@ -204,7 +204,7 @@ pub(crate) fn run(args: &DemoArgs) -> Result<()> {
     let gp_judge = Judge::new(&robot, &scene, grasped, &gp_trajectory[grasp_step])?;
 
     let t = Instant::now();
-    let hybrid = splice::splice(&robot, &scene, &gp, args.seed)?;
+    let hybrid = splice::splice(&robot, &scene, &gp, args.seed, facts.tool_up)?;
     phases.hybrid = t.elapsed();
 
     let t = Instant::now();

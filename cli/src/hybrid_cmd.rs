@@ -7,7 +7,7 @@ use anyhow::{Context, Result, bail};
 use clap::ValueEnum;
 use serde_json::{Value, json};
 use splice_hybrid::splice::{Outcome, Planned, TiltDecision};
-use splice_hybrid::{Replan, Reproduction, SpliceParams, Splicer};
+use splice_hybrid::{Replan, Reproduction, SpliceParams, Splicer, TiltParams};
 use splice_kinematics::{Robot, Scene};
 use splice_lfd::reproduce::Policy;
 use splice_lfd::skill::Skill;
@@ -32,6 +32,8 @@ pub(crate) struct HybridRun<'a> {
     pub json: bool,
     /// `--seed`.
     pub seed: u64,
+    /// `--tool-up`: the carried object's up axis in the tool frame.
+    pub tool_up: Option<[f64; 3]>,
     /// `--replan`.
     pub replan: ReplanChoice,
     /// The skill file, for messages.
@@ -60,6 +62,10 @@ pub(crate) fn run(
         replan: match run.replan {
             ReplanChoice::All => Replan::All,
             ReplanChoice::Colliding => Replan::Colliding,
+        },
+        tilt: TiltParams {
+            axis: run.tool_up,
+            ..TiltParams::default()
         },
         ..SpliceParams::default()
     };

@@ -336,6 +336,11 @@ pub(crate) struct ReproduceArgs {
     /// --mode hybrid: the planner's seed (same seed, same trajectory).
     #[arg(long, default_value_t = 0)]
     seed: u64,
+    /// --mode hybrid: the carried object's up axis in the tool frame, `x,y,z`, as the
+    /// demonstrations held it; held cuts keep it within the tilt tolerance of world up.
+    /// Default: the tool axis that points up at each held cut's start on the GP path.
+    #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
+    tool_up: Option<String>,
     /// Where to write the trajectory CSV: `t`, the channels, `var_<channel>`, `source`.
     #[arg(short = 'o', long = "out")]
     out: PathBuf,
@@ -403,10 +408,21 @@ pub(crate) fn run_reproduce(args: &ReproduceArgs) -> Result<()> {
             )
         })?;
     if args.mode == Mode::Hybrid {
+        let tool_up = match &args.tool_up {
+            Some(text) => match parse_list("--tool-up", text)?[..] {
+                [x, y, z] => Some([x, y, z]),
+                ref v => bail!(
+                    "--tool-up: expected 3 comma-separated numbers x,y,z, got {}",
+                    v.len()
+                ),
+            },
+            None => None,
+        };
         let run = crate::hybrid_cmd::HybridRun {
             out: &args.out,
             json: args.json,
             seed: args.seed,
+            tool_up,
             replan: args.replan,
             skill_path: &args.skill,
             report: args.report.as_deref(),

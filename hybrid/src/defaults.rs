@@ -94,10 +94,12 @@ pub const TILT_HELD_STD_DEV: f64 = 0.1;
 /// preceding kept segment: a cup of water carried within 3° does not spill.
 pub const TILT_TOLERANCE: f64 = 0.05;
 
-/// A cut's end configuration may be tilted from the reference (the GP's own error); the
-/// tolerance is widened to this multiple of that tilt when it is larger than
-/// [`TILT_TOLERANCE`], and reported as relaxed.
-pub const TILT_END_MARGIN: f64 = 1.5;
+/// A held cut's anchors may themselves be tilted (the GP's own orientation error): the
+/// tolerance is widened to the larger anchor tilt plus this margin (rad), the room the edges
+/// between projected states need, when that exceeds [`TILT_TOLERANCE`], and reported as
+/// relaxed. An additive margin: a multiple of the anchor's tilt (1.5× before) let the planned
+/// cup tilt a third further than the GP path ever did.
+pub const TILT_EDGE_MARGIN: f64 = 0.01;
 
 /// The widest tilt tolerance handed to the planner (rad, about 11°): a cut that ends tilted
 /// further from the reference turns the tool on purpose, so no constraint is handed over.

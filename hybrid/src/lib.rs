@@ -13,4 +13,4 @@ pub mod scenario;
 pub mod splice;
 
 pub use error::{HybridError, Result};
-pub use splice::{Replan, Reproduction, SpliceParams, Splicer};
+pub use splice::{Replan, Reproduction, SpliceParams, Splicer, TiltParams};

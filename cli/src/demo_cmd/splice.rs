@@ -9,7 +9,7 @@ use std::time::Duration;
 use anyhow::{Context, Result};
 use splice_hybrid::classify::{SegmentClassifier, SegmentKind as Class};
 use splice_hybrid::splice::Outcome;
-use splice_hybrid::{Reproduction, SpliceParams, Splicer};
+use splice_hybrid::{Reproduction, SpliceParams, Splicer, TiltParams};
 use splice_kinematics::{Robot, Scene};
 use splice_lfd::reproduce::Policy;
 use splice_rrt::{RrtConnect, RrtConnectParams};
@@ -84,16 +84,27 @@ pub(crate) fn replanned_intervals(robot: &Robot, policy: &Policy) -> Result<Vec<
     Ok(kept.windows(2).map(|w| !(w[0] && w[1])).collect())
 }
 
-/// The hybrid reproduction of `policy` in `scene`, seeded (the library's defaults otherwise:
-/// every cut re-planned, RRT-Connect).
+/// The hybrid reproduction of `policy` in `scene`, seeded, holding the cup's axis `tool_up`
+/// (tool frame, as the demonstrations held it) from world up (the library's defaults
+/// otherwise: every cut re-planned, RRT-Connect).
 ///
 /// # Errors
 /// Bad input only; a cut that cannot be planned is an infeasible segment of the result.
-pub(crate) fn splice(robot: &Robot, scene: &Scene, policy: &Policy, seed: u64) -> Result<Spliced> {
+pub(crate) fn splice(
+    robot: &Robot,
+    scene: &Scene,
+    policy: &Policy,
+    seed: u64,
+    tool_up: [f64; 3],
+) -> Result<Spliced> {
     let mut splicer = Splicer::new(
         RrtConnect::new(RrtConnectParams::default()),
         SpliceParams {
             seed,
+            tilt: TiltParams {
+                axis: Some(tool_up),
+                ..TiltParams::default()
+            },
             ..SpliceParams::default()
         },
     )?;

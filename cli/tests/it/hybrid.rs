@@ -159,3 +159,49 @@ fn hybrid_reproduction_avoids_a_box_and_refuses_a_touching_obstacle() {
     assert!(!none.exists());
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// `--tool-up`: the cup's axis in the tool frame. Three numbers hold it from world up (the
+/// JSON's segments say so); anything else is one line naming the option, and no file.
+#[test]
+fn tool_up_holds_the_given_axis_and_refuses_a_bad_one() {
+    let dir = scratch("hybrid-tool-up");
+    let (skill, scene) = skill_and_scene(&dir);
+    let scene_path = dir.join("scene.json");
+    std::fs::write(&scene_path, scene.to_json_string()).unwrap();
+    let out = dir.join("traj.csv");
+    let base = [
+        "reproduce",
+        s(&skill),
+        "--scene",
+        s(&scene_path),
+        "--mode",
+        "hybrid",
+        "-o",
+        s(&out),
+    ];
+    let mut ok = base.to_vec();
+    ok.extend(["--tool-up", "0,0,1", "--json"]);
+    let (code, stdout, err) = run(&ok);
+    assert_eq!(code, Some(0), "{err}");
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    assert!(
+        v["segments"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|s| s["orientation"]
+                .as_str()
+                .is_some_and(|o| o.starts_with("upright"))),
+        "{stdout}"
+    );
+    std::fs::remove_file(&out).unwrap();
+    for bad in ["0,1", "0,0,x"] {
+        let mut args = base.to_vec();
+        args.extend(["--tool-up", bad]);
+        let (code, _, err) = run(&args);
+        assert_eq!(code, Some(1), "{bad}: {err}");
+        assert!(err.contains("--tool-up"), "{bad}: {err}");
+        assert_eq!(err.trim().lines().count(), 1, "{bad}: {err}");
+        assert!(!out.exists(), "{bad}: no file on a failed run");
+    }
+}

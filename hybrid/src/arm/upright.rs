@@ -46,16 +46,23 @@ impl TiltFunction {
     /// [`HybridError::Kinematics`] for a bad `q_ref`; [`HybridError::Upright`] when `up` is not a
     /// finite non-zero vector.
     pub fn new(chain: &SerialChain, q_ref: &[f64], up: [f64; 3]) -> Result<Self> {
-        let up = Vector3::from(up);
-        let norm = up.norm();
-        if !(norm.is_finite() && norm > 0.0) {
-            return Err(HybridError::Upright {
-                reason: "the up direction must be a finite, non-zero vector",
-            });
-        }
-        let up = up / norm;
+        let up = unit(up, "the up direction must be a finite, non-zero vector")?;
         let pose = chain.forward(q_ref)?;
-        let axis_in_tool = pose.rotation.inverse() * up;
+        Self::with_axis(chain, (pose.rotation.inverse() * up).into(), up.into())
+    }
+
+    /// Keeps the tool-frame axis `axis_in_tool` (the carried object's up axis, as the
+    /// demonstrations held it) parallel to world-up `up`, whatever the orientation at any one
+    /// configuration: the tilt is then measured from world-up, as a cup's is.
+    ///
+    /// # Errors
+    /// [`HybridError::Upright`] when `axis_in_tool` or `up` is not a finite non-zero vector.
+    pub fn with_axis(chain: &SerialChain, axis_in_tool: [f64; 3], up: [f64; 3]) -> Result<Self> {
+        let up = unit(up, "the up direction must be a finite, non-zero vector")?;
+        let axis_in_tool = unit(
+            axis_in_tool,
+            "the tool's up axis must be a finite, non-zero vector",
+        )?;
         // Any unit vector not parallel to `up` seeds the orthogonal basis.
         let seed = if up.x.abs() < BASIS_SEED_MAX_COSINE {
             Vector3::x()
@@ -120,10 +127,25 @@ impl EqualityFunction for TiltFunction {
     }
 }
 
+/// `v` normalised, or [`HybridError::Upright`] with `reason` when it has no direction.
+fn unit(v: [f64; 3], reason: &'static str) -> Result<Vector3<f64>> {
+    let v = Vector3::from(v);
+    let norm = v.norm();
+    if norm.is_finite() && norm > 0.0 {
+        Ok(v / norm)
+    } else {
+        Err(HybridError::Upright { reason })
+    }
+}
+
 /// The upright constraint: projection onto `f = 0`, rejecting upside-down states.
 #[derive(Debug, Clone)]
 pub struct Upright {
+    /// Explored states are projected onto `function = 0`.
     function: TiltFunction,
+    /// States are accepted by this function's tilt (the same one unless
+    /// [`Upright::accepting`] set another).
+    accept: TiltFunction,
     /// Projection stops when ‖f‖ is below this.
     tolerance: f64,
     /// [`Constraint::is_satisfied`] accepts ‖f‖ up to this (states between projected ones).
@@ -155,27 +177,51 @@ pub fn upright_constraint(
     up: [f64; 3],
     tolerance: f64,
 ) -> Result<Upright> {
-    let function = TiltFunction::new(chain, q_ref, up)?;
-    if !(tolerance.is_finite() && tolerance > 0.0) {
-        return Err(splice_rrt::PlanError::InvalidParameter {
-            name: "tolerance",
-            value: tolerance,
-            reason: "the tilt tolerance must be finite and > 0",
-        }
-        .into());
-    }
-    // ‖f‖ = sin(tilt); a tilt tolerance in radians maps to the same bound to first order.
-    Ok(Upright {
-        function,
-        tolerance: tolerance * PROJECTION_TOLERANCE_FRACTION,
-        edge_tolerance: tolerance,
-    })
+    Upright::new(TiltFunction::new(chain, q_ref, up)?, tolerance)
 }
 
 impl Upright {
-    /// The tilt function.
+    /// The constraint that projects onto `function = 0` and accepts states within `tolerance`
+    /// radians of tilt (the general form of [`upright_constraint`], for a function built with
+    /// [`TiltFunction::with_axis`]).
+    ///
+    /// # Errors
+    /// [`HybridError::Plan`] for a tolerance that is not finite and > 0.
+    pub fn new(function: TiltFunction, tolerance: f64) -> Result<Self> {
+        if !(tolerance.is_finite() && tolerance > 0.0) {
+            return Err(splice_rrt::PlanError::InvalidParameter {
+                name: "tolerance",
+                value: tolerance,
+                reason: "the tilt tolerance must be finite and > 0",
+            }
+            .into());
+        }
+        // ‖f‖ = sin(tilt); a tilt tolerance in radians maps to the same bound to first order.
+        Ok(Upright {
+            accept: function.clone(),
+            function,
+            tolerance: tolerance * PROJECTION_TOLERANCE_FRACTION,
+            edge_tolerance: tolerance,
+        })
+    }
+
+    /// The same projection, but states are accepted by the tilt of `accept` (a function of the
+    /// same chain, e.g. [`TiltFunction::with_axis`] of the carried cup's axis): the planner
+    /// keeps the orientation of a reference configuration, and the tolerance is measured the
+    /// way the task measures it (from world up), not from that reference, which may itself be
+    /// tilted.
+    pub fn accepting(self, accept: TiltFunction) -> Self {
+        Self { accept, ..self }
+    }
+
+    /// The tilt function states are projected with.
     pub fn function(&self) -> &TiltFunction {
         &self.function
+    }
+
+    /// The tilt function states are accepted by.
+    pub fn acceptance(&self) -> &TiltFunction {
+        &self.accept
     }
 
     /// The tilt tolerance (rad) edges and [`Constraint::is_satisfied`] accept.
@@ -184,14 +230,12 @@ impl Upright {
     }
 
     fn upside_up(&self, q: &[f64]) -> bool {
-        let f = &self.function;
+        let f = &self.accept;
         f.axis_direction(q).is_some_and(|w| w.dot(&f.up) > 0.0)
     }
 
     fn residual(&self, q: &[f64]) -> Option<[f64; 2]> {
-        let mut f = [0.0; 2];
-        self.function.value(q, &mut f);
-        f.iter().all(|x| x.is_finite()).then_some(f)
+        residual(&self.function, q)
     }
 
     /// Damped Gauss–Newton projection onto `f = 0`: `q ← q − Jᵀ(JJᵀ + λI)⁻¹ f` with the 2 × 2
@@ -233,14 +277,19 @@ impl Upright {
 
 impl Constraint for Upright {
     fn apply(&self, _from: &[f64], q: &mut [f64]) -> bool {
-        self.project(q) && self.upside_up(q)
+        self.project(q) && self.is_satisfied(q)
     }
 
     fn is_satisfied(&self, q: &[f64]) -> bool {
-        q.len() == self.function.chain.dof()
-            && self
-                .residual(q)
-                .is_some_and(|f| f[0].hypot(f[1]) <= self.edge_tolerance)
+        q.len() == self.accept.chain.dof()
+            && residual(&self.accept, q).is_some_and(|f| f[0].hypot(f[1]) <= self.edge_tolerance)
             && self.upside_up(q)
     }
+}
+
+/// `f(q)`, or `None` where it is not finite.
+fn residual(function: &TiltFunction, q: &[f64]) -> Option<[f64; 2]> {
+    let mut f = [0.0; 2];
+    function.value(q, &mut f);
+    f.iter().all(|x| x.is_finite()).then_some(f)
 }

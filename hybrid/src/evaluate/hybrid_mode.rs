@@ -1,5 +1,6 @@
 //! The hybrid splicer as an evaluation mode: [`crate::splice::Splicer`] with a single-threaded
-//! RRT-Connect per scene (scenes already run in parallel), seeded per scene.
+//! RRT-Connect per scene (scenes already run in parallel), seeded per scene, holding the cup's
+//! up axis as the demonstrations held it ([`crate::splice::TiltParams::axis`]).
 //!
 //! Its report is the splicer's own, with one addition made from the skill alone before
 //! splicing: a tight frame the GP policy does not reach ([`unreached_frame`]) is reported
@@ -17,7 +18,7 @@ use splice_rrt::{RrtConnect, RrtConnectParams};
 use super::modes::{Attempt, Cause, Mode, Reported, SceneInput, unreached_frame};
 use super::report::CauseKind;
 use super::trajectory::Trajectory;
-use crate::splice::{Infeasible, Replan, SpliceParams, Splicer};
+use crate::splice::{Infeasible, Replan, SpliceParams, Splicer, TiltParams};
 
 /// The hybrid splicer (see the module docs).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -50,10 +51,18 @@ impl Mode for HybridMode {
         if let Some(cause) = unreached_frame(policy) {
             return done(Reported::Infeasible(cause), None);
         }
+        let defaults = SpliceParams::default();
         let params = SpliceParams {
             replan: self.replan,
             seed: input.seed,
-            ..SpliceParams::default()
+            // The cup's axis as the demonstrations held it (a property of the grasp, which a
+            // user knows too), not the GP path's orientation at the cut, which averaging the
+            // demonstrations' joint angles tilts.
+            tilt: TiltParams {
+                axis: Some(input.setup.criteria.tool_up),
+                ..defaults.tilt
+            },
+            ..defaults
         };
         let planner: RrtConnect = RrtConnect::new(RrtConnectParams {
             seed: input.seed,

@@ -16,7 +16,7 @@
 //! - **Orientation.** Where the kept segment before a cut held the tool's pitch and roll (the
 //!   tilt's standard deviation at its last step, propagated from the fused joint covariance
 //!   through the tilt Jacobian, below [`TiltParams::held_std_dev`]), the cut is planned under
-//!   [`upright_constraint`] about the tilt there, with [`TiltParams::tolerance`] (widened, and
+//!   [`crate::arm::upright_constraint`] about the tilt there, with [`TiltParams::tolerance`] (widened, and
 //!   reported, when the cut's end is itself tilted further). A cut that ends tilted past
 //!   [`TiltParams::max_tolerance`] (the demonstrations start turning the cup inside it) is
 //!   split where the GP path leaves the tolerance: held up to there, free after
@@ -44,7 +44,7 @@ use splice_rrt::{
     RealVectorSpace, Replanner, Simplifier, SimplifyParams, ValidityChecker,
 };
 
-use crate::arm::{ArmChecker, TiltFunction, upright_constraint};
+use crate::arm::{ArmChecker, TiltFunction, Upright};
 use crate::classify::{Classification, SegmentClassifier, SegmentKind};
 use crate::defaults;
 use crate::error::{HybridError, Result};
@@ -88,6 +88,12 @@ pub struct TiltParams {
     pub max_tolerance: f64,
     /// World up.
     pub up: [f64; 3],
+    /// The carried object's up axis in the tool frame, as the demonstrations held it: the
+    /// constraint keeps it within the tolerance of world up, so the tilt is the object's. `None`:
+    /// the tool axis that points up at the cut's reference step, i.e. the GP path's orientation
+    /// there, which a per-joint policy may have tilted a few hundredths of a radian from the
+    /// demonstrations' (averaging joint angles is not averaging orientations).
+    pub axis: Option<[f64; 3]>,
 }
 
 impl Default for TiltParams {
@@ -97,6 +103,7 @@ impl Default for TiltParams {
             tolerance: defaults::TILT_TOLERANCE,
             max_tolerance: defaults::TILT_MAX_TOLERANCE,
             up: [0.0, 0.0, 1.0],
+            axis: None,
         }
     }
 }
@@ -698,13 +705,13 @@ impl<P: Replanner> Splicer<P> {
                 .with_motion_validator(motion);
             let piece = match held {
                 Some(h) => {
-                    let c = upright_constraint(
-                        &robot.chain,
-                        q(h.reference_step),
-                        self.params.tilt.up,
-                        h.tolerance,
-                    )
-                    .map_err(|e| refused(&e))?;
+                    // Projected onto the reference's orientation (on the GP path, so the
+                    // anchors are on the manifold), accepted by the tilt the task measures.
+                    let reference = q(h.reference_step);
+                    let c = TiltFunction::new(&robot.chain, reference, self.params.tilt.up)
+                        .and_then(|f| Upright::new(f, h.tolerance))
+                        .and_then(|c| Ok(c.accepting(self.tilt_function(robot, reference)?)))
+                        .map_err(|e| refused(&e))?;
                     let p = base.with_constraint(c).map_err(|e| refused(&e))?;
                     self.plan(&p, index, &times)?
                 }
@@ -817,6 +824,16 @@ impl<P: Replanner> Splicer<P> {
         })
     }
 
+    /// The tilt of the carried object's up axis ([`TiltParams::axis`]), or of the tool axis
+    /// that points up at `q_ref`.
+    fn tilt_function(&self, robot: &Robot, q_ref: &[f64]) -> Result<TiltFunction> {
+        let p = &self.params.tilt;
+        match p.axis {
+            Some(axis) => TiltFunction::with_axis(&robot.chain, axis, p.up),
+            None => TiltFunction::new(&robot.chain, q_ref, p.up),
+        }
+    }
+
     /// Whether to hand the tool's pitch and roll to the planner for the cut after segment
     /// `index − 1` (module docs).
     fn tilt_decision(
@@ -837,7 +854,7 @@ impl<P: Replanner> Splicer<P> {
         }
         let p = &self.params.tilt;
         let reference = &policy.steps[from];
-        let Ok(f) = TiltFunction::new(&robot.chain, &reference.mean, p.up) else {
+        let Ok(f) = self.tilt_function(robot, &reference.mean) else {
             return TiltDecision::NoReference;
         };
         let std_dev = tilt_std_dev(&f, &reference.mean, &reference.cov);
@@ -845,7 +862,9 @@ impl<P: Replanner> Splicer<P> {
             return TiltDecision::NotHeld { std_dev };
         }
         let end_tilt = f.tilt(&policy.steps[to].mean);
-        let tolerance = p.tolerance.max(defaults::TILT_END_MARGIN * end_tilt);
+        let tolerance = p
+            .tolerance
+            .max(end_tilt.max(f.tilt(&reference.mean)) + defaults::TILT_EDGE_MARGIN);
         if tolerance > p.max_tolerance {
             return TiltDecision::EndTilted {
                 tilt: end_tilt,
@@ -863,10 +882,9 @@ impl<P: Replanner> Splicer<P> {
 
 impl<P: Replanner> Splicer<P> {
     /// Where a held cut whose end is tilted splits: the demonstrations start turning the tool
-    /// where the GP path's tilt from the reference (step `from`) first exceeds the widest
-    /// tolerance; the split is the latest collision-free step before that within the
-    /// tolerance (else the latest within the widest tolerance, relaxed), with at least one
-    /// step on each side.
+    /// where the GP path's tilt first exceeds the widest tolerance; the split is the latest
+    /// collision-free step before that whose tilt needs no widening of the tolerance (else the
+    /// latest within the widest tolerance, relaxed), with at least one step on each side.
     #[allow(clippy::too_many_arguments)]
     fn split_point(
         &self,
@@ -878,7 +896,7 @@ impl<P: Replanner> Splicer<P> {
         std_dev: f64,
     ) -> Option<(usize, HeldTilt)> {
         let p = &self.params.tilt;
-        let f = TiltFunction::new(&robot.chain, &policy.steps[from].mean, p.up).ok()?;
+        let f = self.tilt_function(robot, &policy.steps[from].mean).ok()?;
         let tilt_at = |k: usize| f.tilt(&policy.steps[k].mean);
         let turn = (from + 1..=to).find(|&k| tilt_at(k) > p.max_tolerance)?;
         let candidates = || {
@@ -886,13 +904,17 @@ impl<P: Replanner> Splicer<P> {
                 .rev()
                 .filter(|&k| k + 2 <= to && checker.is_valid(&policy.steps[k].mean))
         };
+        // First choice: an end that fits the tolerance without widening it, so that the held
+        // piece keeps the tolerance all along (a widened one applies to every step of it).
         let until = candidates()
-            .find(|&k| tilt_at(k) <= p.tolerance)
+            .find(|&k| tilt_at(k) + defaults::TILT_EDGE_MARGIN <= p.tolerance)
             .or_else(|| {
-                candidates().find(|&k| defaults::TILT_END_MARGIN * tilt_at(k) <= p.max_tolerance)
+                candidates().find(|&k| tilt_at(k) + defaults::TILT_EDGE_MARGIN <= p.max_tolerance)
             })?;
         let tilt = f.tilt(&policy.steps[until].mean);
-        let tolerance = p.tolerance.max(defaults::TILT_END_MARGIN * tilt);
+        let tolerance = p
+            .tolerance
+            .max(tilt.max(f.tilt(&policy.steps[from].mean)) + defaults::TILT_EDGE_MARGIN);
         Some((
             until,
             HeldTilt {

@@ -9,11 +9,13 @@
 use std::sync::OnceLock;
 
 use proptest::prelude::*;
+use splice_hybrid::arm::TiltFunction;
 use splice_hybrid::classify::SegmentKind;
+use splice_hybrid::defaults::{TILT_EDGE_MARGIN, TILT_TOLERANCE};
 use splice_hybrid::scenario::{first_gp_collision, obstacle_on_path, obstacle_touching};
 use splice_hybrid::splice::world::World;
 use splice_hybrid::splice::{Outcome, Source, TiltDecision};
-use splice_hybrid::{Replan, Reproduction, SpliceParams, Splicer};
+use splice_hybrid::{Replan, Reproduction, SpliceParams, Splicer, TiltParams};
 use splice_kinematics::urdf::{UrdfOptions, load_urdf};
 use splice_kinematics::{Kinematics, Robot, Scene};
 use splice_lfd::demo::Demonstration;
@@ -495,4 +497,62 @@ fn no_path_within_the_budget_is_an_answer() {
         .splice(&Robot::panda(), &scene, &policy)
         .unwrap_err();
     assert!(err.to_string().contains("expected 7"), "{err}");
+}
+
+/// With the cup's axis given ([`TiltParams::axis`]: the demonstrations' `tool_up`), every row of
+/// a held cut keeps that axis within the cut's tolerance of world up, judged by the URDF robot:
+/// the tilt the task measures, not the tilt from the GP path's (possibly tilted) reference. A
+/// tolerance is only widened past [`TILT_TOLERANCE`] to an anchor's own tilt plus the edge
+/// margin.
+#[test]
+fn a_given_cup_axis_is_held_from_world_up() {
+    for name in ["katana", "panda"] {
+        let l = learned(name);
+        let (g, scene, policy) = reproduce(l, 1003);
+        let params = SpliceParams {
+            seed: 5,
+            tilt: TiltParams {
+                axis: Some(g.plan.tool_up),
+                ..TiltParams::default()
+            },
+            ..SpliceParams::default()
+        };
+        let r = Splicer::new(RrtConnect::new(RrtConnectParams::default()), params)
+            .unwrap()
+            .splice(&l.robot, &scene, &policy)
+            .unwrap();
+        assert!(r.infeasible().is_none(), "{name}: {:?}", r.infeasible());
+        let rows = r.trajectory.as_ref().unwrap();
+        let world =
+            TiltFunction::with_axis(&l.judge.chain, g.plan.tool_up, [0.0, 0.0, 1.0]).unwrap();
+        let mut held_cuts = 0;
+        for s in &r.segments {
+            let Outcome::Planned(p) = &s.outcome else {
+                continue;
+            };
+            let (h, to) = match &p.tilt {
+                TiltDecision::Held(h) => (h, s.steps.end),
+                TiltDecision::HeldUntil { held, until, .. } => (held, *until),
+                _ => continue,
+            };
+            held_cuts += 1;
+            let anchors = world
+                .tilt(&policy.steps[h.reference_step].mean)
+                .max(world.tilt(&policy.steps[to.min(rows.len() - 1)].mean));
+            assert!(
+                h.tolerance <= TILT_TOLERANCE.max(anchors + TILT_EDGE_MARGIN) + 1e-12,
+                "{name}: tolerance {} for anchors tilted {anchors}",
+                h.tolerance
+            );
+            for (k, row) in rows.iter().enumerate().take(to + 1).skip(s.steps.start) {
+                let tilt = world.tilt(&row.q);
+                assert!(
+                    tilt <= h.tolerance + 1e-9,
+                    "{name} step {k}: the cup tilts {tilt} > {}",
+                    h.tolerance
+                );
+            }
+        }
+        assert!(held_cuts > 0, "{name}: no held cut to check");
+    }
 }

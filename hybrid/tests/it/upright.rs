@@ -2,7 +2,7 @@ use approx::assert_relative_eq;
 use nalgebra::Isometry3;
 use proptest::prelude::*;
 use splice_hybrid::HybridError;
-use splice_hybrid::arm::{ArmChecker, TiltFunction, upright_constraint};
+use splice_hybrid::arm::{ArmChecker, TiltFunction, Upright, upright_constraint};
 use splice_kinematics::collision::{ArmCollision, Obstacle};
 use splice_kinematics::{KinError, Kinematics, Primitive, Robot};
 use splice_rrt::{
@@ -182,5 +182,63 @@ fn panda_plans_around_an_obstacle_keeping_the_cup_upright() {
     let tilt = TiltFunction::new(&panda.chain, &start, UP).unwrap();
     for q in solution.path.states() {
         assert!(tilt.tilt(q) <= tol * 1.01, "tilt {}", tilt.tilt(q));
+    }
+}
+
+/// A tool axis given outright is measured from world up wherever the arm is: zero where the
+/// axis is vertical, the angle between them elsewhere; no direction is an error.
+#[test]
+fn a_given_tool_axis_is_measured_from_world_up() {
+    let panda = Robot::panda();
+    let pose = panda.chain.forward(&PANDA_START).unwrap();
+    let up_in_tool = pose.rotation.inverse() * nalgebra::Vector3::from(UP);
+    let f = TiltFunction::with_axis(&panda.chain, up_in_tool.into(), UP).unwrap();
+    assert!(f.tilt(&PANDA_START) < 1e-12);
+    // An axis 0.1 rad off the vertical one in the tool frame reads 0.1 rad at the same pose.
+    let off = nalgebra::Rotation3::from_axis_angle(
+        &nalgebra::Unit::new_normalize(up_in_tool.cross(&nalgebra::Vector3::x())),
+        0.1,
+    ) * up_in_tool;
+    let g = TiltFunction::with_axis(&panda.chain, off.into(), UP).unwrap();
+    assert_relative_eq!(g.tilt(&PANDA_START), 0.1, epsilon = 1e-12);
+    for axis in [[0.0; 3], [f64::INFINITY, 0.0, 0.0]] {
+        let r = TiltFunction::with_axis(&panda.chain, axis, UP);
+        assert!(
+            matches!(r, Err(HybridError::Upright { .. })),
+            "{axis:?}: {r:?}"
+        );
+    }
+}
+
+/// [`Upright::accepting`]: states are projected onto the reference's orientation but accepted
+/// by the other function's tilt. With a reference tilted 0.03 rad from the cup's axis, a
+/// projected state has the reference's orientation, so a tolerance of 0.02 about the cup's
+/// axis refuses it while one of 0.04 accepts it.
+#[test]
+fn acceptance_is_measured_by_the_given_function() {
+    let panda = Robot::panda();
+    let pose = panda.chain.forward(&PANDA_START).unwrap();
+    let up_in_tool = pose.rotation.inverse() * nalgebra::Vector3::from(UP);
+    let cup = nalgebra::Rotation3::from_axis_angle(
+        &nalgebra::Unit::new_normalize(up_in_tool.cross(&nalgebra::Vector3::y())),
+        0.03,
+    ) * up_in_tool;
+    let world = TiltFunction::with_axis(&panda.chain, cup.into(), UP).unwrap();
+    assert_relative_eq!(world.tilt(&PANDA_START), 0.03, epsilon = 1e-12);
+    for (tol, accepted) in [(0.02, false), (0.04, true)] {
+        let c = Upright::new(
+            TiltFunction::new(&panda.chain, &PANDA_START, UP).unwrap(),
+            tol,
+        )
+        .unwrap()
+        .accepting(world.clone());
+        let mut q = [0.3, -0.6, 0.2, -2.0, 0.1, 1.4, 0.5];
+        assert_eq!(c.apply(&PANDA_START, &mut q), accepted, "tolerance {tol}");
+        assert_eq!(c.is_satisfied(&PANDA_START), accepted, "tolerance {tol}");
+        assert!(
+            c.function().tilt(&q) < tol,
+            "projected onto the reference either way"
+        );
+        assert_relative_eq!(c.acceptance().tilt(&q), 0.03, epsilon = 1e-3);
     }
 }
