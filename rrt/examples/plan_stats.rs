@@ -5,7 +5,9 @@
 //! `cargo run --release -p splice-rrt --example plan_stats -- [SEEDS] [TIME_LIMIT_S] [--simplify] [--exact]`
 //! (`--exact`: plan with the exact segment-vs-sphere motion validator instead of the discrete rule;
 //! `--threads=N`: the OR-parallel planner with N workers instead of the single-threaded one)
-//! (`PROBLEM=6d_narrow` runs only the problems whose name contains it).
+//! (`PROBLEM=6d_narrow` runs only the problems whose name contains it;
+//! `--dir=PATH`: the problem files of another folder, e.g. `--dir=data/problems/narrow`, the
+//! generated narrow problems).
 
 use std::time::Duration;
 
@@ -38,10 +40,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let nums: Vec<&String> = args.iter().filter(|a| !a.starts_with("--")).collect();
     let seeds: u64 = nums.first().map(|s| s.parse()).transpose()?.unwrap_or(100);
     let limit: f64 = nums.get(1).map(|s| s.parse()).transpose()?.unwrap_or(1.0);
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/problems");
+    let dir = args
+        .iter()
+        .find_map(|a| a.strip_prefix("--dir="))
+        .unwrap_or(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/problems"));
     let mut files: Vec<_> = std::fs::read_dir(dir)?
         .filter_map(|e| e.ok())
         .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|x| x == "json"))
         .collect();
     files.sort();
     println!(

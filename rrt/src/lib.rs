@@ -10,6 +10,7 @@ pub mod cspace;
 pub mod defaults;
 pub mod error;
 pub mod format;
+pub mod generate;
 pub mod motion;
 pub mod nn;
 pub mod path;

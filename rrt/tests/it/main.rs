@@ -6,6 +6,7 @@ mod conformance;
 mod constrained;
 mod files;
 mod laws;
+mod narrow;
 mod parallel;
 mod path_ops;
 mod planning;
