@@ -5,7 +5,8 @@
 //! a sample averages consecutive seeds; `examples/plan_stats.rs` gives the per-seed median
 //! that is compared with OMPL's (`../shared/peers/plan/run_ompl.sh`). Three planners per
 //! problem: the file's discrete rule (OMPL's work), the exact segment test, and the exact test
-//! with two racing workers (`splice plan`'s default).
+//! with two racing workers (`splice plan`'s default). `race/{planner}/{problem}`: one worker
+//! against the two race rules on the generated narrow problems of `data/problems/narrow/`.
 
 use std::cell::Cell;
 use std::hint::black_box;
@@ -15,8 +16,8 @@ use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use rand::SeedableRng;
 use splice_rrt::{
     CheckStats, DiscreteMotionValidator, IterationLimit, KdTree, LinearScan, MotionValidator,
-    NearestNeighbors, ParallelParams, ParallelRrtConnect, Planner, ProblemFile, RealVectorSpace,
-    RrtConnect, RrtConnectParams, SoaScan, SphereWorld, StateSpace,
+    NearestNeighbors, ParallelParams, ParallelRrtConnect, Planner, ProblemFile, Race,
+    RealVectorSpace, RrtConnect, RrtConnectParams, SoaScan, SphereWorld, StateSpace,
 };
 
 const PROBLEMS: &[(&str, &str)] = &[
@@ -62,6 +63,35 @@ const PROBLEMS: &[(&str, &str)] = &[
     ),
 ];
 
+/// The generated narrow problems (`data/problems/narrow/`) of the `race` group: 3-6 D (the 7-D
+/// ones take 0.1 s a solve; `examples/race_stats.rs` covers them).
+const NARROW: &[(&str, &str)] = &[
+    (
+        "3d_s1",
+        include_str!("../../data/problems/narrow/cspace_3d_narrow_shell_s1.json"),
+    ),
+    (
+        "4d_s1",
+        include_str!("../../data/problems/narrow/cspace_4d_narrow_shell_s1.json"),
+    ),
+    (
+        "4d_s2",
+        include_str!("../../data/problems/narrow/cspace_4d_narrow_shell_s2.json"),
+    ),
+    (
+        "5d_s1",
+        include_str!("../../data/problems/narrow/cspace_5d_narrow_shell_s1.json"),
+    ),
+    (
+        "5d_s2",
+        include_str!("../../data/problems/narrow/cspace_5d_narrow_shell_s2.json"),
+    ),
+    (
+        "6d_s2",
+        include_str!("../../data/problems/narrow/cspace_6d_narrow_shell_s2.json"),
+    ),
+];
+
 /// Large enough never to stop a solve of these problems (they take < 2·10⁶ iterations).
 const BUDGET: IterationLimit = IterationLimit(50_000_000);
 const SEEDS: u64 = 100;
@@ -91,7 +121,8 @@ fn rrt_connect(c: &mut Criterion) {
                 black_box(rrt.solve(p, BUDGET).unwrap().stats.iterations)
             })
         });
-        // What `splice plan` runs by default: exact segments, two racing workers.
+        // What `splice plan` runs by default: exact segments, two racing workers, the first to
+        // connect wins.
         let mut race = ParallelRrtConnect::new(ParallelParams::default());
         g.bench_with_input(BenchmarkId::new("parallel2_exact", name), &exact, |b, p| {
             b.iter(|| {
@@ -100,6 +131,49 @@ fn rrt_connect(c: &mut Criterion) {
                 black_box(race.solve(p, BUDGET).unwrap().stats.iterations)
             })
         });
+    }
+    g.finish();
+}
+
+/// One worker against the races, on the generated narrow problems (exact segments), in the
+/// same run: `one` is the single-threaded planner, `first_to_connect` the default race of two
+/// (pooled threads, solo stretch in time), `fewest_iterations` the deterministic race of two
+/// with the old rule (1000 solo iterations, the winner by iteration count; on the pool).
+/// Each iteration is one solve of the next seed of 1..=40, so a sample averages seeds.
+fn race(c: &mut Criterion) {
+    let mut g = c.benchmark_group("race");
+    g.sample_size(20)
+        .warm_up_time(Duration::from_millis(300))
+        .measurement_time(Duration::from_secs(2));
+    for (name, text) in NARROW {
+        let file = ProblemFile::from_json_str(text).unwrap();
+        let exact = file.cspace_problem_exact().unwrap();
+        let planners = [
+            ("one", 1, Race::default()),
+            ("first_to_connect", 2, Race::default()),
+            (
+                "fewest_iterations",
+                2,
+                Race::FewestIterations {
+                    solo_iterations: splice_rrt::defaults::PARALLEL_SOLO_ITERATIONS,
+                },
+            ),
+        ];
+        for (label, threads, rule) in planners {
+            let mut planner = ParallelRrtConnect::new(ParallelParams {
+                threads,
+                race: rule,
+                ..Default::default()
+            });
+            let seed = Cell::new(0u64);
+            g.bench_with_input(BenchmarkId::new(label, name), &exact, |b, p| {
+                b.iter(|| {
+                    seed.set(seed.get() % 40 + 1);
+                    planner.set_seed(seed.get());
+                    black_box(planner.solve(p, BUDGET).unwrap().stats.iterations)
+                })
+            });
+        }
     }
     g.finish();
 }
@@ -193,5 +267,11 @@ fn motion_validator(c: &mut Criterion) {
     motion_bench(c, "exact_segments/cspace_7d_cluttered", &exact);
 }
 
-criterion_group!(benches, rrt_connect, nearest_neighbour, motion_validator);
+criterion_group!(
+    benches,
+    rrt_connect,
+    race,
+    nearest_neighbour,
+    motion_validator
+);
 criterion_main!(benches);

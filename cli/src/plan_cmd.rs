@@ -10,8 +10,8 @@ use std::path::PathBuf;
 use anyhow::{Context, bail};
 use splice_rrt::{
     MotionValidator, ParallelParams, ParallelRrtConnect, PlanStats, Problem, ProblemFile,
-    ProblemKind, RealVectorSpace, RrtConnectParams, Simplifier, SimplifyParams, SimplifyReport,
-    TimeLimit, Unconstrained, ValidityChecker, defaults,
+    ProblemKind, Race, RealVectorSpace, RrtConnectParams, Simplifier, SimplifyParams,
+    SimplifyReport, TimeLimit, Unconstrained, ValidityChecker, defaults,
 };
 
 /// How motions between states are checked.
@@ -79,11 +79,16 @@ pub(crate) struct PlanArgs {
     /// How edges are checked.
     #[arg(long, value_enum, default_value_t = Motion::Auto)]
     motion: Motion,
-    /// Racing RRT-Connect searches (one thread each; 0: one per core). The same seed and
-    /// thread count give the same path on any machine; 1 is the plain single-threaded planner.
-    /// At most 64: more workers than cores only share them.
+    /// Racing RRT-Connect searches (one thread each; 0: one per core); the first to connect
+    /// wins, so which one wins depends on timing (see --deterministic). 1 is the plain
+    /// single-threaded planner: same seed, same path. At most 64: more workers than cores only
+    /// share them.
     #[arg(long, default_value_t = defaults::PARALLEL_WORKERS)]
     threads: usize,
+    /// Race by iteration count instead: the same seed and thread count give the same path on
+    /// any machine, at the price of waiting for the slowest worker (slower on a loaded machine).
+    #[arg(long)]
+    deterministic: bool,
 }
 
 #[derive(Debug, serde::Serialize)]
@@ -102,6 +107,8 @@ struct Output<'a> {
     approximate_path: Option<Vec<Vec<f64>>>,
     motion: Motion,
     threads: usize,
+    /// Whether the race was by iteration count (`--deterministic`).
+    deterministic: bool,
     stats: PlanStats,
     #[serde(skip_serializing_if = "Option::is_none")]
     simplify: Option<SimplifyReport>,
@@ -151,8 +158,9 @@ pub(crate) fn run(args: &PlanArgs) -> anyhow::Result<()> {
     }
 }
 
-/// Iterations the first worker searches alone: C-space iterations cost tens of nanoseconds, so
-/// a thread start (tens of microseconds) pays only on problems that need more than about this.
+/// `--deterministic`: iterations the first worker searches alone. C-space iterations cost tens
+/// of nanoseconds, so waking the helpers pays only on problems that need more than about this.
+/// (The default race counts its solo stretch in time, which fits every kind of problem.)
 const CSPACE_SOLO: u64 = defaults::PARALLEL_SOLO_ITERATIONS;
 /// Robot iterations cost microseconds (forward kinematics and collision of every link): the
 /// race pays from the first iteration (Panda sphere cage: median 2.01 ms alone, 1.56 ms racing).
@@ -176,7 +184,11 @@ where
             ..Default::default()
         },
         threads: args.threads,
-        solo_iterations,
+        race: if args.deterministic {
+            Race::FewestIterations { solo_iterations }
+        } else {
+            Race::default()
+        },
     });
     let limit = TimeLimit::seconds(args.time_limit);
     let solution = planner.solve(problem, limit.clone())?;
@@ -203,6 +215,7 @@ where
         approximate_path: (!solved).then(|| path.to_vecs()),
         motion,
         threads: planner.threads(),
+        deterministic: args.deterministic,
         stats: solution.stats,
         simplify,
     };
@@ -234,8 +247,13 @@ fn print_table(o: &Output<'_>) {
     );
     println!("time           {:.3} ms", o.time_s * 1e3);
     println!(
-        "planner        RRT-Connect, {} thread(s), {} motion checks",
+        "planner        RRT-Connect, {} thread(s){}, {} motion checks",
         o.threads,
+        if o.deterministic && o.threads > 1 {
+            " (deterministic race)"
+        } else {
+            ""
+        },
         match o.motion {
             Motion::Discrete => "discrete",
             _ => "exact",

@@ -47,7 +47,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let s = ParallelRrtConnect::new(ParallelParams {
             rrt,
             threads,
-            solo_iterations: solo,
+            race: splice_rrt::Race::FewestIterations {
+                solo_iterations: solo,
+            },
         })
         .solve(&problem, stop)?;
         if s.is_exact() {

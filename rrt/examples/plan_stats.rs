@@ -4,7 +4,9 @@
 //!
 //! `cargo run --release -p splice-rrt --example plan_stats -- [SEEDS] [TIME_LIMIT_S] [--simplify] [--exact]`
 //! (`--exact`: plan with the exact segment-vs-sphere motion validator instead of the discrete rule;
-//! `--threads=N`: the OR-parallel planner with N workers instead of the single-threaded one)
+//! `--threads=N`: the OR-parallel planner with N workers instead of the single-threaded one;
+//! `--race=first` (default) or `--race=fewest`: its rule, [`Race`]; `--solo-us=N`: the first
+//! rule's solo stretch in microseconds, `--solo-iterations=N` the second's)
 //! (`PROBLEM=6d_narrow` runs only the problems whose name contains it;
 //! `--dir=PATH`: the problem files of another folder, e.g. `--dir=data/problems/narrow`, the
 //! generated narrow problems).
@@ -12,9 +14,8 @@
 use std::time::Duration;
 
 use splice_rrt::{
-    MotionValidator, ParallelParams, ParallelRrtConnect, Problem, ProblemFile, ProblemKind,
-    RealVectorSpace, RrtConnectParams, Simplifier, SimplifyParams, SphereWorld, TimeLimit,
-    Unconstrained,
+    MotionValidator, ParallelParams, ParallelRrtConnect, Problem, ProblemFile, ProblemKind, Race,
+    RealVectorSpace, Simplifier, SimplifyParams, SphereWorld, TimeLimit, Unconstrained, defaults,
 };
 
 fn quantile(v: &mut [f64], q: f64) -> f64 {
@@ -37,6 +38,23 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .map(str::parse)
         .transpose()?
         .unwrap_or(1);
+    let race = match args.iter().find_map(|a| a.strip_prefix("--race=")) {
+        None | Some("first") => Race::FirstToConnect {
+            solo: match args.iter().find_map(|a| a.strip_prefix("--solo-us=")) {
+                Some(us) => Duration::from_micros(us.parse()?),
+                None => defaults::PARALLEL_SOLO_TIME,
+            },
+        },
+        Some("fewest") => Race::FewestIterations {
+            solo_iterations: args
+                .iter()
+                .find_map(|a| a.strip_prefix("--solo-iterations="))
+                .map(str::parse)
+                .transpose()?
+                .unwrap_or(defaults::PARALLEL_SOLO_ITERATIONS),
+        },
+        Some(other) => return Err(format!("--race={other}: first or fewest").into()),
+    };
     let nums: Vec<&String> = args.iter().filter(|a| !a.starts_with("--")).collect();
     let seeds: u64 = nums.first().map(|s| s.parse()).transpose()?.unwrap_or(100);
     let limit: f64 = nums.get(1).map(|s| s.parse()).transpose()?.unwrap_or(1.0);
@@ -66,7 +84,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 seeds,
                 limit,
                 simplify,
-                threads,
+                (threads, race),
             );
         } else {
             run(
@@ -75,7 +93,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 seeds,
                 limit,
                 simplify,
-                threads,
+                (threads, race),
             );
         }
     }
@@ -88,24 +106,22 @@ fn run<M: MotionValidator<RealVectorSpace> + Sync>(
     seeds: u64,
     limit: f64,
     simplify: bool,
-    threads: usize,
+    (threads, race): (usize, Race),
 ) {
     let (mut t, mut checks, mut iters, mut nodes, mut len, mut slen, mut st) =
         (vec![], vec![], vec![], vec![], vec![], vec![], vec![]);
     let mut solved = 0;
+    // One planner for all seeds, as the splicer keeps one: its threads start once.
+    let mut planner = ParallelRrtConnect::new(ParallelParams {
+        threads,
+        race,
+        ..Default::default()
+    });
     for seed in 1..=seeds {
-        let rrt = RrtConnectParams {
-            seed,
-            ..Default::default()
-        };
         let stop = TimeLimit::new(Duration::from_secs_f64(limit));
         // one worker is exactly the single-threaded `RrtConnect`
-        let solved_by = ParallelRrtConnect::new(ParallelParams {
-            rrt,
-            threads,
-            ..Default::default()
-        })
-        .solve(problem, stop);
+        planner.set_seed(seed);
+        let solved_by = planner.solve(problem, stop);
         let Ok(sol) = solved_by else {
             continue;
         };

@@ -4,10 +4,21 @@
 /// OMPL's `MAX_MOTION_LENGTH_AS_SPACE_EXTENT_FRACTION`.
 pub const RANGE_AS_EXTENT_FRACTION: f64 = 0.2;
 
-/// Parallel RRT-Connect: iterations the first worker makes alone before the others start.
-/// Starting a thread costs tens of microseconds, about a thousand cheap iterations; most
-/// problems that are not narrow are solved within this many.
+/// Parallel RRT-Connect, deterministic race ([`Race::FewestIterations`]): iterations the first
+/// worker makes alone before the others start. Waking the helpers costs some microseconds,
+/// about a thousand cheap C-space iterations; most problems that are not narrow are solved
+/// within this many.
+///
+/// [`Race::FewestIterations`]: crate::Race::FewestIterations
 pub const PARALLEL_SOLO_ITERATIONS: u64 = 1000;
+
+/// Parallel RRT-Connect, default race ([`Race::FirstToConnect`]): how long the first worker
+/// searches alone before the others join. A time rather than an iteration count, so that it
+/// fits C-space iterations (tens of nanoseconds) and robot ones (microseconds) alike: problems
+/// solved within it cost no wake-up and no core, and give exactly the single-threaded path.
+///
+/// [`Race::FirstToConnect`]: crate::Race::FirstToConnect
+pub const PARALLEL_SOLO_TIME: std::time::Duration = std::time::Duration::from_micros(100);
 
 /// Parallel RRT-Connect: the most workers a planner starts (more are capped to this; `splice
 /// plan` refuses more). Each worker is a thread with its own trees; far more workers than cores

@@ -31,7 +31,7 @@ pub use motion::{CheckStats, DiscreteMotionValidator, MotionValidator};
 pub use nn::{KdTree, LinearScan, NearestNeighbors, SoaScan};
 pub use path::{Path, PathDefect, PathError};
 pub use planner::{
-    ParallelParams, ParallelRrtConnect, PlanStats, Planner, Replanner, RrtConnect,
+    ParallelParams, ParallelRrtConnect, PlanStats, Planner, Race, Replanner, RrtConnect,
     RrtConnectParams, Solution, Status,
 };
 pub use problem::{ConstrainedChecker, Problem};

@@ -1,11 +1,12 @@
 //! Planners and what they return.
 
 mod parallel;
+mod pool;
 mod rrt_connect;
 
 use std::time::Duration;
 
-pub use parallel::{ParallelParams, ParallelRrtConnect};
+pub use parallel::{ParallelParams, ParallelRrtConnect, Race};
 pub use rrt_connect::{RrtConnect, RrtConnectParams};
 
 use crate::constraint::Constraint;

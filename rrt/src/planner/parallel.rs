@@ -1,21 +1,37 @@
-//! OR-parallel RRT-Connect: independent searches race, the first to connect (in iterations) wins.
+//! OR-parallel RRT-Connect: independent searches race on a pool of parked threads.
 //!
 //! The solve time of RRT-Connect on hard problems has a long tail (on the narrow shared problems
 //! the 90th percentile is several times the median), so the fastest of k independent searches
-//! is much faster than one: on two cores the median of the narrow shared problems falls by
-//! 1.5–1.7× (Carpin and Pagello's "OR parallel" RRT, 2002). Easy problems never pay for threads: the
-//! first worker searches alone for [`ParallelParams::solo_iterations`] and only then are the
-//! others started.
+//! is much faster than one (Carpin and Pagello's "OR parallel" RRT, 2002). Easy problems must not
+//! pay for the race: worker 0 searches alone on the caller's thread first, and the others join
+//! only if that did not solve the problem.
 //!
-//! The winner is decided by iteration counts, not by the clock, so the result does not depend on
-//! thread timing: the solution is that of the worker that connected after the fewest iterations
-//! (ties: the lower worker index), and every worker searches until it connects or has done as
-//! many iterations as the best connection so far. The same seed gives the same path, for any
-//! thread schedule (but not for a different thread count, which changes the set of workers).
+//! Two rules decide the winner ([`Race`]):
+//! - [`Race::FirstToConnect`] (the default): worker 0 searches alone for a *time*
+//!   ([`defaults::PARALLEL_SOLO_TIME`]), so the stretch fits any iteration cost (tens of
+//!   nanoseconds in C-space, microseconds for a robot arm); then the helpers join and the first
+//!   worker to connect wins and stops the others. A race never waits for a slow worker to catch
+//!   up, so on a shared, loaded machine it is not slower than one worker beyond noise. Which
+//!   worker wins depends on the schedule; *given the winner*, the path is determined by the
+//!   seed (it is worker i's own search of stream i, which nothing else touches). Deterministic
+//!   whatever the schedule: one worker (exactly [`RrtConnect`]), and every solve that worker 0
+//!   finishes within its solo stretch (exactly [`RrtConnect`]'s path; whether it finishes
+//!   within the stretch is a matter of time).
+//! - [`Race::FewestIterations`]: the winner is the worker that connected after the fewest
+//!   iterations (ties: the lower index), and every worker searches until it connects or has done
+//!   as many iterations as the best connection so far. The same seed and thread count give the
+//!   same path for any thread schedule; the price is that a race waits for the slowest worker to
+//!   reach the winning count (on a loaded machine, a worker that lost its core). The solo
+//!   stretch is counted in iterations, so that it is deterministic too.
+//!
+//! The helper threads are started at the first race and parked between solves (a futex wake, a
+//! few microseconds, instead of a thread start and join per race); dropping the planner joins
+//! them.
 
-use std::sync::atomic::{AtomicU64, Ordering};
-use std::time::Instant;
+use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
+use std::time::{Duration, Instant};
 
+use super::pool::{Pool, ScopedJob};
 use super::rrt_connect::Search;
 use super::{Replanner, RrtConnect, RrtConnectParams, Solution};
 use crate::constraint::Constraint;
@@ -28,6 +44,31 @@ use crate::space::StateSpace;
 use crate::termination::{Either, IterationLimit, Termination};
 use crate::validity::ValidityChecker;
 
+/// How the workers of a [`ParallelRrtConnect`] race (see the [module documentation](self)).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Race {
+    /// Worker 0 searches alone for `solo`; then the first worker to connect wins. Fastest; the
+    /// path depends on which worker won.
+    FirstToConnect {
+        /// How long worker 0 searches alone before the others join (`Duration::MAX`: never).
+        solo: Duration,
+    },
+    /// Worker 0 searches alone for `solo_iterations`; then the worker that connects in the
+    /// fewest iterations wins. Same seed, same thread count: same path, whatever the schedule.
+    FewestIterations {
+        /// Iterations worker 0 makes alone before the others start.
+        solo_iterations: u64,
+    },
+}
+
+impl Default for Race {
+    fn default() -> Self {
+        Self::FirstToConnect {
+            solo: defaults::PARALLEL_SOLO_TIME,
+        }
+    }
+}
+
 /// Settings of [`ParallelRrtConnect`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ParallelParams {
@@ -38,9 +79,8 @@ pub struct ParallelParams {
     /// At most [`defaults::MAX_PARALLEL_WORKERS`]: more are capped to that (see
     /// [`ParallelRrtConnect::threads`]).
     pub threads: usize,
-    /// Iterations worker 0 makes alone before the others start: problems solved within them
-    /// cost no thread start and give exactly the single-threaded planner's path.
-    pub solo_iterations: u64,
+    /// How the workers race and how long worker 0 searches alone first.
+    pub race: Race,
 }
 
 impl Default for ParallelParams {
@@ -48,7 +88,7 @@ impl Default for ParallelParams {
         Self {
             rrt: RrtConnectParams::default(),
             threads: defaults::PARALLEL_WORKERS,
-            solo_iterations: defaults::PARALLEL_SOLO_ITERATIONS,
+            race: Race::default(),
         }
     }
 }
@@ -61,25 +101,46 @@ impl Default for ParallelParams {
 /// [`TimeLimit`](crate::TimeLimit) counts from the common start). Both planners are
 /// [`Replanner`]s, whose bounds are these.
 ///
+/// Cloning gives a planner in the same state with no threads yet (they start at its first race).
+///
 /// # Examples
 /// ```
-/// use splice_rrt::{ParallelParams, ParallelRrtConnect, Problem, RealVectorSpace, RrtConnectParams, IterationLimit};
+/// use splice_rrt::{ParallelParams, ParallelRrtConnect, Problem, Race, RealVectorSpace, RrtConnectParams, IterationLimit};
 /// let space = RealVectorSpace::new(vec![-1.0, -1.0], vec![1.0, 1.0]).unwrap();
 /// let free = |q: &[f64]| q[0] * q[0] + q[1] * q[1] > 0.25;
 /// let problem = Problem::new(space, free, vec![-0.9, -0.9], vec![0.9, 0.9]).unwrap();
-/// let params = ParallelParams { rrt: RrtConnectParams { seed: 7, ..Default::default() }, threads: 2, ..Default::default() };
-/// let first = ParallelRrtConnect::new(params).solve(&problem, IterationLimit(10_000)).unwrap();
+/// // The deterministic race: same seed, same path, whatever the thread schedule.
+/// let params = ParallelParams {
+///     rrt: RrtConnectParams { seed: 7, ..Default::default() },
+///     threads: 2,
+///     race: Race::FewestIterations { solo_iterations: 0 },
+/// };
+/// let mut planner = ParallelRrtConnect::new(params);
+/// let first = planner.solve(&problem, IterationLimit(10_000)).unwrap();
 /// let again = ParallelRrtConnect::new(params).solve(&problem, IterationLimit(10_000)).unwrap();
 /// assert!(first.is_exact());
 /// assert_eq!(first.path, again.path);
 /// ```
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 pub struct ParallelRrtConnect<N = SoaScan> {
     params: ParallelParams,
     workers: Vec<Slot<RrtConnect<N>>>,
     /// Races run since the seed was set: after race r every worker's stream is moved to a
     /// place that depends on r only (see [`solve`](Self::solve)).
     races: u64,
+    /// The helpers' threads (one per worker but the first), started at the first race.
+    pool: Pool,
+}
+
+impl<N: Clone> Clone for ParallelRrtConnect<N> {
+    fn clone(&self) -> Self {
+        Self {
+            params: self.params,
+            workers: self.workers.clone(),
+            races: self.races,
+            pool: Pool::default(),
+        }
+    }
 }
 
 impl ParallelRrtConnect<SoaScan> {
@@ -104,6 +165,7 @@ impl<N: NearestNeighbors + Send> ParallelRrtConnect<N> {
             params,
             workers,
             races: 0,
+            pool: Pool::default(),
         }
     }
 
@@ -133,18 +195,23 @@ impl<N: NearestNeighbors + Send> ParallelRrtConnect<N> {
     }
 
     /// Plans from the problem's start to its goal until a worker connects or `stop` says so.
-    /// The returned statistics are the winning worker's (its iterations include the solo
-    /// stretch); `time` is the wall-clock time of the whole solve.
+    /// The returned statistics are the winning worker's (worker 0's iterations include its
+    /// solo stretch); `time` is the wall-clock time of the whole solve.
     ///
     /// Like [`RrtConnect`], a solve continues the random streams, so a sequence of solves after
-    /// one seed repeats exactly (the splicer's many segments). A solve decided by worker 0
-    /// alone leaves the streams as the single-threaded planner would; a race leaves each
-    /// worker wherever the schedule stopped it, so after a race every worker moves to a fresh
-    /// ChaCha stream numbered by the race count (disjoint from the workers' first streams).
+    /// one seed repeats (the splicer's many segments). A solve decided by worker 0 alone leaves
+    /// the streams as the single-threaded planner would; a race leaves each worker wherever the
+    /// schedule stopped it, so after a race every worker moves to a fresh ChaCha stream
+    /// numbered by the race count (disjoint from the workers' first streams). With
+    /// [`Race::FewestIterations`] the sequence therefore repeats exactly; with
+    /// [`Race::FirstToConnect`] it repeats given which solves raced and which worker won each.
     ///
     /// # Errors
     /// [`PlanError::InvalidParameter`] for a range that is not finite and > 0. Running out of
     /// budget is a result: the approximate solution of the worker that came closest to the goal.
+    ///
+    /// # Panics
+    /// Only if the problem's checkers panic: the panic is passed on once every worker stopped.
     pub fn solve<S, V, C, M, T>(
         &mut self,
         problem: &Problem<S, V, C, M>,
@@ -171,54 +238,86 @@ impl<N: NearestNeighbors + Send> ParallelRrtConnect<N> {
             first.advance(problem, &mut lead, &stop);
             return Ok(first.finish(problem, &lead));
         }
-        let solo = Either(stop.clone(), IterationLimit(self.params.solo_iterations));
-        if first.advance(problem, &mut lead, &solo)
-            || lead.was_interrupted()
-            || stop.should_stop(started, lead.iterations())
-        {
+        let solved_alone = match self.params.race {
+            Race::FirstToConnect { solo } => {
+                let until = started.checked_add(solo);
+                first.advance(problem, &mut lead, &Either(stop.clone(), Until(until)))
+            }
+            Race::FewestIterations { solo_iterations } => first.advance(
+                problem,
+                &mut lead,
+                &Either(stop.clone(), IterationLimit(solo_iterations)),
+            ),
+        };
+        if solved_alone || lead.was_interrupted() || stop.should_stop(started, lead.iterations()) {
             return Ok(first.finish(problem, &lead));
         }
 
-        let best = Best(AtomicU64::new(u64::MAX));
-        let race = |rrt: &mut RrtConnect<N>, search: &mut Search, stop: T| {
-            let rule = Either(Race(&best.0), stop);
-            if rrt.advance(problem, search, &rule) {
-                best.0.fetch_min(search.iterations(), Ordering::Relaxed);
-            }
-        };
-        let mut searches: Vec<Slot<Search>> = Vec::with_capacity(others.len());
-        for rrt in others.iter_mut() {
-            let mut search = rrt.0.begin(problem, started)?;
-            // Worker 0 tries (or has tried) the direct motion; the same check again is no race.
-            search.skip_direct();
-            searches.push(Slot(search));
-        }
-        let race = &race;
-        std::thread::scope(|scope| {
-            for (rrt, search) in others.iter_mut().zip(searches.iter_mut()) {
+        // Helpers without a thread (the system refused to start one) sit this race out.
+        let helpers = self.pool.reserve(others.len()).min(others.len());
+        let others = &mut others[..helpers];
+        let mut searches: Vec<Slot<Option<Search>>> = (0..helpers).map(|_| Slot(None)).collect();
+        let deterministic = matches!(self.params.race, Race::FewestIterations { .. });
+        let board = Board::new();
+        let board = &board;
+        let jobs: Vec<ScopedJob<'_>> = others
+            .iter_mut()
+            .zip(searches.iter_mut())
+            .enumerate()
+            .map(|(i, (rrt, slot))| {
                 let stop = stop.clone();
-                scope.spawn(move || race(&mut rrt.0, &mut search.0, stop));
-            }
-            race(first, &mut lead, stop.clone());
+                Box::new(move || {
+                    let _guard = StopAllOnPanic(board);
+                    // The range was accepted for worker 0, and every worker has the same.
+                    let Ok(mut search) = rrt.0.begin(problem, started) else {
+                        return;
+                    };
+                    // Worker 0 tries (or has tried) the direct motion; the same check again is
+                    // no race.
+                    search.skip_direct();
+                    board.run(&mut rrt.0, problem, &mut search, i + 1, deterministic, stop);
+                    slot.0 = Some(search);
+                }) as ScopedJob<'_>
+            })
+            .collect();
+        // The first to connect does not wait for a helper that has not started yet (its
+        // thread still waiting for a core); the deterministic rule needs every worker's count.
+        self.pool.scope(jobs, !deterministic, || {
+            let _guard = StopAllOnPanic(board);
+            board.run(
+                &mut *first,
+                problem,
+                &mut lead,
+                0,
+                deterministic,
+                stop.clone(),
+            );
         });
 
-        let mut results: Vec<(&RrtConnect<N>, &Search)> = vec![(&*first, &lead)];
+        let mut results: Vec<(usize, &RrtConnect<N>, &Search)> = vec![(0, &*first, &lead)];
         results.extend(
             others
                 .iter()
-                .map(|w| &w.0)
-                .zip(searches.iter().map(|s| &s.0)),
+                .zip(&searches)
+                .enumerate()
+                .filter_map(|(i, (w, s))| s.0.as_ref().map(|s| (i + 1, &w.0, s))),
         );
-        // Winner: fewest iterations to connect; if none connected, closest to the goal.
-        let winner = results
-            .iter()
-            .filter(|(_, s)| s.is_solved())
-            .min_by_key(|(_, s)| s.iterations());
+        let winner = if deterministic {
+            // Fewest iterations to connect (ties: the lower index, the order of `results`).
+            results
+                .iter()
+                .filter(|(_, _, s)| s.is_solved())
+                .min_by_key(|(_, _, s)| s.iterations())
+        } else {
+            let w = board.winner.load(Ordering::Acquire);
+            results.iter().find(|(i, _, _)| *i == w)
+        };
         let mut solution = match winner {
-            Some((rrt, search)) => rrt.finish(problem, search),
+            Some((_, rrt, search)) => rrt.finish(problem, search),
+            // If none connected: the one closest to the goal.
             None => results
                 .iter()
-                .map(|(rrt, search)| rrt.finish(problem, search))
+                .map(|(_, rrt, search)| rrt.finish(problem, search))
                 .min_by(|a, b| a.stats.goal_distance.total_cmp(&b.stats.goal_distance))
                 .unwrap_or_else(|| first.finish(problem, &lead)),
         };
@@ -254,23 +353,240 @@ impl<N: NearestNeighbors + Send> Replanner for ParallelRrtConnect<N> {
 #[derive(Debug, Clone)]
 struct Slot<T>(T);
 
-/// The best connection so far, read by every worker on every iteration: alone on its cache
-/// lines, so that the writes of whatever shares its stack neighbourhood (the first worker's
-/// counters) do not bounce the line between cores.
-#[repr(align(128))]
-struct Best(AtomicU64);
+/// What the racing workers share, each atomic alone on its cache lines: read by every worker
+/// on every iteration, written once or twice a race.
+struct Board {
+    /// [`Race::FewestIterations`]: the fewest iterations a worker connected in so far.
+    best: Line<AtomicU64>,
+    /// [`Race::FirstToConnect`]: the index of the first worker to connect ([`NONE`] until then).
+    winner: Line<AtomicUsize>,
+}
 
-/// Stops a worker once it has made as many iterations as the best connection so far: it can
-/// no longer win.
+#[repr(align(128))]
+struct Line<T>(T);
+
+impl std::ops::Deref for Line<AtomicU64> {
+    type Target = AtomicU64;
+    fn deref(&self) -> &AtomicU64 {
+        &self.0
+    }
+}
+
+impl std::ops::Deref for Line<AtomicUsize> {
+    type Target = AtomicUsize;
+    fn deref(&self) -> &AtomicUsize {
+        &self.0
+    }
+}
+
+/// No worker has connected yet.
+const NONE: usize = usize::MAX;
+
+impl Board {
+    fn new() -> Self {
+        Self {
+            best: Line(AtomicU64::new(u64::MAX)),
+            winner: Line(AtomicUsize::new(NONE)),
+        }
+    }
+
+    /// Runs worker `index`'s search under the race's rule and records a connection.
+    fn run<N, S, V, C, M, T>(
+        &self,
+        rrt: &mut RrtConnect<N>,
+        problem: &Problem<S, V, C, M>,
+        search: &mut Search,
+        index: usize,
+        deterministic: bool,
+        stop: T,
+    ) where
+        N: NearestNeighbors,
+        S: StateSpace,
+        V: ValidityChecker,
+        C: Constraint,
+        M: MotionValidator<S>,
+        T: Termination,
+    {
+        if deterministic {
+            if rrt.advance(problem, search, &Either(Passed(&self.best), stop)) {
+                self.best.fetch_min(search.iterations(), Ordering::Relaxed);
+            }
+        } else if rrt.advance(problem, search, &Either(Decided(&self.winner), stop)) {
+            // Two workers connecting at once: the first to get here wins, the other is ignored.
+            let _ = self
+                .winner
+                .compare_exchange(NONE, index, Ordering::AcqRel, Ordering::Acquire);
+        }
+    }
+}
+
+/// Stops every worker if the one holding it panics (a checker that panics), so that the race
+/// ends and the panic is passed on instead of waiting for the others' budgets.
+struct StopAllOnPanic<'a>(&'a Board);
+
+impl Drop for StopAllOnPanic<'_> {
+    fn drop(&mut self) {
+        if std::thread::panicking() {
+            self.0.best.store(0, Ordering::Relaxed);
+            let _ =
+                self.0
+                    .winner
+                    .compare_exchange(NONE, NONE - 1, Ordering::AcqRel, Ordering::Acquire);
+        }
+    }
+}
+
+/// [`Race::FewestIterations`]: stops a worker once it has made as many iterations as the best
+/// connection so far: it can no longer win.
 /// Asked inside iterations too (a [`Watch`](crate::termination::Watch) passes the completed
 /// count): a worker interrupted in iteration k + 1 with k ≥ best would have needed more
 /// iterations than the best, so interrupting it changes no winner.
 #[derive(Debug, Clone, Copy)]
-struct Race<'a>(&'a AtomicU64);
+struct Passed<'a>(&'a AtomicU64);
 
-impl Termination for Race<'_> {
+impl Termination for Passed<'_> {
     #[inline]
     fn should_stop(&self, _started: Instant, iterations: u64) -> bool {
         iterations >= self.0.load(Ordering::Relaxed)
+    }
+}
+
+/// [`Race::FirstToConnect`]: stops a worker once another has connected (also inside an
+/// iteration: a loser's interrupted check only ends a search that is thrown away).
+#[derive(Debug, Clone, Copy)]
+struct Decided<'a>(&'a AtomicUsize);
+
+impl Termination for Decided<'_> {
+    #[inline]
+    fn should_stop(&self, _started: Instant, _iterations: u64) -> bool {
+        self.0.load(Ordering::Relaxed) != NONE
+    }
+}
+
+/// The end of worker 0's solo stretch in time (`None`: never). Asked between iterations only
+/// (never interrupting one, which would end the solve), and reading the clock every
+/// [`Until::STRIDE`] iterations: a read costs about as much as a cheap C-space iteration.
+/// Never before the first iteration: worker 0 always makes one alone, so a goal in plain sight
+/// (the direct motion, tried first) is always the single-threaded `[start, goal]`.
+#[derive(Debug, Clone, Copy)]
+struct Until(Option<Instant>);
+
+impl Until {
+    const STRIDE: u64 = 32;
+}
+
+impl Termination for Until {
+    #[inline]
+    fn should_stop(&self, _started: Instant, iterations: u64) -> bool {
+        self.0.is_some_and(|t| {
+            iterations > 0 && iterations.is_multiple_of(Self::STRIDE) && Instant::now() >= t
+        })
+    }
+
+    #[inline]
+    fn should_interrupt(&self, _started: Instant, _iterations: u64) -> bool {
+        false
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Planner, ProblemFile};
+
+    fn params(seed: u64, threads: usize, race: Race) -> ParallelParams {
+        ParallelParams {
+            rrt: RrtConnectParams {
+                seed,
+                ..Default::default()
+            },
+            threads,
+            race,
+        }
+    }
+
+    #[test]
+    fn the_first_to_connect_returns_one_workers_own_search() {
+        // Milliseconds a solve: long enough for the helpers to get a core on a loaded machine.
+        let text = include_str!("../../tests/problems/cspace_6d_narrow.json");
+        let p = ProblemFile::from_json_str(text)
+            .unwrap()
+            .cspace_problem_exact()
+            .unwrap();
+        let race = Race::FirstToConnect {
+            solo: Duration::ZERO,
+        };
+        // One planner for every seed: its threads are started once.
+        let mut planner = ParallelRrtConnect::new(params(0, 3, race));
+        let mut won_by_helper = 0;
+        for seed in 0..12 {
+            planner.set_seed(seed);
+            let sol = planner.solve(&p, IterationLimit(10_000_000)).unwrap();
+            assert!(sol.is_exact());
+            // Worker i alone, on its own stream: the race's path is one of these, with the
+            // same iteration count.
+            let own: Vec<Solution> = (0..3)
+                .map(|i| {
+                    RrtConnect::<SoaScan>::with_stream(params(seed, 3, race).rrt, i)
+                        .solve(&p, IterationLimit(10_000_000))
+                        .unwrap()
+                })
+                .collect();
+            let i = own
+                .iter()
+                .position(|o| o.path == sol.path)
+                .unwrap_or_else(|| panic!("seed {seed}: no worker's own path"));
+            assert_eq!(own[i].stats.iterations, sol.stats.iterations);
+            won_by_helper += usize::from(i > 0);
+        }
+        // The helpers do race (on a busy core too: the OS shares it out).
+        assert!(won_by_helper >= 1, "{won_by_helper}/12");
+    }
+
+    #[test]
+    fn a_long_solo_stretch_is_the_single_threaded_planner() {
+        let text = include_str!("../../tests/problems/cspace_2d_cluttered.json");
+        let p = ProblemFile::from_json_str(text)
+            .unwrap()
+            .cspace_problem()
+            .unwrap();
+        let race = Race::FirstToConnect {
+            solo: Duration::MAX,
+        };
+        for seed in 0..5 {
+            let mut par = ParallelRrtConnect::new(params(seed, 2, race));
+            let mut single = RrtConnect::new(params(seed, 2, race).rrt);
+            for _ in 0..3 {
+                let a = par.solve(&p, IterationLimit(1_000_000)).unwrap();
+                let b = single.solve(&p, IterationLimit(1_000_000)).unwrap();
+                assert_eq!(a.path, b.path);
+                assert_eq!(a.stats.iterations, b.stats.iterations);
+            }
+            assert_eq!(par.races, 0);
+        }
+    }
+
+    #[test]
+    fn a_panicking_checker_is_passed_on_and_stops_every_worker() {
+        let space = crate::RealVectorSpace::new(vec![-1.0; 2], vec![1.0; 2]).unwrap();
+        // A wall with a gap at the top, and a checker that panics in the upper half: every
+        // path passes there, so some worker panics before any connects.
+        let checker = |q: &[f64]| {
+            assert!(q[1] <= 0.5, "checker panicked");
+            q[0].abs() > 0.1 || q[1] > 0.99
+        };
+        let p = Problem::new(space, checker, vec![-0.5, -0.5], vec![0.5, -0.5]).unwrap();
+        for race in [
+            Race::FirstToConnect {
+                solo: Duration::ZERO,
+            },
+            Race::FewestIterations { solo_iterations: 0 },
+        ] {
+            let mut planner = ParallelRrtConnect::new(params(1, 2, race));
+            let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                planner.solve(&p, IterationLimit(u64::MAX))
+            }));
+            assert!(r.is_err(), "{race:?}");
+        }
     }
 }

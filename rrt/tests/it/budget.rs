@@ -9,7 +9,7 @@ use std::time::{Duration, Instant};
 
 use splice_rrt::{
     CancelFlag, DiscreteMotionValidator, IterationLimit, ParallelParams, ParallelRrtConnect, Path,
-    Planner, Problem, ProblemFile, RealVectorSpace, RrtConnect, RrtConnectParams, Simplifier,
+    Planner, Problem, ProblemFile, Race, RealVectorSpace, RrtConnect, RrtConnectParams, Simplifier,
     SimplifyParams, SphereWorld, TerminationExt, TimeLimit, defaults,
 };
 
@@ -44,20 +44,25 @@ fn a_time_limit_stops_a_long_motion_check() {
     // The interrupted check did not pass: no success, and only the start was kept.
     assert!(!sol.is_exact());
     assert_eq!(sol.path.len(), 1);
-    for (threads, solo_iterations) in [(2, 0), (2, defaults::PARALLEL_SOLO_ITERATIONS), (16, 0)] {
+    let deterministic = |solo_iterations| Race::FewestIterations { solo_iterations };
+    let first = |solo| Race::FirstToConnect { solo };
+    for (threads, race) in [
+        (2, deterministic(0)),
+        (2, deterministic(defaults::PARALLEL_SOLO_ITERATIONS)),
+        (16, deterministic(0)),
+        (2, first(Duration::ZERO)),
+        (2, Race::default()),
+        (16, first(Duration::ZERO)),
+    ] {
         let t = Instant::now();
         let sol = ParallelRrtConnect::new(ParallelParams {
             threads,
-            solo_iterations,
+            race,
             ..Default::default()
         })
         .solve(&p, TimeLimit::new(LIMIT))
         .unwrap();
-        within_budget(
-            t,
-            LIMIT,
-            &format!("{threads} threads, solo {solo_iterations}"),
-        );
+        within_budget(t, LIMIT, &format!("{threads} threads, {race:?}"));
         assert!(!sol.is_exact());
     }
 }

@@ -2,7 +2,7 @@
 //! single-threaded planner, every path is valid, and budgets hold.
 
 use splice_rrt::{
-    CancelFlag, IterationLimit, ParallelParams, ParallelRrtConnect, Planner, Problem,
+    CancelFlag, IterationLimit, ParallelParams, ParallelRrtConnect, Planner, Problem, Race,
     RealVectorSpace, RrtConnect, RrtConnectParams, StateSpace, TerminationExt,
 };
 
@@ -15,7 +15,7 @@ fn params(seed: u64, threads: usize, solo_iterations: u64) -> ParallelParams {
             ..Default::default()
         },
         threads,
-        solo_iterations,
+        race: Race::FewestIterations { solo_iterations },
     }
 }
 

@@ -3,9 +3,11 @@
 
 use splice_rrt::{
     CancelFlag, IterationLimit, ParallelParams, ParallelRrtConnect, Planner, Problem, ProblemFile,
-    RealVectorSpace, Replanner, RrtConnect, RrtConnectParams, Solution, SphereWorld, StateSpace,
-    Termination, TerminationExt, Unconstrained,
+    Race, RealVectorSpace, Replanner, RrtConnect, RrtConnectParams, Solution, SphereWorld,
+    StateSpace, Termination, TerminationExt, Unconstrained,
 };
+
+use std::time::Duration;
 
 use crate::common::cspace_files;
 
@@ -25,7 +27,7 @@ fn race(seed: u64, threads: usize, solo_iterations: u64) -> ParallelRrtConnect {
             ..Default::default()
         },
         threads,
-        solo_iterations,
+        race: Race::FewestIterations { solo_iterations },
     })
 }
 
@@ -167,6 +169,18 @@ fn a_valid_direct_motion_within_one_step_is_the_whole_plan() {
             &format!("parallel x{threads} solo {solo}"),
         );
     }
+    // The first to connect: worker 0 always makes the first iteration (the direct try) alone.
+    for (threads, solo) in [(2, Duration::ZERO), (4, Duration::ZERO), (2, Duration::MAX)] {
+        let mut planner = ParallelRrtConnect::new(ParallelParams {
+            threads,
+            race: Race::FirstToConnect { solo },
+            ..Default::default()
+        });
+        direct_with(
+            &mut planner,
+            &format!("first to connect x{threads} {solo:?}"),
+        );
+    }
 }
 
 #[test]
@@ -197,6 +211,19 @@ fn short_segments_of_the_shared_problems_are_planned_directly() {
                 );
                 assert_direct(
                     &race(seed, 2, 0).replan(&seg, &IterationLimit(10)).unwrap(),
+                    a,
+                    b,
+                    &what,
+                );
+                let mut first = ParallelRrtConnect::new(ParallelParams {
+                    race: Race::FirstToConnect {
+                        solo: Duration::ZERO,
+                    },
+                    ..Default::default()
+                });
+                first.set_seed(seed);
+                assert_direct(
+                    &first.replan(&seg, &IterationLimit(10)).unwrap(),
                     a,
                     b,
                     &what,

@@ -1,7 +1,7 @@
 //! start == goal: the trivial path (the start alone), length 0, no detour, in every planner.
 
 use splice_rrt::{
-    IterationLimit, ParallelParams, ParallelRrtConnect, PlanError, Planner, Problem,
+    IterationLimit, ParallelParams, ParallelRrtConnect, PlanError, Planner, Problem, Race,
     RealVectorSpace, RrtConnect, RrtConnectParams, Solution, StateDefect,
 };
 
@@ -37,15 +37,34 @@ fn start_equal_to_goal_returns_the_start_alone() {
                 .unwrap();
             assert_trivial(&sol, p.start(), &format!("{} single seed {seed}", f.name));
             assert_eq!(sol.path.check(&p), Ok(()));
-            for (threads, solo_iterations) in [(2, 0), (3, 1000)] {
+            for (threads, race) in [
+                (2, Race::FewestIterations { solo_iterations: 0 }),
+                (
+                    3,
+                    Race::FewestIterations {
+                        solo_iterations: 1000,
+                    },
+                ),
+                (
+                    2,
+                    Race::FirstToConnect {
+                        solo: std::time::Duration::ZERO,
+                    },
+                ),
+                (3, Race::default()),
+            ] {
                 let sol = ParallelRrtConnect::new(ParallelParams {
                     rrt: params,
                     threads,
-                    solo_iterations,
+                    race,
                 })
                 .solve(&p, IterationLimit(1000))
                 .unwrap();
-                assert_trivial(&sol, p.start(), &format!("{} parallel {threads}", f.name));
+                assert_trivial(
+                    &sol,
+                    p.start(),
+                    &format!("{} parallel {threads} {race:?}", f.name),
+                );
             }
             let sol = RrtConnect::new(params)
                 .solve(&f.cspace_problem_exact().unwrap(), IterationLimit(1000))

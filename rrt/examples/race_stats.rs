@@ -1,0 +1,128 @@
+//! Does the race pay? One worker against the two race rules, interleaved seed by seed so that
+//! every planner sees the same load, with an A/A pair (one worker twice) to show the noise.
+//!
+//! `cargo run --release -p splice-rrt --example race_stats -- [SEEDS=20] [ROUNDS=3] [--dir=PATH] [--threads=2] [--solo-us=N]`
+//! (default folder: `data/problems/narrow/`, the generated narrow problems; exact segment test;
+//! `PROBLEM=5d` runs only the problems whose name contains it).
+//!
+//! Per problem and planner: the median solve time over the seeds in each round, and across
+//! rounds the median of those medians and their range. `ratio` is a planner's round median over
+//! the first single worker's in the same round (median of the rounds, and their range);
+//! `one_again` is the same single-threaded planner measured a second time, so its ratio is what
+//! noise alone gives. Planners: `one` (1 worker: `RrtConnect`), `first_to_connect` (the default
+//! race), `fewest_iterations` (the deterministic race, 1000 solo iterations).
+
+use std::time::Duration;
+
+use splice_rrt::{IterationLimit, ParallelParams, ParallelRrtConnect, ProblemFile, Race, defaults};
+
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n == 0 {
+        f64::NAN
+    } else if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let nums: Vec<&String> = args.iter().filter(|a| !a.starts_with("--")).collect();
+    let seeds: u64 = nums.first().map(|s| s.parse()).transpose()?.unwrap_or(20);
+    let rounds: usize = nums.get(1).map(|s| s.parse()).transpose()?.unwrap_or(3);
+    let flag = |name: &str| args.iter().find_map(|a| a.strip_prefix(name));
+    let dir = flag("--dir=")
+        .map(str::to_string)
+        .unwrap_or_else(|| concat!(env!("CARGO_MANIFEST_DIR"), "/../data/problems/narrow").into());
+    let threads: usize = flag("--threads=").map(str::parse).transpose()?.unwrap_or(2);
+    let solo = flag("--solo-us=")
+        .map(|us| us.parse().map(Duration::from_micros))
+        .transpose()?
+        .unwrap_or(defaults::PARALLEL_SOLO_TIME);
+    let only = std::env::var("PROBLEM").unwrap_or_default();
+    let mut files: Vec<_> = std::fs::read_dir(&dir)?
+        .filter_map(|e| e.ok())
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|x| x == "json"))
+        .collect();
+    files.sort();
+    let planners: [(&str, usize, Race); 4] = [
+        ("one", 1, Race::default()),
+        ("one_again", 1, Race::default()),
+        ("first_to_connect", threads, Race::FirstToConnect { solo }),
+        (
+            "fewest_iterations",
+            threads,
+            Race::FewestIterations {
+                solo_iterations: defaults::PARALLEL_SOLO_ITERATIONS,
+            },
+        ),
+    ];
+    println!(
+        "problem,planner,seeds,rounds,solved,median_ms,round_min_ms,round_max_ms,ratio,ratio_min,ratio_max"
+    );
+    for f in files {
+        let file = ProblemFile::from_json_str(&std::fs::read_to_string(&f)?)?;
+        if !file.name.contains(&only) {
+            continue;
+        }
+        let problem = file.cspace_problem_exact()?;
+        let mut solvers: Vec<ParallelRrtConnect> = planners
+            .iter()
+            .map(|&(_, threads, race)| {
+                ParallelRrtConnect::new(ParallelParams {
+                    threads,
+                    race,
+                    ..Default::default()
+                })
+            })
+            .collect();
+        // times[round][planner] = per-seed times in ms.
+        let mut times = vec![vec![Vec::new(); planners.len()]; rounds];
+        let mut solved = vec![0usize; planners.len()];
+        for (round, this_round) in times.iter_mut().enumerate() {
+            for seed in 1..=seeds {
+                // Rotate the order, so no planner always runs right after another.
+                for k in 0..planners.len() {
+                    let i = (k + seed as usize + round) % planners.len();
+                    let s = &mut solvers[i];
+                    s.set_seed(seed);
+                    let sol = s.solve(&problem, IterationLimit(100_000_000))?;
+                    if sol.is_exact() {
+                        solved[i] += 1;
+                        this_round[i].push(sol.stats.time.as_secs_f64() * 1e3);
+                    }
+                }
+            }
+        }
+        // round_medians[planner][round].
+        let round_medians: Vec<Vec<f64>> = (0..planners.len())
+            .map(|i| times.iter_mut().map(|r| median(&mut r[i])).collect())
+            .collect();
+        for (i, (name, _, _)) in planners.iter().enumerate() {
+            let mut m = round_medians[i].clone();
+            let mut ratios: Vec<f64> = (0..rounds)
+                .map(|r| round_medians[i][r] / round_medians[0][r])
+                .collect();
+            let (lo, hi) = (
+                m.iter().copied().fold(f64::INFINITY, f64::min),
+                m.iter().copied().fold(0.0, f64::max),
+            );
+            let (rlo, rhi) = (
+                ratios.iter().copied().fold(f64::INFINITY, f64::min),
+                ratios.iter().copied().fold(0.0, f64::max),
+            );
+            println!(
+                "{},{name},{seeds},{rounds},{},{:.4},{lo:.4},{hi:.4},{:.3},{rlo:.3},{rhi:.3}",
+                file.name,
+                solved[i],
+                median(&mut m),
+                median(&mut ratios),
+            );
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,338 @@
+//! Helper threads that live as long as their owner: started once, parked between jobs, joined
+//! on drop.
+//!
+//! The parallel planner races once per solve, and the splicer solves many short segments:
+//! starting and joining a thread per race cost tens of microseconds each time, as much as a
+//! whole easy solve. Parked threads are woken instead (a futex wake, a few microseconds).
+//!
+//! A job borrows the caller's data (the problem, the workers' trees) for the length of one
+//! [`Pool::scope`] call, as with [`std::thread::scope`]; the pool's threads outlive it, so the
+//! job's lifetime is erased when it is handed over. That is sound because `scope` returns (or
+//! unwinds) only after every job it handed over has finished: the caller's own work runs under
+//! `catch_unwind`, and the wait for the helpers comes before any result or panic is passed on.
+
+use std::any::Any;
+use std::panic::{AssertUnwindSafe, catch_unwind, resume_unwind};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Condvar, Mutex, MutexGuard};
+use std::thread::JoinHandle;
+
+/// A job as the helper threads store it.
+type Job = Box<dyn FnOnce() + Send + 'static>;
+
+/// A job borrowing data that lives for `'a`.
+pub(crate) type ScopedJob<'a> = Box<dyn FnOnce() + Send + 'a>;
+
+/// What one helper and the caller share.
+#[derive(Default)]
+struct Shared {
+    state: Mutex<State>,
+    /// Signals a new job or the order to quit.
+    wake: Condvar,
+    /// Signals that the job has finished.
+    done: Condvar,
+    /// A job was handed over and has not finished (mirrors `state.busy`, read without the lock
+    /// while the caller spins briefly before it sleeps).
+    busy: AtomicBool,
+}
+
+#[derive(Default)]
+struct State {
+    job: Option<Job>,
+    busy: bool,
+    quit: bool,
+    panic: Option<Box<dyn Any + Send>>,
+}
+
+/// Locks, ignoring poisoning: no code panics while holding these locks (jobs run outside them).
+fn lock(m: &Mutex<State>) -> MutexGuard<'_, State> {
+    m.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
+}
+
+/// Spins of the caller on a helper's `busy` flag before it sleeps on the condition variable:
+/// a losing worker usually stops within an iteration (well under a microsecond of C-space
+/// work), much less than a sleep and wake-up.
+const SPINS: u32 = 200;
+
+struct Helper {
+    shared: Arc<Shared>,
+    handle: Option<JoinHandle<()>>,
+}
+
+/// Parked helper threads (see the [module documentation](self)).
+#[derive(Default)]
+pub(crate) struct Pool {
+    helpers: Vec<Helper>,
+}
+
+impl std::fmt::Debug for Pool {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Pool")
+            .field("threads", &self.helpers.len())
+            .finish()
+    }
+}
+
+fn helper_loop(shared: &Shared) {
+    loop {
+        let job = {
+            let mut st = lock(&shared.state);
+            loop {
+                if let Some(job) = st.job.take() {
+                    break job;
+                }
+                if st.quit {
+                    return;
+                }
+                st = shared
+                    .wake
+                    .wait(st)
+                    .unwrap_or_else(std::sync::PoisonError::into_inner);
+            }
+        };
+        let result = catch_unwind(AssertUnwindSafe(job));
+        let mut st = lock(&shared.state);
+        if let Err(payload) = result {
+            st.panic = Some(payload);
+        }
+        st.busy = false;
+        shared.busy.store(false, Ordering::Release);
+        shared.done.notify_all();
+    }
+}
+
+impl Pool {
+    /// Starts threads until there are `n` (or the system refuses one); returns how many there
+    /// are. Threads already started are kept.
+    pub(crate) fn reserve(&mut self, n: usize) -> usize {
+        while self.helpers.len() < n {
+            let shared = Arc::new(Shared::default());
+            let theirs = Arc::clone(&shared);
+            let spawned = std::thread::Builder::new()
+                .name(format!("splice-rrt-{}", self.helpers.len() + 1))
+                .spawn(move || helper_loop(&theirs));
+            match spawned {
+                Ok(handle) => self.helpers.push(Helper {
+                    shared,
+                    handle: Some(handle),
+                }),
+                Err(_) => break,
+            }
+        }
+        self.helpers.len()
+    }
+
+    /// Runs `jobs[i]` on helper thread `i` and `main` on the caller's thread, and returns
+    /// `main`'s result once every job has finished. Jobs beyond the started threads run on the
+    /// caller's thread after `main`. With `revoke_unstarted`, a job that its thread has not
+    /// started by the time `main` returns is dropped unrun (the race's other workers, whose work
+    /// is moot once `main` is done: no waiting for a thread that is still waiting for a core).
+    ///
+    /// # Panics
+    /// Re-raises a panic of `main` or of a job, after every job has finished. `main` and the
+    /// jobs should make each other stop when one of them panics (the planner's workers do),
+    /// or the wait lasts until they stop by themselves.
+    pub(crate) fn scope<'a, R>(
+        &mut self,
+        jobs: Vec<ScopedJob<'a>>,
+        revoke_unstarted: bool,
+        main: impl FnOnce() -> R,
+    ) -> R {
+        let mut jobs = jobs.into_iter();
+        let mut handed = 0;
+        for (helper, job) in self.helpers.iter().zip(jobs.by_ref()) {
+            // SAFETY: the job borrows data that lives for 'a, which outlives this call; the
+            // call does not return or unwind before the helper has finished the job (the waits
+            // below come before anything is passed on, and `main` cannot unwind past them: it
+            // runs under `catch_unwind`).
+            let job: Job = unsafe { std::mem::transmute::<ScopedJob<'a>, Job>(job) };
+            let mut st = lock(&helper.shared.state);
+            st.job = Some(job);
+            st.busy = true;
+            helper.shared.busy.store(true, Ordering::Release);
+            helper.shared.wake.notify_one();
+            handed += 1;
+        }
+        let result = catch_unwind(AssertUnwindSafe(main));
+        // Jobs without a thread (the system refused to start one): run here, in turn.
+        let mut panic = None;
+        for job in jobs {
+            if let Err(payload) = catch_unwind(AssertUnwindSafe(job)) {
+                panic.get_or_insert(payload);
+            }
+        }
+        for helper in &self.helpers[..handed] {
+            let shared = &helper.shared;
+            if revoke_unstarted {
+                // A job its thread has not picked up yet (still waiting for a core, on a loaded
+                // machine) is taken back rather than waited for: `main` is done, and the job's
+                // worker would only start to find the race over.
+                let mut st = lock(&shared.state);
+                if st.job.take().is_some() {
+                    st.busy = false;
+                    shared.busy.store(false, Ordering::Release);
+                    continue;
+                }
+            }
+            for _ in 0..SPINS {
+                if !shared.busy.load(Ordering::Acquire) {
+                    break;
+                }
+                std::hint::spin_loop();
+            }
+            let mut st = lock(&shared.state);
+            while st.busy {
+                st = shared
+                    .done
+                    .wait(st)
+                    .unwrap_or_else(std::sync::PoisonError::into_inner);
+            }
+            if let Some(payload) = st.panic.take() {
+                panic.get_or_insert(payload);
+            }
+        }
+        match result {
+            Err(payload) => resume_unwind(payload),
+            Ok(r) => match panic {
+                Some(payload) => resume_unwind(payload),
+                None => r,
+            },
+        }
+    }
+}
+
+impl Drop for Pool {
+    /// Tells every thread to quit and joins it (no job is running: [`Pool::scope`] waits for
+    /// its jobs).
+    fn drop(&mut self) {
+        for helper in &self.helpers {
+            lock(&helper.shared.state).quit = true;
+            helper.shared.wake.notify_one();
+        }
+        for helper in &mut self.helpers {
+            if let Some(handle) = helper.handle.take() {
+                // A helper never panics outside a job (jobs run under `catch_unwind`).
+                let _ = handle.join();
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::sync::atomic::AtomicUsize;
+
+    #[test]
+    fn jobs_borrow_the_callers_data_and_threads_are_reused() {
+        let mut pool = Pool::default();
+        assert_eq!(pool.reserve(3), 3);
+        let ids: Vec<std::thread::ThreadId> = (0..5)
+            .flat_map(|round| {
+                let mut out = vec![None; 3];
+                let counter = AtomicUsize::new(0);
+                let jobs: Vec<ScopedJob<'_>> = out
+                    .iter_mut()
+                    .enumerate()
+                    .map(|(i, slot)| {
+                        let counter = &counter;
+                        Box::new(move || {
+                            counter.fetch_add(i + round, Ordering::Relaxed);
+                            *slot = Some(std::thread::current().id());
+                        }) as ScopedJob<'_>
+                    })
+                    .collect();
+                let r = pool.scope(jobs, false, || 7);
+                assert_eq!(r, 7);
+                assert_eq!(counter.load(Ordering::Relaxed), 3 + 3 * round);
+                out.into_iter().map(Option::unwrap).collect::<Vec<_>>()
+            })
+            .collect();
+        // Each helper ran its job of every round on the same thread: nothing was restarted.
+        for (i, id) in ids.iter().enumerate() {
+            assert_eq!(*id, ids[i % 3]);
+        }
+        assert_ne!(ids[0], ids[1]);
+        assert_ne!(ids[0], std::thread::current().id());
+        assert_eq!(pool.reserve(2), 3);
+    }
+
+    #[test]
+    fn more_jobs_than_threads_run_on_the_caller() {
+        let mut pool = Pool::default();
+        let mut hits = [0usize; 2];
+        let (a, b) = hits.split_at_mut(1);
+        let jobs: Vec<ScopedJob<'_>> = vec![Box::new(|| a[0] += 1), Box::new(|| b[0] += 2)];
+        pool.scope(jobs, true, || ());
+        assert_eq!(hits, [1, 2]);
+    }
+
+    #[test]
+    fn started_jobs_are_waited_for_and_revoked_ones_never_run() {
+        let mut pool = Pool::default();
+        pool.reserve(1);
+        for _ in 0..50 {
+            let started = AtomicBool::new(false);
+            let mut done = false;
+            let jobs: Vec<ScopedJob<'_>> = vec![Box::new(|| {
+                started.store(true, Ordering::Release);
+                std::thread::sleep(std::time::Duration::from_millis(1));
+                done = true;
+            })];
+            // `main` returns once the job has started: it must be waited for.
+            pool.scope(jobs, true, || {
+                while !started.load(Ordering::Acquire) {
+                    std::hint::spin_loop();
+                }
+            });
+            assert!(done);
+        }
+        // `main` returns at once: the job runs to its end or not at all, never after `scope`.
+        let runs = AtomicUsize::new(0);
+        for _ in 0..50 {
+            let jobs: Vec<ScopedJob<'_>> = vec![Box::new(|| {
+                runs.fetch_add(1, Ordering::Relaxed);
+            })];
+            pool.scope(jobs, true, || ());
+        }
+        let seen = runs.load(Ordering::Relaxed);
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        assert_eq!(runs.load(Ordering::Relaxed), seen);
+        assert!(seen <= 50);
+    }
+
+    #[test]
+    fn dropping_the_pool_joins_its_threads() {
+        let mut pool = Pool::default();
+        pool.reserve(3);
+        let weak: Vec<std::sync::Weak<Shared>> = pool
+            .helpers
+            .iter()
+            .map(|h| Arc::downgrade(&h.shared))
+            .collect();
+        drop(pool);
+        // Each thread held a reference until it returned; join waited for that.
+        assert!(weak.iter().all(|w| w.upgrade().is_none()));
+    }
+
+    #[test]
+    fn a_panicking_job_is_passed_on_after_the_others_finish() {
+        let mut pool = Pool::default();
+        pool.reserve(2);
+        let finished = AtomicUsize::new(0);
+        let jobs: Vec<ScopedJob<'_>> = vec![
+            Box::new(|| panic!("job 0")),
+            Box::new(|| {
+                std::thread::sleep(std::time::Duration::from_millis(20));
+                finished.fetch_add(1, Ordering::Relaxed);
+            }),
+        ];
+        let r = catch_unwind(AssertUnwindSafe(|| pool.scope(jobs, false, || ())));
+        assert!(r.is_err());
+        assert_eq!(finished.load(Ordering::Relaxed), 1);
+        // The pool still works.
+        let mut x = 0;
+        pool.scope(vec![Box::new(|| x += 1)], false, || ());
+        assert_eq!(x, 1);
+    }
+}
