@@ -6,7 +6,8 @@
 //! (`--exact`: plan with the exact segment-vs-sphere motion validator instead of the discrete rule;
 //! `--threads=N`: the OR-parallel planner with N workers instead of the single-threaded one;
 //! `--race=first` (default) or `--race=fewest`: its rule, [`Race`]; `--solo-us=N`: the first
-//! rule's solo stretch in microseconds, `--solo-iterations=N` the second's)
+//! rule's solo stretch in microseconds, `--solo-iterations=N` the second's; `--force-race`: race
+//! even when the machine's cores are all taken)
 //! (`PROBLEM=6d_narrow` runs only the problems whose name contains it;
 //! `--dir=PATH`: the problem files of another folder, e.g. `--dir=data/problems/narrow`, the
 //! generated narrow problems).
@@ -44,6 +45,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 Some(us) => Duration::from_micros(us.parse()?),
                 None => defaults::PARALLEL_SOLO_TIME,
             },
+            skip_when_busy: !args.iter().any(|a| a == "--force-race"),
         },
         Some("fewest") => Race::FewestIterations {
             solo_iterations: args

@@ -10,7 +10,9 @@
 //! the first single worker's in the same round (median of the rounds, and their range);
 //! `one_again` is the same single-threaded planner measured a second time, so its ratio is what
 //! noise alone gives. Planners: `one` (1 worker: `RrtConnect`), `first_to_connect` (the default
-//! race), `fewest_iterations` (the deterministic race, 1000 solo iterations).
+//! race: skipped while the machine's cores are all taken), `first_forced` (the same race, run
+//! whatever the load), `fewest_iterations` (the deterministic race, 1000 solo iterations).
+//! Also printed: the CPU pressure (`/proc/pressure/cpu`, `some avg10`) before each problem.
 
 use std::time::Duration;
 
@@ -49,10 +51,25 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .filter(|p| p.extension().is_some_and(|x| x == "json"))
         .collect();
     files.sort();
-    let planners: [(&str, usize, Race); 4] = [
+    let planners: [(&str, usize, Race); 5] = [
         ("one", 1, Race::default()),
         ("one_again", 1, Race::default()),
-        ("first_to_connect", threads, Race::FirstToConnect { solo }),
+        (
+            "first_to_connect",
+            threads,
+            Race::FirstToConnect {
+                solo,
+                skip_when_busy: true,
+            },
+        ),
+        (
+            "first_forced",
+            threads,
+            Race::FirstToConnect {
+                solo,
+                skip_when_busy: false,
+            },
+        ),
         (
             "fewest_iterations",
             threads,
@@ -70,6 +87,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             continue;
         }
         let problem = file.cspace_problem_exact()?;
+        let pressure = std::fs::read_to_string("/proc/pressure/cpu").unwrap_or_default();
+        eprintln!(
+            "{}: cpu pressure {}",
+            file.name,
+            pressure.lines().next().unwrap_or("unknown")
+        );
         let mut solvers: Vec<ParallelRrtConnect> = planners
             .iter()
             .map(|&(_, threads, race)| {

@@ -80,3 +80,10 @@ pub const CHECKS_PER_STOP_QUERY: u32 = 32;
 /// 0.2 s limit on a shared 2-core machine). A state check that itself takes longer than this is
 /// not interrupted.
 pub const TIME_LIMIT_MARGIN: std::time::Duration = std::time::Duration::from_millis(300);
+
+/// Parallel RRT-Connect, default race: the CPU pressure (percent of the last 10 s in which a
+/// runnable task waited for a core, Linux's `/proc/pressure/cpu` `some avg10`) from which the
+/// helpers are not woken and worker 0 goes on alone. On an idle machine a race of two keeps it
+/// near 0; at 20 % cores are already short, and the helpers would only split the CPU time the
+/// process gets.
+pub const PARALLEL_BUSY_PRESSURE: f64 = 20.0;

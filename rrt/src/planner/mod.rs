@@ -1,5 +1,6 @@
 //! Planners and what they return.
 
+mod busy;
 mod parallel;
 mod pool;
 mod rrt_connect;

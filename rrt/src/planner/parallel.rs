@@ -31,6 +31,7 @@
 use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
+use super::busy::CpuPressure;
 use super::pool::{Pool, ScopedJob};
 use super::rrt_connect::Search;
 use super::{Replanner, RrtConnect, RrtConnectParams, Solution};
@@ -52,6 +53,10 @@ pub enum Race {
     FirstToConnect {
         /// How long worker 0 searches alone before the others join (`Duration::MAX`: never).
         solo: Duration,
+        /// Skip the race when the machine's cores are all taken (Linux CPU pressure at or
+        /// above [`defaults::PARALLEL_BUSY_PRESSURE`]): worker 0 goes on alone, exactly the
+        /// single-threaded planner. Racing then only splits the process's CPU time.
+        skip_when_busy: bool,
     },
     /// Worker 0 searches alone for `solo_iterations`; then the worker that connects in the
     /// fewest iterations wins. Same seed, same thread count: same path, whatever the schedule.
@@ -65,6 +70,7 @@ impl Default for Race {
     fn default() -> Self {
         Self::FirstToConnect {
             solo: defaults::PARALLEL_SOLO_TIME,
+            skip_when_busy: true,
         }
     }
 }
@@ -130,6 +136,8 @@ pub struct ParallelRrtConnect<N = SoaScan> {
     races: u64,
     /// The helpers' threads (one per worker but the first), started at the first race.
     pool: Pool,
+    /// Whether the machine has a core to spare ([`Race::FirstToConnect`]'s `skip_when_busy`).
+    pressure: CpuPressure,
 }
 
 impl<N: Clone> Clone for ParallelRrtConnect<N> {
@@ -139,6 +147,7 @@ impl<N: Clone> Clone for ParallelRrtConnect<N> {
             workers: self.workers.clone(),
             races: self.races,
             pool: Pool::default(),
+            pressure: CpuPressure::default(),
         }
     }
 }
@@ -166,6 +175,7 @@ impl<N: NearestNeighbors + Send> ParallelRrtConnect<N> {
             workers,
             races: 0,
             pool: Pool::default(),
+            pressure: CpuPressure::default(),
         }
     }
 
@@ -239,7 +249,7 @@ impl<N: NearestNeighbors + Send> ParallelRrtConnect<N> {
             return Ok(first.finish(problem, &lead));
         }
         let solved_alone = match self.params.race {
-            Race::FirstToConnect { solo } => {
+            Race::FirstToConnect { solo, .. } => {
                 let until = started.checked_add(solo);
                 first.advance(problem, &mut lead, &Either(stop.clone(), Until(until)))
             }
@@ -253,6 +263,15 @@ impl<N: NearestNeighbors + Send> ParallelRrtConnect<N> {
             return Ok(first.finish(problem, &lead));
         }
 
+        if let Race::FirstToConnect {
+            skip_when_busy: true,
+            ..
+        } = self.params.race
+            && self.pressure.is_busy(defaults::PARALLEL_BUSY_PRESSURE)
+        {
+            first.advance(problem, &mut lead, &stop);
+            return Ok(first.finish(problem, &lead));
+        }
         // Helpers without a thread (the system refused to start one) sit this race out.
         let helpers = self.pool.reserve(others.len()).min(others.len());
         let others = &mut others[..helpers];
@@ -513,8 +532,10 @@ mod tests {
             .unwrap()
             .cspace_problem_exact()
             .unwrap();
+        // Forced: this test is about the rule, whatever else runs on the machine.
         let race = Race::FirstToConnect {
             solo: Duration::ZERO,
+            skip_when_busy: false,
         };
         // One planner for every seed: its threads are started once.
         let mut planner = ParallelRrtConnect::new(params(0, 3, race));
@@ -552,6 +573,7 @@ mod tests {
             .unwrap();
         let race = Race::FirstToConnect {
             solo: Duration::MAX,
+            skip_when_busy: false,
         };
         for seed in 0..5 {
             let mut par = ParallelRrtConnect::new(params(seed, 2, race));
@@ -563,6 +585,33 @@ mod tests {
                 assert_eq!(a.stats.iterations, b.stats.iterations);
             }
             assert_eq!(par.races, 0);
+        }
+    }
+
+    #[test]
+    fn on_a_busy_machine_worker_0_goes_on_alone() {
+        let text = include_str!("../../tests/problems/cspace_2d_narrow.json");
+        let p = ProblemFile::from_json_str(text)
+            .unwrap()
+            .cspace_problem_exact()
+            .unwrap();
+        let race = Race::FirstToConnect {
+            solo: Duration::ZERO,
+            skip_when_busy: true,
+        };
+        for seed in 0..5 {
+            let mut par = ParallelRrtConnect::new(params(seed, 2, race));
+            let mut single = RrtConnect::new(params(seed, 2, race).rrt);
+            for _ in 0..3 {
+                // As if /proc/pressure/cpu had just said that every core is taken.
+                par.pressure = CpuPressure::busy_now();
+                let a = par.solve(&p, IterationLimit(1_000_000)).unwrap();
+                let b = single.solve(&p, IterationLimit(1_000_000)).unwrap();
+                assert_eq!(a.path, b.path);
+                assert_eq!(a.stats.iterations, b.stats.iterations);
+            }
+            assert_eq!(par.races, 0);
+            assert_eq!(par.pool.started(), 0);
         }
     }
 
@@ -579,6 +628,7 @@ mod tests {
         for race in [
             Race::FirstToConnect {
                 solo: Duration::ZERO,
+                skip_when_busy: false,
             },
             Race::FewestIterations { solo_iterations: 0 },
         ] {

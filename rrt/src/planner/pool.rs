@@ -102,6 +102,12 @@ fn helper_loop(shared: &Shared) {
 }
 
 impl Pool {
+    /// Threads started so far.
+    #[cfg(test)]
+    pub(crate) fn started(&self) -> usize {
+        self.helpers.len()
+    }
+
     /// Starts threads until there are `n` (or the system refuses one); returns how many there
     /// are. Threads already started are kept.
     pub(crate) fn reserve(&mut self, n: usize) -> usize {

@@ -45,7 +45,10 @@ fn a_time_limit_stops_a_long_motion_check() {
     assert!(!sol.is_exact());
     assert_eq!(sol.path.len(), 1);
     let deterministic = |solo_iterations| Race::FewestIterations { solo_iterations };
-    let first = |solo| Race::FirstToConnect { solo };
+    let first = |solo| Race::FirstToConnect {
+        solo,
+        skip_when_busy: false,
+    };
     for (threads, race) in [
         (2, deterministic(0)),
         (2, deterministic(defaults::PARALLEL_SOLO_ITERATIONS)),

@@ -173,7 +173,10 @@ fn a_valid_direct_motion_within_one_step_is_the_whole_plan() {
     for (threads, solo) in [(2, Duration::ZERO), (4, Duration::ZERO), (2, Duration::MAX)] {
         let mut planner = ParallelRrtConnect::new(ParallelParams {
             threads,
-            race: Race::FirstToConnect { solo },
+            race: Race::FirstToConnect {
+                solo,
+                skip_when_busy: false,
+            },
             ..Default::default()
         });
         direct_with(
@@ -218,6 +221,7 @@ fn short_segments_of_the_shared_problems_are_planned_directly() {
                 let mut first = ParallelRrtConnect::new(ParallelParams {
                     race: Race::FirstToConnect {
                         solo: Duration::ZERO,
+                        skip_when_busy: false,
                     },
                     ..Default::default()
                 });

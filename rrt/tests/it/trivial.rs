@@ -49,6 +49,7 @@ fn start_equal_to_goal_returns_the_start_alone() {
                     2,
                     Race::FirstToConnect {
                         solo: std::time::Duration::ZERO,
+                        skip_when_busy: false,
                     },
                 ),
                 (3, Race::default()),
