@@ -1,7 +1,7 @@
 //! Does the race pay? One worker against the two race rules, interleaved seed by seed so that
 //! every planner sees the same load, with an A/A pair (one worker twice) to show the noise.
 //!
-//! `cargo run --release -p splice-rrt --example race_stats -- [SEEDS=20] [ROUNDS=3] [--dir=PATH] [--threads=2] [--solo-us=N]`
+//! `cargo run --release -p splice-rrt --example race_stats -- [SEEDS=20] [ROUNDS=3] [--dir=PATH] [--threads=2] [--solo-us=N] [--planners=one_again,first_to_connect]`
 //! (default folder: `data/problems/narrow/`, the generated narrow problems; exact segment test;
 //! `PROBLEM=5d` runs only the problems whose name contains it).
 //!
@@ -51,7 +51,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .filter(|p| p.extension().is_some_and(|x| x == "json"))
         .collect();
     files.sort();
-    let planners: [(&str, usize, Race); 5] = [
+    let all: [(&str, usize, Race); 5] = [
         ("one", 1, Race::default()),
         ("one_again", 1, Race::default()),
         (
@@ -78,6 +78,18 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             },
         ),
     ];
+    // `--planners=one,first_to_connect`: only these (`one` always comes first, as the baseline).
+    // A race's CPU time is paid back by the whole process on a fair-share machine, so planners
+    // measured in one process are not independent there: compare the default without racers.
+    let chosen: Vec<&str> = flag("--planners=").map_or_else(
+        || all.iter().map(|p| p.0).collect(),
+        |list| list.split(',').collect(),
+    );
+    let planners: Vec<(&str, usize, Race)> = all
+        .iter()
+        .copied()
+        .filter(|p| p.0 == "one" || chosen.contains(&p.0))
+        .collect();
     println!(
         "problem,planner,seeds,rounds,solved,median_ms,round_min_ms,round_max_ms,ratio,ratio_min,ratio_max"
     );

@@ -497,9 +497,10 @@ impl Until {
 impl Termination for Until {
     #[inline]
     fn should_stop(&self, _started: Instant, iterations: u64) -> bool {
-        self.0.is_some_and(|t| {
-            iterations > 0 && iterations.is_multiple_of(Self::STRIDE) && Instant::now() >= t
-        })
+        // Cheapest test first: it is false on 31 iterations of 32.
+        iterations.is_multiple_of(Self::STRIDE)
+            && iterations > 0
+            && self.0.is_some_and(|t| Instant::now() >= t)
     }
 
     #[inline]
