@@ -45,7 +45,8 @@ use crate::space::StateSpace;
 use crate::termination::{Either, IterationLimit, Termination};
 use crate::validity::ValidityChecker;
 
-/// How the workers of a [`ParallelRrtConnect`] race (see the [module documentation](self)).
+/// How the workers of a [`ParallelRrtConnect`] race (the rules and what each guarantees: the
+/// [crate documentation](crate), "Parallel planning").
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Race {
     /// Worker 0 searches alone for `solo`; then the first worker to connect wins. Fastest; the
@@ -99,7 +100,8 @@ impl Default for ParallelParams {
     }
 }
 
-/// RRT-Connect on several threads (see the [module documentation](self)).
+/// RRT-Connect on several threads (see [`Race`], and "Parallel planning" in the
+/// [crate documentation](crate)).
 ///
 /// Not a [`Planner`](super::Planner): the problem is shared between threads, so its space,
 /// checkers and constraint must be `Sync`, and each worker gets its own clone of the
