@@ -121,8 +121,8 @@ fn rrt_connect(c: &mut Criterion) {
                 black_box(rrt.solve(p, BUDGET).unwrap().stats.iterations)
             })
         });
-        // What `splice plan` runs by default: exact segments, two racing workers, the first to
-        // connect wins.
+        // What `splice plan` runs by default: exact segments, two racing workers, the one that
+        // connects in the fewest iterations wins.
         let mut race = ParallelRrtConnect::new(ParallelParams::default());
         g.bench_with_input(BenchmarkId::new("parallel2_exact", name), &exact, |b, p| {
             b.iter(|| {
@@ -150,7 +150,7 @@ fn race(c: &mut Criterion) {
         let exact = file.cspace_problem_exact().unwrap();
         let planners = [
             ("one", 1, Race::default()),
-            ("first_to_connect", 2, Race::default()),
+            ("first_to_connect", 2, Race::first_to_connect()),
             (
                 "fewest_iterations",
                 2,

@@ -79,16 +79,17 @@ pub(crate) struct PlanArgs {
     /// How edges are checked.
     #[arg(long, value_enum, default_value_t = Motion::Auto)]
     motion: Motion,
-    /// Racing RRT-Connect searches (one thread each; 0: one per core); the first to connect
-    /// wins, so which one wins depends on timing (see --deterministic). 1 is the plain
-    /// single-threaded planner: same seed, same path. At most 64: more workers than cores only
-    /// share them.
+    /// Racing RRT-Connect searches (one thread each; 0: one per core); the one that connects in
+    /// the fewest iterations wins, so the same seed and thread count give the same path (see
+    /// --first-to-connect). 1 is the plain single-threaded planner. At most 64: more workers
+    /// than cores only share them.
     #[arg(long, default_value_t = defaults::PARALLEL_WORKERS)]
     threads: usize,
-    /// Race by iteration count instead: the same seed and thread count give the same path on
-    /// any machine, at the price of waiting for the slowest worker (slower on a loaded machine).
+    /// Race by time instead: the first worker to connect wins (after 100 µs alone, and no race
+    /// while the machine's cores are all taken). Never waits for a slow worker, but which worker
+    /// wins depends on timing, so the same seed may give another path.
     #[arg(long)]
-    deterministic: bool,
+    first_to_connect: bool,
 }
 
 #[derive(Debug, serde::Serialize)]
@@ -158,7 +159,7 @@ pub(crate) fn run(args: &PlanArgs) -> anyhow::Result<()> {
     }
 }
 
-/// `--deterministic`: iterations the first worker searches alone. C-space iterations cost tens
+/// The race by iteration count (the default): iterations the first worker searches alone. C-space iterations cost tens
 /// of nanoseconds, so waking the helpers pays only on problems that need more than about this.
 /// (The default race counts its solo stretch in time, which fits every kind of problem.)
 const CSPACE_SOLO: u64 = defaults::PARALLEL_SOLO_ITERATIONS;
@@ -184,10 +185,10 @@ where
             ..Default::default()
         },
         threads: args.threads,
-        race: if args.deterministic {
-            Race::FewestIterations { solo_iterations }
+        race: if args.first_to_connect {
+            Race::first_to_connect()
         } else {
-            Race::default()
+            Race::FewestIterations { solo_iterations }
         },
     });
     let limit = TimeLimit::seconds(args.time_limit);
@@ -215,7 +216,7 @@ where
         approximate_path: (!solved).then(|| path.to_vecs()),
         motion,
         threads: planner.threads(),
-        deterministic: args.deterministic,
+        deterministic: !args.first_to_connect || args.threads == 1,
         stats: solution.stats,
         simplify,
     };

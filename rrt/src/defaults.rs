@@ -12,7 +12,7 @@ pub const RANGE_AS_EXTENT_FRACTION: f64 = 0.2;
 /// [`Race::FewestIterations`]: crate::Race::FewestIterations
 pub const PARALLEL_SOLO_ITERATIONS: u64 = 1000;
 
-/// Parallel RRT-Connect, default race ([`Race::FirstToConnect`]): how long the first worker
+/// Parallel RRT-Connect, the timed race ([`Race::FirstToConnect`]): how long the first worker
 /// searches alone before the others join. A time rather than an iteration count, so that it
 /// fits C-space iterations (tens of nanoseconds) and robot ones (microseconds) alike: problems
 /// solved within it cost no wake-up and no core, and give exactly the single-threaded path.

@@ -50,10 +50,10 @@ fn json_output_has_the_promised_fields() {
 #[test]
 fn same_seed_same_path_different_seed_other_path() {
     let file = problem("cspace_6d_cluttered");
-    // --deterministic: the race by iteration count (the default race's winner is a matter of
-    // timing, but not on a problem solved within the solo stretch; --threads 1 never races).
+    // The default race is by iteration count (--first-to-connect's winner is a matter of
+    // timing; --threads 1 never races).
     let path = |seed: &str| {
-        let out = splice(&["plan", &file, "--seed", seed, "--json", "--deterministic"]);
+        let out = splice(&["plan", &file, "--seed", seed, "--json"]);
         assert!(out.status.success());
         let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
         v["path"].clone()
@@ -172,12 +172,10 @@ fn motion_rule_and_threads_are_reported_and_change_the_planner() {
     assert_eq!(single_discrete["motion"], "discrete");
     assert_eq!(single_discrete["threads"], 1);
     assert_eq!(single_discrete["solved"], true);
-    assert_eq!(default["deterministic"], false);
+    assert_eq!(default["deterministic"], true);
+    assert_eq!(json(&["--first-to-connect"])["deterministic"], false);
     // The same settings give the same path: one worker, or the race by iteration count.
-    let fewest = json(&["--deterministic"]);
-    assert_eq!(fewest["deterministic"], true);
-    assert_eq!(fewest["threads"], 2);
-    assert_eq!(json(&["--deterministic"])["path"], fewest["path"]);
+    assert_eq!(json(&[])["path"], default["path"]);
     assert_eq!(
         json(&["--motion", "discrete", "--threads", "1"])["path"],
         single_discrete["path"]

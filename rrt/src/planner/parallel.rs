@@ -7,7 +7,7 @@
 //! only if that did not solve the problem.
 //!
 //! Two rules decide the winner ([`Race`]):
-//! - [`Race::FirstToConnect`] (the default): worker 0 searches alone for a *time*
+//! - [`Race::FirstToConnect`] ([`Race::first_to_connect`]): worker 0 searches alone for a *time*
 //!   ([`defaults::PARALLEL_SOLO_TIME`]), so the stretch fits any iteration cost (tens of
 //!   nanoseconds in C-space, microseconds for a robot arm); then the helpers join and the first
 //!   worker to connect wins and stops the others. A race never waits for a slow worker to catch
@@ -17,7 +17,7 @@
 //!   whatever the schedule: one worker (exactly [`RrtConnect`]), and every solve that worker 0
 //!   finishes within its solo stretch (exactly [`RrtConnect`]'s path; whether it finishes
 //!   within the stretch is a matter of time).
-//! - [`Race::FewestIterations`]: the winner is the worker that connected after the fewest
+//! - [`Race::FewestIterations`] (the default): the winner is the worker that connected after the fewest
 //!   iterations (ties: the lower index), and every worker searches until it connects or has done
 //!   as many iterations as the best connection so far. The same seed and thread count give the
 //!   same path for any thread schedule; the price is that a race waits for the slowest worker to
@@ -68,7 +68,19 @@ pub enum Race {
 }
 
 impl Default for Race {
+    /// [`Race::FewestIterations`]: the same seed gives the same path (the team's determinism
+    /// rule), at the price of waiting for the slowest worker on a loaded machine.
     fn default() -> Self {
+        Self::FewestIterations {
+            solo_iterations: defaults::PARALLEL_SOLO_ITERATIONS,
+        }
+    }
+}
+
+impl Race {
+    /// [`Race::FirstToConnect`] with the default solo stretch, skipping the race while the
+    /// machine is busy: the fastest rule, which the seed alone no longer decides.
+    pub fn first_to_connect() -> Self {
         Self::FirstToConnect {
             solo: defaults::PARALLEL_SOLO_TIME,
             skip_when_busy: true,

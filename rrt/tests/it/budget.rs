@@ -54,7 +54,7 @@ fn a_time_limit_stops_a_long_motion_check() {
         (2, deterministic(defaults::PARALLEL_SOLO_ITERATIONS)),
         (16, deterministic(0)),
         (2, first(Duration::ZERO)),
-        (2, Race::default()),
+        (2, Race::first_to_connect()),
         (16, first(Duration::ZERO)),
     ] {
         let t = Instant::now();
