@@ -62,6 +62,9 @@ fn modes() -> Vec<Box<dyn Mode>> {
 
 /// Runs `splice evaluate`.
 pub(crate) fn run(args: &EvaluateArgs) -> Result<()> {
+    if let Some(dir) = &args.report {
+        crate::io::check_folder("--report", dir)?;
+    }
     let task = match args.task {
         TaskChoice::GraspAndEmpty => Task::GraspAndEmpty,
         TaskChoice::PickAndPlace => Task::PickAndPlace,

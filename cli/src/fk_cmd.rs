@@ -97,16 +97,16 @@ pub(crate) fn run(args: &FkArgs) -> Result<()> {
     let q = parse_list("--q", &args.q)?;
     let chain = &robot.chain;
     if args.allow_out_of_limits {
-        chain.forward(&q)?;
+        chain.forward(&q).context("--q")?;
     } else {
         match chain.check_limits(&q) {
             Ok(()) => {}
             // Only a value outside its limits can be evaluated anyway; a wrong joint count or a
             // NaN cannot, so they get no hint.
             Err(e @ KinError::OutOfLimits { .. }) => {
-                return Err(e).context("use --allow-out-of-limits to evaluate it anyway");
+                bail!("--q: {e} (use --allow-out-of-limits to evaluate it anyway)");
             }
-            Err(e) => return Err(e.into()),
+            Err(e) => return Err(e).context("--q"),
         }
     }
     let tool = chain.forward(&q)?;

@@ -68,6 +68,15 @@ pub(crate) fn read_json_text(path: &Path) -> Result<String> {
     })
 }
 
+/// Refuses an output folder `dir` (given with `option`) that exists as something else, before
+/// any work: a run that would fail at its last step writes nothing and wastes no time.
+pub(crate) fn check_folder(option: &str, dir: &Path) -> Result<()> {
+    if dir.exists() && !dir.is_dir() {
+        bail!("{option} {}: exists and is not a folder", dir.display());
+    }
+    Ok(())
+}
+
 /// Writes `out` atomically: `write` fills a temporary file in the same folder, which is renamed
 /// over `out` only if it succeeded; on any error the temporary file is removed and an existing
 /// `out` stays as it was.
@@ -200,4 +209,66 @@ pub(crate) fn parse_list(option: &str, text: &str) -> Result<Vec<f64>> {
                 .with_context(|| format!("{option}: value {i} (`{}`) is not a number", s.trim()))
         })
         .collect()
+}
+
+/// Writes to standard output for the crate's `println!`. A closed pipe (the reader has all it
+/// wants, as `head` does) ends the program at once with status 0 and no message; any other write
+/// error (a full disk) is one error line and status 1. Never a panic.
+pub(crate) fn print_stdout(args: std::fmt::Arguments<'_>) {
+    use std::io::Write;
+    let result = std::io::stdout().lock().write_fmt(args);
+    match result {
+        Ok(()) => {}
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => std::process::exit(0),
+        Err(e) => {
+            print_stderr(format_args!("error: writing to standard output: {e}\n"));
+            std::process::exit(1)
+        }
+    }
+}
+
+/// Writes to standard error for the crate's `eprintln!`; a write error is ignored (there is no
+/// one left to tell).
+pub(crate) fn print_stderr(args: std::fmt::Arguments<'_>) {
+    use std::io::Write;
+    let _ = std::io::stderr().lock().write_fmt(args);
+}
+
+/// A command-line parser's message on one line: the usage and "for more information" lines
+/// dropped, the rest (the error, the valid values, a tip) joined, so that every failure of the
+/// program is one line on standard error.
+pub(crate) fn one_line(message: &str) -> String {
+    let mut line = String::new();
+    for part in message.lines().map(str::trim).filter(|l| {
+        !l.is_empty() && !l.starts_with("Usage:") && !l.starts_with("For more information")
+    }) {
+        if !line.is_empty() {
+            line.push_str(if line.ends_with(':') { " " } else { "; " });
+        }
+        line.push_str(part);
+    }
+    line
+}
+
+/// An error and its causes on one line, `outer: inner: …`. A cause whose text the line already
+/// holds is left out: library errors quote their source (`skill file: expected value at line 1
+/// column 1`), and anyhow's chain would repeat it.
+pub(crate) fn error_line(err: &anyhow::Error) -> String {
+    let mut line = String::new();
+    for cause in err.chain() {
+        let text = cause.to_string();
+        if line.contains(&text) {
+            continue;
+        }
+        if !line.is_empty() {
+            line.push_str(": ");
+        }
+        line.push_str(&text);
+    }
+    // a multi-line message (a parser's excerpt) stays on the one line
+    line.lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty())
+        .collect::<Vec<_>>()
+        .join(" ")
 }

@@ -60,6 +60,7 @@ pub(crate) struct DemosArgs {
 
 /// Runs `splice demos`.
 pub(crate) fn run_demos(args: &DemosArgs) -> Result<()> {
+    crate::io::check_folder("--out", &args.out)?;
     let task = match args.task {
         TaskChoice::GraspAndEmpty => Task::GraspAndEmpty,
         TaskChoice::PickAndPlace => Task::PickAndPlace,
@@ -350,6 +351,9 @@ pub(crate) struct ReproduceArgs {
 
 /// Runs `splice reproduce`.
 pub(crate) fn run_reproduce(args: &ReproduceArgs) -> Result<()> {
+    if let Some(dir) = &args.report {
+        crate::io::check_folder("--report", dir)?;
+    }
     let skill = Skill::from_json_str(&read_json_text(&args.skill)?)
         .with_context(|| format!("skill {}", args.skill.display()))?;
     let scene = Scene::from_json_str(&read_json_text(&args.scene)?)

@@ -2,6 +2,25 @@
 
 use clap::{Parser, Subcommand};
 
+/// Every command's `println!` goes through [`io::print_stdout`]: a reader that closes the pipe
+/// early (`splice learn … | head`) ends the program quietly instead of panicking, and any other
+/// failure to write is one error line. Defined before the modules so that it shadows std's.
+macro_rules! println {
+    () => {
+        $crate::io::print_stdout(format_args!("\n"))
+    };
+    ($($arg:tt)*) => {
+        $crate::io::print_stdout(format_args!("{}\n", format_args!($($arg)*)))
+    };
+}
+
+/// `eprintln!` that never panics: a closed standard error loses the message, nothing more.
+macro_rules! eprintln {
+    ($($arg:tt)*) => {
+        $crate::io::print_stderr(format_args!("{}\n", format_args!($($arg)*)))
+    };
+}
+
 mod demo_cmd;
 mod evaluate_cmd;
 mod fk_cmd;
@@ -44,7 +63,20 @@ enum Command {
 }
 
 fn main() -> std::process::ExitCode {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        // --help and --version (stdout, status 0), and the help shown for a bare `splice gp`.
+        Err(e)
+            if !e.use_stderr()
+                || e.kind() == clap::error::ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand =>
+        {
+            e.exit()
+        }
+        Err(e) => {
+            eprintln!("{}", io::one_line(&e.render().to_string()));
+            return std::process::ExitCode::from(u8::try_from(e.exit_code()).unwrap_or(2));
+        }
+    };
     let result: anyhow::Result<()> = match cli.command {
         Command::Demo(args) => demo_cmd::run(&args),
         Command::Plan(args) => plan_cmd::run(&args),
@@ -63,7 +95,7 @@ fn main() -> std::process::ExitCode {
             std::process::ExitCode::from(plan_cmd::EXIT_UNSOLVED)
         }
         Err(err) => {
-            eprintln!("error: {err:#}");
+            eprintln!("error: {}", io::error_line(&err));
             std::process::ExitCode::FAILURE
         }
     }

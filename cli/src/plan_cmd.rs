@@ -68,7 +68,7 @@ pub(crate) struct PlanArgs {
     seed: u64,
     /// Time limit of the solve and of --simplify together, in seconds; the command returns
     /// within it plus 0.3 s.
-    #[arg(long, default_value_t = 10.0)]
+    #[arg(long, default_value_t = 10.0, allow_negative_numbers = true)]
     time_limit: f64,
     /// Shorten the path (shortcutting and vertex reduction) after solving.
     #[arg(long)]

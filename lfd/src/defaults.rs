@@ -4,6 +4,11 @@
 /// LASA comparison protocol both use 100 steps on a normalised time axis s ∈ [0, 1].
 pub const RESAMPLE_STEPS: usize = 100;
 
+/// Most time steps a demonstration may be resampled to. Every step holds a fused estimate per
+/// frame and the dense (squared-exponential) fit is cubic in the steps: 10 000 is a hundred
+/// times the paper's T and still fits in memory, where T = 10⁸ was an out-of-memory kill.
+pub const MAX_RESAMPLE_STEPS: usize = 10_000;
+
 /// Relative asymmetry a covariance or precision matrix may have before it is rejected:
 /// `|Aᵢⱼ − Aⱼᵢ| ≤ SYMMETRY_TOLERANCE · maxₖₗ |Aₖₗ|`. Round-off of products such as `J Σ Jᵀ` stays far
 /// below it; a matrix typed in with a wrong entry does not. Accepted matrices are symmetrised.
@@ -25,6 +30,9 @@ pub const DTW_MIN_STD: f64 = 1e-12;
 
 // ---- The synthetic demonstrator (`synth`) -------------------------------------------------
 
+/// Synth: most demonstrations one call generates (each is a few hundred samples; a count of
+/// 10¹¹ was a 21.6 TB allocation and an abort).
+pub const SYNTH_MAX_COUNT: usize = 1000;
 /// Synth: recording rate of the synthetic joint sensors (Hz).
 pub const SYNTH_RATE_HZ: f64 = 50.0;
 /// Synth: distance of the pre-grasp (and pre-place) point from the grasp point, along the

@@ -406,6 +406,14 @@ pub enum DemoError {
         /// The number asked for.
         steps: usize,
     },
+    /// Resampling to more than [`crate::defaults::MAX_RESAMPLE_STEPS`] steps.
+    #[error("cannot resample to {steps} steps, at most {max} are allowed")]
+    TooManySteps {
+        /// The number asked for.
+        steps: usize,
+        /// The most allowed.
+        max: usize,
+    },
     /// The DTW reference index is not in the set.
     #[error("DTW reference {reference} is not one of the {count} demonstrations")]
     BadReference {

@@ -138,5 +138,9 @@ fn an_unwritable_report_folder_is_an_error() {
     std::fs::write(&file, "not a folder").unwrap();
     let (code, _, err) = run(&["evaluate", "--scenes", "1", "--report", s(&file)]);
     assert_eq!(code, Some(1), "{err}");
-    assert!(err.contains("report folder"), "{err}");
+    // refused before the evaluation runs (bad_input::evaluate times it)
+    assert!(
+        err.contains("--report") && err.contains("not a folder"),
+        "{err}"
+    );
 }

@@ -1,5 +1,6 @@
 //! Integration tests of the `splice` binary (one test binary).
 
+mod bad_input;
 mod common;
 mod demo;
 mod evaluate;

@@ -45,10 +45,17 @@ impl Resampled {
 /// The grid s_k = k/(T − 1), k = 0..T−1.
 ///
 /// # Errors
-/// [`DemoError::TooFewSteps`] if `steps` < 2.
+/// [`DemoError::TooFewSteps`] if `steps` < 2, [`DemoError::TooManySteps`] above
+/// [`crate::defaults::MAX_RESAMPLE_STEPS`].
 pub fn grid(steps: usize) -> Result<Vec<f64>> {
     if steps < 2 {
         return Err(DemoError::TooFewSteps { steps });
+    }
+    if steps > crate::defaults::MAX_RESAMPLE_STEPS {
+        return Err(DemoError::TooManySteps {
+            steps,
+            max: crate::defaults::MAX_RESAMPLE_STEPS,
+        });
     }
     Ok(unchecked_grid(steps))
 }

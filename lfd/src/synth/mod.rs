@@ -78,7 +78,7 @@ pub fn channel_names(dof: usize) -> Vec<String> {
 /// same demonstrations). They are named `demo1`, `demo2`, ….
 ///
 /// # Errors
-/// [`SynthError::InvalidParameter`] (also for `count` = 0), [`SynthError::StartPose`],
+/// [`SynthError::InvalidParameter`] (also for `count` = 0 or above [`crate::defaults::SYNTH_MAX_COUNT`]), [`SynthError::StartPose`],
 /// [`SynthError::Unreachable`] naming the via-point and the object, [`SynthError::UprightLost`].
 pub fn generate(
     robot: &Robot,
@@ -108,6 +108,13 @@ pub fn generate_detailed(
             name: "count",
             value: 0.0,
             reason: "at least one demonstration is needed",
+        });
+    }
+    if count > crate::defaults::SYNTH_MAX_COUNT {
+        return Err(SynthError::InvalidParameter {
+            name: "count",
+            value: count as f64,
+            reason: "at most 1000 demonstrations (defaults::SYNTH_MAX_COUNT) are generated at once",
         });
     }
     let chain = &robot.chain;

@@ -10,6 +10,7 @@ mod lasa_loo;
 mod product_errors;
 mod product_props;
 mod reproduce;
+mod robustness;
 mod skill;
 mod synth;
 
