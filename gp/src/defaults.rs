@@ -30,6 +30,13 @@ pub const RESTARTS: usize = 3;
 /// few dozen starts on the project's data. The limit turns a mistyped count (10¹²) into an
 /// immediate error instead of hours of work or an out-of-memory abort.
 pub const MAX_RESTARTS: usize = 10_000;
+/// Most distinct inputs the dense solver accepts; more is [`crate::GpError::TooManyPoints`].
+///
+/// The dense fit holds a few N × N matrices (N = distinct inputs after the repeated-input
+/// reduction): 10 000 is 800 MB each, and every likelihood evaluation is an O(N³) Cholesky.
+/// A CSV of 10⁵ rows asked for an 80 GB allocation, an abort or the kernel's out-of-memory
+/// killer. One-dimensional Matérn fits take the O(N) state-space solver and have no such limit.
+pub const MAX_DENSE_POINTS: usize = 10_000;
 /// Largest magnitude of a data value (x, y, test inputs) a fit or prediction accepts; larger is
 /// [`crate::GpError::ValueTooLarge`].
 ///

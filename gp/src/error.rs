@@ -73,6 +73,18 @@ pub enum GpError {
         /// The documented maximum.
         max: usize,
     },
+    /// More distinct inputs than the dense solver holds ([`crate::defaults::MAX_DENSE_POINTS`]).
+    #[error(
+        "{points} distinct inputs are too many for the dense GP solver (at most {max}: it holds \
+         N × N matrices and factorises them at every step); use fewer points, or a Matérn kernel \
+         on one input, which is solved in state-space form"
+    )]
+    TooManyPoints {
+        /// Distinct inputs given.
+        points: usize,
+        /// The documented maximum.
+        max: usize,
+    },
     /// A noise variance that is not a positive finite number.
     #[error("noise variance at index {index} must be positive and finite, got {value}")]
     InvalidNoise {

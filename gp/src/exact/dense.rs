@@ -42,6 +42,12 @@ impl<K: Kernel> GpParams<K> {
         let prior_mean = self.prior_mean.resolve(y)?;
         let yc: Vec<f64> = y.iter().map(|v| v - prior_mean).collect();
         let system = self.build_system(x, &yc)?;
+        if system.points.len() > crate::defaults::MAX_DENSE_POINTS {
+            return Err(GpError::TooManyPoints {
+                points: system.points.len(),
+                max: crate::defaults::MAX_DENSE_POINTS,
+            });
+        }
         let mut kernel = self.kernel.clone();
         let nk = kernel.n_free();
         let noise_free = self.noise.is_free();

@@ -30,7 +30,7 @@ impl<K: Kernel> FitSpec for GpParams<K> {
     /// [`GpError::InvalidNoise`], [`GpError::InvalidHyperparameter`] (noise bounds, or a start
     /// or bound invalid once scaled to the data), [`GpError::InfiniteBoundsWithRestarts`],
     /// [`GpError::TooManyRestarts`], [`GpError::ReductionUnsupported`],
-    /// [`GpError::OptimizerFailed`], [`GpError::NotPositiveDefinite`], and
+    /// [`GpError::TooManyPoints`] (dense solver only), [`GpError::OptimizerFailed`], [`GpError::NotPositiveDefinite`], and
     /// [`GpError::NonFiniteResult`] if the fitted LML or a hyperparameter is not finite.
     fn fit(&self, x: MatRef<'_, f64>, y: &[f64]) -> Result<ExactGp<K>> {
         validate_xy(x, y)?;

@@ -7,5 +7,6 @@ mod kernels;
 mod multi;
 mod optimize;
 mod reduction;
+mod robustness;
 mod sklearn;
 mod statespace;

@@ -7,6 +7,7 @@ mod ik;
 mod jacobian;
 mod pinv;
 mod robots;
+mod robustness;
 mod scene;
 mod strategies;
 mod urdf;

@@ -11,5 +11,6 @@ mod path_ops;
 mod planning;
 mod regressions;
 mod replan;
+mod robustness;
 mod simplify;
 mod trivial;

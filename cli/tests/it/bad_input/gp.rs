@@ -150,3 +150,37 @@ fn out_of_range_arguments_are_refused() {
         &["--hetero"],
     );
 }
+
+#[test]
+fn too_many_distinct_inputs_for_a_dense_fit_are_refused_and_the_output_kept() {
+    let d = dir("gp-large");
+    let mut text = String::from("t,y\n");
+    for i in 0..=10_000 {
+        let t = f64::from(i) / 10_000.0;
+        text.push_str(&format!("{t},{}\n", (6.0 * t).sin()));
+    }
+    let data = file(&d, "large.csv", &text);
+    let grid = file(&d, "grid.csv", "t\n0.5\n");
+    let out = existing_output(&d, "pred.csv");
+    let line = fails(&[
+        "gp",
+        "fit",
+        s(&data),
+        "--x",
+        "t",
+        "--y",
+        "y",
+        "--predict",
+        s(&grid),
+        "--out",
+        s(&out),
+    ]);
+    says(
+        &line,
+        &[
+            "large.csv",
+            "10001 distinct inputs are too many for the dense GP solver (at most 10000",
+        ],
+    );
+    survives(&out);
+}
