@@ -406,6 +406,17 @@ pub(crate) fn run_reproduce(args: &ReproduceArgs) -> Result<()> {
                 args.scene.display()
             )
         })?;
+    // A frame the skill holds tight that the arm cannot get to (an object out of reach): the
+    // trajectory would not do the task, in either mode, so it is refused, as `evaluate` does.
+    if robot.is_some()
+        && let Some(cause) = splice_hybrid::evaluate::modes::unreached_frame(&policy)
+    {
+        bail!(
+            "out of reach in {}: {}; no trajectory written",
+            args.scene.display(),
+            cause.detail
+        );
+    }
     if args.mode == Mode::Hybrid {
         let run = crate::hybrid_cmd::HybridRun {
             out: &args.out,

@@ -185,3 +185,30 @@ fn out_of_range_arguments_are_refused_and_a_bad_report_folder_writes_nothing() {
     survives(&out);
     survives(&report);
 }
+
+#[test]
+fn an_object_out_of_reach_is_an_error_in_both_modes_not_a_trajectory() {
+    let (skill, _) = fixture();
+    let d = own("reach");
+    let out = existing_output(&d, "traj.csv");
+    let far = file(
+        &d,
+        "far.json",
+        r#"{"objects": [{"name": "cup", "position": [5.0, 5.0, 0.0]},
+                        {"name": "trash", "position": [0.48, -0.18, 0.0]}]}"#,
+    );
+    // before: exit 0 with a trajectory (GP: 184 clamps; hybrid: "cup attached" 5 m away)
+    for mode in ["gp", "hybrid"] {
+        says(
+            &reproduce_fails(skill, &far, &out, &["--mode", mode]),
+            &[
+                "out of reach in",
+                "far.json",
+                "the `cup` frame needs the hand at",
+                "m short",
+                "no trajectory written",
+            ],
+        );
+        survives(&out);
+    }
+}
