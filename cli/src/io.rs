@@ -17,6 +17,13 @@ pub(crate) fn read_columns(path: &Path, names: &[&str]) -> Result<Vec<Vec<f64>>>
         .headers()
         .with_context(|| format!("reading the header of {}", path.display()))?
         .clone();
+    if headers.iter().all(|h| h.trim().is_empty()) {
+        bail!(
+            "{} is empty: expected a header row naming the columns {}",
+            path.display(),
+            names.join(", ")
+        );
+    }
     let mut idx = Vec::with_capacity(names.len());
     for name in names {
         match headers

@@ -170,6 +170,9 @@ pub(crate) fn run_learn(args: &LearnArgs) -> Result<()> {
         ..RobotSpec::default()
     })?;
     for p in &args.demos {
+        if p.is_dir() {
+            bail!("demonstration {}: a folder, not a CSV file", p.display());
+        }
         if !p.is_file() {
             bail!("demonstration {}: no such file", p.display());
         }

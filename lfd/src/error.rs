@@ -203,7 +203,10 @@ pub enum DemoError {
         source: serde_json::Error,
     },
     /// The first column is not `t`.
-    #[error("{demo}: the first column must be `t`, found `{found}`")]
+    #[error(
+        "{demo}: the first column must be `t`, found `{found}`{}",
+        separator_hint(found)
+    )]
     MissingTimeColumn {
         /// The demonstration.
         demo: String,
@@ -633,4 +636,16 @@ pub enum ReproduceError {
         /// The product's reason.
         source: ProductError,
     },
+}
+
+/// A hint for a header that is one field holding `;` or tabs: a spreadsheet in a locale whose
+/// list separator is not the comma wrote it.
+fn separator_hint(found: &str) -> &'static str {
+    if found.contains(';') {
+        " (the fields are separated by `;`: the format separates them by `,`)"
+    } else if found.contains('\t') {
+        " (the fields are separated by tabs: the format separates them by `,`)"
+    } else {
+        ""
+    }
 }

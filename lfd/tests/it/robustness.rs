@@ -182,3 +182,17 @@ fn a_scene_without_any_of_the_skills_objects_is_an_error_in_task_space() {
         .unwrap_err();
     assert!(e.to_string().contains("goal"), "{e}");
 }
+
+#[test]
+fn a_header_separated_by_semicolons_or_tabs_says_so() {
+    for (sep, what) in [(";", "`;`"), ("\t", "tabs")] {
+        let text = format!("t{sep}x\n0{sep}1\n1{sep}2\n");
+        let e = Demonstration::parse("excel.csv", text.as_bytes(), None).unwrap_err();
+        assert!(matches!(e, DemoError::MissingTimeColumn { .. }), "{e:?}");
+        let msg = e.to_string();
+        assert!(msg.contains(&format!("separated by {what}")), "{msg}");
+    }
+    // a plain wrong first column gets no hint
+    let e = Demonstration::parse("plain.csv", b"q0,t\n0,0\n1,1\n", None).unwrap_err();
+    assert!(!e.to_string().contains("separated"), "{e}");
+}

@@ -184,3 +184,13 @@ fn too_many_distinct_inputs_for_a_dense_fit_are_refused_and_the_output_kept() {
     );
     survives(&out);
 }
+
+#[test]
+fn an_empty_file_asks_for_the_header() {
+    let d = dir("gp-empty-file");
+    let empty = file(&d, "nothing.csv", "");
+    says(
+        &fails(&["gp", "fit", s(&empty), "--x", "t", "--y", "y"]),
+        &["nothing.csv is empty: expected a header row naming the columns t, y"],
+    );
+}

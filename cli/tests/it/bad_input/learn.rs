@@ -230,3 +230,24 @@ fn an_output_in_a_missing_folder_is_named() {
     );
     absent(&out);
 }
+
+#[test]
+fn a_folder_or_a_semicolon_csv_is_named_for_what_it_is() {
+    let d = dir("learn-kind");
+    let [a, _] = demos(&d);
+    let out = d.join("skill.json");
+    says(
+        &fails(&["learn", s(&a), s(&d), "--robot", "katana", "-o", s(&out)]),
+        &["a folder, not a CSV file"],
+    );
+    let semi = file(
+        &d,
+        "semi.csv",
+        "t;q0;q1;q2;q3;q4\n0;0;1,5;-1,2;0,4;0\n1;0;1,5;-1,2;0,4;0\n",
+    );
+    says(
+        &fails(&["learn", s(&a), s(&semi), "--robot", "katana", "-o", s(&out)]),
+        &["semi.csv: the first column must be `t`", "separated by `;`"],
+    );
+    absent(&out);
+}

@@ -124,3 +124,15 @@ fn out_of_range_arguments_are_refused() {
         ],
     );
 }
+
+#[test]
+fn a_file_that_is_not_utf8_or_is_a_folder_is_named() {
+    let d = dir("plan-bytes");
+    let p = d.join("latin1.json");
+    std::fs::write(&p, b"\xff\xfe{}").unwrap();
+    says(
+        &fails(&["plan", s(&p)]),
+        &["cannot read", "latin1.json", "did not contain valid UTF-8"],
+    );
+    says(&fails(&["plan", s(&d)]), &["cannot read", "Is a directory"]);
+}
