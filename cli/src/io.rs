@@ -279,3 +279,33 @@ pub(crate) fn error_line(err: &anyhow::Error) -> String {
         .collect::<Vec<_>>()
         .join(" ")
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_parser_message_is_folded_onto_one_line() {
+        let clap = "error: the following required arguments were not provided:\n  --task <TASK>\n  \
+                    --out <OUT>\n\nUsage: splice demos --task <TASK> --out <OUT>\n\nFor more \
+                    information, try '--help'.\n";
+        assert_eq!(
+            one_line(clap),
+            "error: the following required arguments were not provided: --task <TASK>; --out <OUT>"
+        );
+    }
+
+    #[test]
+    fn a_cause_the_line_already_quotes_is_left_out() {
+        let inner = anyhow::anyhow!("EOF while parsing a list at line 1 column 9");
+        let err = inner
+            .context("skill file: EOF while parsing a list at line 1 column 9")
+            .context("skill x.json");
+        assert_eq!(
+            error_line(&err),
+            "skill x.json: skill file: EOF while parsing a list at line 1 column 9"
+        );
+        let multi = anyhow::anyhow!("first\n  second\n");
+        assert_eq!(error_line(&multi), "first second");
+    }
+}
