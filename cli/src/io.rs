@@ -17,6 +17,13 @@ pub(crate) fn read_columns(path: &Path, names: &[&str]) -> Result<Vec<Vec<f64>>>
         .headers()
         .with_context(|| format!("reading the header of {}", path.display()))?
         .clone();
+    if headers.iter().all(|h| h.trim().is_empty()) {
+        bail!(
+            "{} is empty: expected a header row naming the columns {}",
+            path.display(),
+            names.join(", ")
+        );
+    }
     let mut idx = Vec::with_capacity(names.len());
     for name in names {
         match headers
@@ -66,6 +73,15 @@ pub(crate) fn read_json_text(path: &Path) -> Result<String> {
         Some(rest) => rest.to_owned(),
         None => text,
     })
+}
+
+/// Refuses an output folder `dir` (given with `option`) that exists as something else, before
+/// any work: a run that would fail at its last step writes nothing and wastes no time.
+pub(crate) fn check_folder(option: &str, dir: &Path) -> Result<()> {
+    if dir.exists() && !dir.is_dir() {
+        bail!("{option} {}: exists and is not a folder", dir.display());
+    }
+    Ok(())
 }
 
 /// Writes `out` atomically: `write` fills a temporary file in the same folder, which is renamed
@@ -200,4 +216,96 @@ pub(crate) fn parse_list(option: &str, text: &str) -> Result<Vec<f64>> {
                 .with_context(|| format!("{option}: value {i} (`{}`) is not a number", s.trim()))
         })
         .collect()
+}
+
+/// Writes to standard output for the crate's `println!`. A closed pipe (the reader has all it
+/// wants, as `head` does) ends the program at once with status 0 and no message; any other write
+/// error (a full disk) is one error line and status 1. Never a panic.
+pub(crate) fn print_stdout(args: std::fmt::Arguments<'_>) {
+    use std::io::Write;
+    let result = std::io::stdout().lock().write_fmt(args);
+    match result {
+        Ok(()) => {}
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => std::process::exit(0),
+        Err(e) => {
+            print_stderr(format_args!("error: writing to standard output: {e}\n"));
+            std::process::exit(1)
+        }
+    }
+}
+
+/// Writes to standard error for the crate's `eprintln!`; a write error is ignored (there is no
+/// one left to tell).
+pub(crate) fn print_stderr(args: std::fmt::Arguments<'_>) {
+    use std::io::Write;
+    let _ = std::io::stderr().lock().write_fmt(args);
+}
+
+/// A command-line parser's message on one line: the usage and "for more information" lines
+/// dropped, the rest (the error, the valid values, a tip) joined, so that every failure of the
+/// program is one line on standard error.
+pub(crate) fn one_line(message: &str) -> String {
+    let mut line = String::new();
+    for part in message.lines().map(str::trim).filter(|l| {
+        !l.is_empty() && !l.starts_with("Usage:") && !l.starts_with("For more information")
+    }) {
+        if !line.is_empty() {
+            line.push_str(if line.ends_with(':') { " " } else { "; " });
+        }
+        line.push_str(part);
+    }
+    line
+}
+
+/// An error and its causes on one line, `outer: inner: …`. A cause whose text the line already
+/// holds is left out: library errors quote their source (`skill file: expected value at line 1
+/// column 1`), and anyhow's chain would repeat it.
+pub(crate) fn error_line(err: &anyhow::Error) -> String {
+    let mut line = String::new();
+    for cause in err.chain() {
+        let text = cause.to_string();
+        if line.contains(&text) {
+            continue;
+        }
+        if !line.is_empty() {
+            line.push_str(": ");
+        }
+        line.push_str(&text);
+    }
+    // a multi-line message (a parser's excerpt) stays on the one line
+    line.lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty())
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_parser_message_is_folded_onto_one_line() {
+        let clap = "error: the following required arguments were not provided:\n  --task <TASK>\n  \
+                    --out <OUT>\n\nUsage: splice demos --task <TASK> --out <OUT>\n\nFor more \
+                    information, try '--help'.\n";
+        assert_eq!(
+            one_line(clap),
+            "error: the following required arguments were not provided: --task <TASK>; --out <OUT>"
+        );
+    }
+
+    #[test]
+    fn a_cause_the_line_already_quotes_is_left_out() {
+        let inner = anyhow::anyhow!("EOF while parsing a list at line 1 column 9");
+        let err = inner
+            .context("skill file: EOF while parsing a list at line 1 column 9")
+            .context("skill x.json");
+        assert_eq!(
+            error_line(&err),
+            "skill x.json: skill file: EOF while parsing a list at line 1 column 9"
+        );
+        let multi = anyhow::anyhow!("first\n  second\n");
+        assert_eq!(error_line(&multi), "first second");
+    }
 }

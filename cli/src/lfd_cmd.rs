@@ -60,6 +60,7 @@ pub(crate) struct DemosArgs {
 
 /// Runs `splice demos`.
 pub(crate) fn run_demos(args: &DemosArgs) -> Result<()> {
+    crate::io::check_folder("--out", &args.out)?;
     let task = match args.task {
         TaskChoice::GraspAndEmpty => Task::GraspAndEmpty,
         TaskChoice::PickAndPlace => Task::PickAndPlace,
@@ -169,6 +170,9 @@ pub(crate) fn run_learn(args: &LearnArgs) -> Result<()> {
         ..RobotSpec::default()
     })?;
     for p in &args.demos {
+        if p.is_dir() {
+            bail!("demonstration {}: a folder, not a CSV file", p.display());
+        }
         if !p.is_file() {
             bail!("demonstration {}: no such file", p.display());
         }
@@ -355,6 +359,9 @@ pub(crate) struct ReproduceArgs {
 
 /// Runs `splice reproduce`.
 pub(crate) fn run_reproduce(args: &ReproduceArgs) -> Result<()> {
+    if let Some(dir) = &args.report {
+        crate::io::check_folder("--report", dir)?;
+    }
     let skill = Skill::from_json_str(&read_json_text(&args.skill)?)
         .with_context(|| format!("skill {}", args.skill.display()))?;
     let scene = Scene::from_json_str(&read_json_text(&args.scene)?)
@@ -407,6 +414,17 @@ pub(crate) fn run_reproduce(args: &ReproduceArgs) -> Result<()> {
                 args.scene.display()
             )
         })?;
+    // A frame the skill holds tight that the arm cannot get to (an object out of reach): the
+    // trajectory would not do the task, in either mode, so it is refused, as `evaluate` does.
+    if robot.is_some()
+        && let Some(cause) = splice_hybrid::evaluate::modes::unreached_frame(&policy)
+    {
+        bail!(
+            "out of reach in {}: {}; no trajectory written",
+            args.scene.display(),
+            cause.detail
+        );
+    }
     if args.mode == Mode::Hybrid {
         let tool_up = match &args.tool_up {
             Some(text) => match parse_list("--tool-up", text)?[..] {
