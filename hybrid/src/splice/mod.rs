@@ -453,18 +453,14 @@ impl<P: Replanner> Splicer<P> {
             .first()
             .map(|s| s.frames.iter().map(|f| f.object.clone()).collect())
             .unwrap_or_default();
-        let held = self.carried(policy, &classification);
-        // The object sits in the hand as it does where its frame is the tightest (the hand at
-        // the grasp), and counts from the grasp's start.
+        let carried = self.carried(policy, &classification);
         let world = World::new(
             robot,
             scene,
             &frames,
-            held.as_ref()
-                .map(|(name, _, hold)| (name.as_str(), q[*hold])),
+            carried.as_ref().map(|(name, k)| (name.as_str(), q[*k])),
         )?;
-        let attach = held.as_ref().map(|c| c.1);
-        let carried = held.map(|(name, from, _)| (name, from));
+        let attach = carried.as_ref().map(|c| c.1);
         let mut gp = Path::new(dof);
         for s in &q {
             gp.push(s);
@@ -548,9 +544,8 @@ impl<P: Replanner> Splicer<P> {
         })
     }
 
-    /// The carried object, the step it is attached from and the step whose configuration
-    /// places it in the hand ([`Carry`], [`grasp_steps`]).
-    fn carried(&self, policy: &Policy, cl: &Classification) -> Option<(String, usize, usize)> {
+    /// The carried object and the step it is attached from ([`Carry`]).
+    fn carried(&self, policy: &Policy, cl: &Classification) -> Option<(String, usize)> {
         let wanted = match &self.params.carry {
             Carry::Nothing => return None,
             Carry::Auto => None,
@@ -570,8 +565,10 @@ impl<P: Replanner> Splicer<P> {
                 if wanted.is_some_and(|w| w != frame.object) {
                     return None;
                 }
-                let (from, hold) = grasp_steps(policy, s.steps.clone(), &frame.object);
-                Some((frame.object.clone(), from, hold))
+                Some((
+                    frame.object.clone(),
+                    grasp_step(policy, s.steps.clone(), &frame.object),
+                ))
             })
     }
 
@@ -1021,15 +1018,12 @@ fn junction_jump(
     worst
 }
 
-/// The steps of the grasp inside the kept segment `steps` that ends holding `object`: where it
-/// begins, the first step where that frame's precision reaches half its largest value in the
-/// segment, and where the hand is at the grasp, the step of that largest value. The segment's
-/// end is the lift, not the grasp, and the object must already count from the grasp on, so
-/// that the lift itself is checked with the object in the hand (a check from the end would let
-/// an obstacle beside the object go unseen while it is lifted); but its place in the hand is
-/// where the hand closes on it, not where the approach still is at the grasp's start (a few
-/// millimetres off: enough for the held object to graze an obstacle the check did not see).
-fn grasp_steps(policy: &Policy, steps: Range<usize>, object: &str) -> (usize, usize) {
+/// The step the grasp begins inside the kept segment `steps` that ends holding `object`: the
+/// first step where that frame's precision reaches half its largest value in the segment. The
+/// segment's end is the lift, not the grasp, and the object must already count from the grasp
+/// on, so that the lift itself is checked with the object in the hand (a check from the end
+/// would let an obstacle beside the object go unseen while it is lifted).
+fn grasp_step(policy: &Policy, steps: Range<usize>, object: &str) -> usize {
     let precision = |k: usize| {
         policy.steps[k]
             .frames
@@ -1038,14 +1032,9 @@ fn grasp_steps(policy: &Policy, steps: Range<usize>, object: &str) -> (usize, us
             .map_or(0.0, |f| f.precision_trace)
     };
     let last = steps.end - 1;
-    let hold = steps
-        .clone()
-        .max_by(|&a, &b| precision(a).total_cmp(&precision(b)))
-        .unwrap_or(last);
-    let peak = precision(hold);
-    let from = steps
+    let peak = steps.clone().map(precision).fold(0.0, f64::max);
+    steps
         .into_iter()
         .find(|&k| precision(k) >= defaults::GRASP_PRECISION_FRACTION * peak)
-        .unwrap_or(last);
-    (from, hold)
+        .unwrap_or(last)
 }
