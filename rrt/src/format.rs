@@ -98,7 +98,8 @@ pub struct ProblemFile {
     pub dimension: usize,
     /// The box.
     pub bounds: Bounds,
-    /// Obstacle spheres.
+    /// Obstacle spheres (may be absent in a robot problem whose obstacles are its `scene`).
+    #[serde(default)]
     pub obstacles: Vec<Sphere>,
     /// `cspace_3d_vampsphere`: the workspace spheres before inflation by `robot_radius`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -129,6 +130,11 @@ pub struct ProblemFile {
     /// rule); `splice_hybrid::arm::RobotSpec` reads and checks this section.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub robot: Option<serde_json::Value>,
+    /// Robot problems: a scene of boxes, cylinders and spheres with full poses (the
+    /// MotionBenchMaker files), kept as raw JSON like `robot`; `splice_kinematics::Scene` reads
+    /// it (its `obstacles` count beside the spheres of `obstacles`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scene: Option<serde_json::Value>,
     /// Robot problems: FK reference configurations, kept as raw JSON (read by
     /// `splice_hybrid::arm::FkReference`).
     #[serde(default, skip_serializing_if = "Option::is_none")]

@@ -17,7 +17,7 @@ pub mod upright;
 
 pub use body::{BodySource, body_source, robot_body};
 pub use checker::ArmChecker;
-pub use problem::{RobotProblem, robot_problem, robot_problem_in_dir};
+pub use problem::{RobotProblem, problem_obstacles, robot_problem, robot_problem_in_dir};
 pub use spec::{FkReference, RobotSpec};
 pub use subspace::{AffineSubspace, SubspaceChecker};
 pub use upright::{TiltFunction, Upright, upright_constraint};

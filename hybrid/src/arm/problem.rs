@@ -3,13 +3,14 @@
 //!
 //! For the shared Panda files that is VAMP's 59-sphere Panda with VAMP's limits, so "solved"
 //! means valid under the file's own rule. The state space is the file's bounds intersected with
-//! those joint limits.
+//! those joint limits. The obstacles are the file's spheres and its `scene`
+//! ([`problem_obstacles`]).
 
 use std::path::Path;
 
 use nalgebra::Isometry3;
 use splice_kinematics::collision::{ArmCollision, Obstacle};
-use splice_kinematics::{KinError, Kinematics, Primitive};
+use splice_kinematics::{KinError, Kinematics, Primitive, Scene};
 use splice_rrt::{DiscreteMotionValidator, Problem, ProblemFile, RealVectorSpace, StateSpace};
 
 use super::body::robot_body;
@@ -19,6 +20,43 @@ use crate::error::{HybridError, Result};
 
 /// A robot problem ready for any `rrt` planner.
 pub type RobotProblem = Problem<RealVectorSpace, ArmChecker>;
+
+/// The obstacles of a robot problem file: its `obstacles` spheres (named `sphere0`, `sphere1`,
+/// …), then the obstacles of its `scene` (boxes, cylinders, spheres and capsules with their
+/// poses, under their own names; the MotionBenchMaker files have only these), then the scene's
+/// table if it has one.
+///
+/// # Errors
+/// [`HybridError::RobotSection`] naming the problem when `scene` is not a scene (a missing
+/// field, an unknown shape); [`HybridError::Kinematics`] with [`KinError::InvalidScene`]
+/// naming the obstacle and field for a value that does not validate.
+pub fn problem_obstacles(file: &ProblemFile) -> Result<Vec<Obstacle>> {
+    let mut obstacles: Vec<Obstacle> = file
+        .obstacles
+        .iter()
+        .enumerate()
+        .map(|(i, o)| {
+            Obstacle::new(
+                &format!("sphere{i}"),
+                Primitive::Sphere { radius: o.radius },
+                Isometry3::translation(o.center[0], o.center[1], o.center[2]),
+            )
+        })
+        .collect();
+    if let Some(raw) = &file.scene {
+        let scene: Scene =
+            serde_json::from_value(raw.clone()).map_err(|e| HybridError::RobotSection {
+                name: file.name.clone(),
+                message: format!("scene: {e}"),
+            })?;
+        obstacles.extend(
+            scene
+                .collision_obstacles()
+                .map_err(|e| HybridError::Kinematics(KinError::InvalidScene(e)))?,
+        );
+    }
+    Ok(obstacles)
+}
 
 /// Builds the planning problem of a robot problem file; a URDF the file names by a relative
 /// path cannot be resolved (use [`robot_problem_in_dir`]).
@@ -54,18 +92,7 @@ pub fn robot_problem_in_dir(file: &ProblemFile, dir: Option<&Path>) -> Result<Ro
             });
         }
     }
-    let obstacles: Vec<Obstacle> = file
-        .obstacles
-        .iter()
-        .enumerate()
-        .map(|(i, o)| {
-            Obstacle::new(
-                &format!("sphere{i}"),
-                Primitive::Sphere { radius: o.radius },
-                Isometry3::translation(o.center[0], o.center[1], o.center[2]),
-            )
-        })
-        .collect();
+    let obstacles = problem_obstacles(file)?;
     let checker = ArmChecker::new(ArmCollision::new(&robot, &obstacles, &[])?);
     for (endpoint, q) in [("start", &file.start), ("goal", &file.goal)] {
         match robot.chain.check_limits(q) {

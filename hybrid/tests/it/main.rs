@@ -1,6 +1,7 @@
 //! Integration tests of `splice-hybrid`.
 
 mod evaluate;
+mod mbm;
 mod robot_problem;
 mod splice;
 mod subspace;
