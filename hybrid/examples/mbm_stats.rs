@@ -3,8 +3,12 @@
 //! paths stay valid when re-checked state by state at 10× the file's resolution.
 //!
 //! ```sh
-//! cargo run --release -p splice-hybrid --example mbm_stats -- DIR [SEEDS=10] [LIMIT_S=1]
+//! cargo run --release -p splice-hybrid --example mbm_stats -- DIR [SEEDS=10] [LIMIT_S=1] [CHECKERS=scalar,vectorised]
 //! ```
+//!
+//! CHECKERS: `vectorised` (the 59-sphere body in SIMD lanes with the rake, what `splice plan`
+//! uses), `scalar` (the scalar checker state by state, the baseline), or both, comma-separated;
+//! both run in the same process, problem by problem, so the ratio is measured in one sitting.
 //!
 //! DIR holds `rrtc-bench-problem` robot files (e.g. `tests/problems/mbm`, the 70 shared ones);
 //! the family is the file name without the `mbm_` prefix and the `_panda_NNNN` suffix.
@@ -16,7 +20,7 @@ use std::collections::BTreeMap;
 use std::path::{Path as FsPath, PathBuf};
 use std::time::Duration;
 
-use splice_hybrid::arm::robot_problem_in_dir;
+use splice_hybrid::arm::{Checking, robot_problem_checked};
 use splice_rrt::{
     Constraint, MotionValidator, Planner, Problem, ProblemFile, RealVectorSpace, RrtConnect,
     RrtConnectParams, Simplifier, SimplifyParams, StateSpace, TimeLimit, ValidityChecker,
@@ -122,31 +126,48 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     );
     let seeds: u64 = args.get(1).map(|s| s.parse()).transpose()?.unwrap_or(10);
     let limit: f64 = args.get(2).map(|s| s.parse()).transpose()?.unwrap_or(1.0);
+    let checkers: Vec<(&str, Checking)> = args
+        .get(3)
+        .map_or("scalar,vectorised", String::as_str)
+        .split(',')
+        .map(|c| match c {
+            "scalar" => Ok(("scalar", Checking::Scalar)),
+            "vectorised" => Ok(("vectorised", Checking::Auto)),
+            other => Err(format!("unknown checker `{other}` (scalar, vectorised)")),
+        })
+        .collect::<Result<_, _>>()?;
     let mut paths: Vec<PathBuf> = std::fs::read_dir(&dir)?
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.extension().is_some_and(|x| x == "json"))
         .collect();
     paths.sort();
-    let mut by_family: BTreeMap<String, (usize, Vec<Run>)> = BTreeMap::new();
+    let mut by_family: BTreeMap<(usize, String), (usize, Vec<Run>)> = BTreeMap::new();
     for p in &paths {
         let file = ProblemFile::from_json_str(&std::fs::read_to_string(p)?)?;
-        let problem = robot_problem_in_dir(&file, p.parent().or(Some(FsPath::new("."))))?;
         let fine_step = file.resolution * file.space()?.maximum_extent() / 10.0;
-        let r = runs(&problem, fine_step, seeds, limit)?;
-        let entry = by_family.entry(family(&file.name)).or_default();
-        entry.0 += 1;
-        entry.1.extend(r);
+        for (k, &(_, checking)) in checkers.iter().enumerate() {
+            let dir = p.parent().or(Some(FsPath::new(".")));
+            let problem = robot_problem_checked(&file, dir, checking)?;
+            let r = runs(&problem, fine_step, seeds, limit)?;
+            let entry = by_family.entry((k, family(&file.name))).or_default();
+            entry.0 += 1;
+            entry.1.extend(r);
+        }
     }
     println!(
-        "family,problems,runs,solved,valid_10x_finer,success_pct,median_ms,p95_ms,mean_ms,median_simplify_ms,median_state_checks"
+        "checker,family,problems,runs,solved,valid_10x_finer,success_pct,median_ms,p95_ms,mean_ms,median_simplify_ms,median_state_checks"
     );
-    let mut all = Vec::new();
-    let mut n = 0;
-    for (name, (problems, runs)) in &by_family {
-        print_row(name, *problems, runs);
-        all.extend_from_slice(runs);
-        n += problems;
+    for (k, (name, _)) in checkers.iter().enumerate() {
+        let mut all = Vec::new();
+        let mut n = 0;
+        for ((_, family), (problems, runs)) in
+            by_family.range((k, String::new())..(k + 1, String::new()))
+        {
+            print_row(&format!("{name},{family}"), *problems, runs);
+            all.extend_from_slice(runs);
+            n += problems;
+        }
+        print_row(&format!("{name},all"), n, &all);
     }
-    print_row("all", n, &all);
     Ok(())
 }

@@ -153,10 +153,28 @@ fn balls_overlap(a: &Vector3<f64>, ra: f64, b: &Vector3<f64>, rb: f64) -> bool {
     (a - b).norm_squared() < r * r
 }
 
+/// Whether shapes on bodies `a` and `b` are tested against each other: the robot's checked
+/// pairs when it has them, else non-adjacent bodies minus the allowed pairs (the tool frame
+/// `dof + 1` counts as body `dof`). Shared by every checker, so all apply one rule.
+pub(crate) fn checks_body_pair(robot: &Robot, a: usize, b: usize) -> bool {
+    let dof = robot.chain.dof();
+    let group = |b: usize| b.min(dof);
+    let listed = |list: &[(usize, usize)]| {
+        list.iter().any(|&(x, y)| {
+            (group(x), group(y)) == (group(a), group(b))
+                || (group(y), group(x)) == (group(a), group(b))
+        })
+    };
+    match &robot.checked_pairs {
+        Some(list) => listed(list),
+        None => group(a).abs_diff(group(b)) > 1 && !listed(&robot.allowed_pairs),
+    }
+}
+
 /// Most shapes in one culling group. A body with more (the spherized Panda's hand carries 18
 /// spheres with its link) is split into consecutive runs, which in a URDF are neighbouring
 /// spheres, so each run's enclosing sphere stays tight.
-const GROUP_SIZE: usize = 6;
+pub(crate) const GROUP_SIZE: usize = 6;
 
 /// The shapes grouped by body (in order of first appearance; runs of at most [`GROUP_SIZE`]),
 /// each group with an enclosing sphere: centred at the mean of the shape origins, radius
@@ -323,19 +341,7 @@ impl ArmCollision {
                 radius: o.shape.bounding_radius(),
             });
         }
-        // Self-collision pairs: the robot's checked pairs, or robot shapes on non-adjacent
-        // bodies minus the allowed pairs.
-        let group = |b: usize| b.min(dof);
-        let listed = |list: &[(usize, usize)], a: usize, b: usize| {
-            list.iter().any(|&(x, y)| {
-                (group(x), group(y)) == (group(a), group(b))
-                    || (group(y), group(x)) == (group(a), group(b))
-            })
-        };
-        let checked = |a: usize, b: usize| match &robot.checked_pairs {
-            Some(list) => listed(list, a, b),
-            None => group(a).abs_diff(group(b)) > 1 && !listed(&robot.allowed_pairs, a, b),
-        };
+        let checked = |a: usize, b: usize| checks_body_pair(robot, a, b);
         let mut self_pairs = Vec::new();
         let n_link = robot.shapes.len();
         for i in 0..n_link {

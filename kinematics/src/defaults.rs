@@ -42,3 +42,10 @@ pub const QUATERNION_NORM_TOLERANCE: f64 = 1e-4;
 pub const TABLE_HALF_SIZE: f64 = 5.0;
 /// Scenes: the table's half thickness (m), below its top.
 pub const TABLE_HALF_THICKNESS: f64 = 0.05;
+
+/// Vectorised sphere checker: the band (m) around every contact distance within which its `f32`
+/// answer is not trusted and the `f64` checker decides. The `f32` sphere centres of the Panda
+/// stay within about 2e-6 m of the `f64` ones (tested), so a pair this far inside or outside
+/// contact is decided the same way in both; only the rare pairs within the band cost a scalar
+/// check.
+pub const SPHERE_F32_MARGIN: f64 = 2e-5;

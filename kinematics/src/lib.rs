@@ -18,6 +18,7 @@ pub mod pinv;
 pub mod robot;
 pub mod scene;
 pub mod shape;
+pub mod spheres;
 pub(crate) mod trig;
 pub mod urdf;
 

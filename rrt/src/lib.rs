@@ -4,6 +4,7 @@
     deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)
 )]
 
+pub mod batch;
 pub mod check;
 pub mod constraint;
 pub mod cspace;
@@ -15,11 +16,13 @@ pub mod nn;
 pub mod path;
 pub mod planner;
 pub mod problem;
+pub mod rake;
 pub mod simplify;
 pub mod space;
 pub mod termination;
 pub mod validity;
 
+pub use batch::{BATCH_LANES, StateBatch};
 pub use constraint::{
     Constraint, EqualityFunction, NewtonProjection, ProjectionParams, Unconstrained,
 };
@@ -34,6 +37,7 @@ pub use planner::{
     RrtConnectParams, Solution, Status,
 };
 pub use problem::{ConstrainedChecker, Problem};
+pub use rake::RakeMotionValidator;
 
 pub use simplify::{Simplifier, SimplifyParams, SimplifyReport};
 pub use space::{RealVectorSpace, StateSpace};

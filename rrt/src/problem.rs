@@ -1,6 +1,7 @@
 //! A planning problem: space, validity checker, constraint, motion validator, start and goal
 //! (OMPL's `SpaceInformation` and `ProblemDefinition` in one value).
 
+use crate::batch::StateBatch;
 use crate::constraint::{Constraint, Unconstrained};
 use crate::defaults;
 use crate::error::{Endpoint, PlanError, Result, StateDefect};
@@ -37,6 +38,17 @@ impl<V: ValidityChecker + ?Sized, C: Constraint + ?Sized> ValidityChecker
     fn is_valid(&self, q: &[f64]) -> bool {
         self.constraint.is_satisfied(q) && self.checker.is_valid(q)
     }
+
+    /// The constraint state by state, then the checker's batch test.
+    #[inline]
+    fn all_valid(&self, batch: &StateBatch) -> bool {
+        let mut q = [0.0; crate::batch::MAX_BATCH_DIM];
+        let q = &mut q[..batch.dim()];
+        (0..batch.len()).all(|l| {
+            batch.state_into(l, q);
+            self.constraint.is_satisfied(q)
+        }) && self.checker.all_valid(batch)
+    }
 }
 
 /// A checker that counts its calls on a [`Watch`] and fails every state once the watch fires.
@@ -49,6 +61,17 @@ impl<V: ValidityChecker, T: Termination + ?Sized> ValidityChecker for Watched<'_
     #[inline]
     fn is_valid(&self, q: &[f64]) -> bool {
         !self.watch.tick() && self.inner.is_valid(q)
+    }
+
+    /// One tick per state, then the inner batch test.
+    #[inline]
+    fn all_valid(&self, batch: &StateBatch) -> bool {
+        for _ in 0..batch.len() {
+            if self.watch.tick() {
+                return false;
+            }
+        }
+        self.inner.all_valid(batch)
     }
 }
 

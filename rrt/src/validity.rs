@@ -1,5 +1,6 @@
 //! State validity: the one callback every planner needs.
 
+use crate::batch::{StateBatch, each_valid};
 use crate::error::Contact;
 
 /// Says whether a state is valid (collision-free, within whatever the application requires).
@@ -15,6 +16,15 @@ pub trait ValidityChecker {
     /// `None`: unknown (the default), or `q` is valid.
     fn contact(&self, _q: &[f64]) -> Option<Contact> {
         None
+    }
+
+    /// Whether every state of `batch` is valid; may stop at the first invalid one. The
+    /// default asks [`is_valid`](Self::is_valid) state by state ([`each_valid`]); a checker
+    /// that tests several states at once (SIMD lanes) overrides it, and must give the answer
+    /// `is_valid` would.
+    #[inline]
+    fn all_valid(&self, batch: &StateBatch) -> bool {
+        each_valid(self, batch)
     }
 }
 
@@ -45,6 +55,11 @@ impl<T: ValidityChecker + ?Sized> ValidityChecker for std::sync::Arc<T> {
 
     fn contact(&self, q: &[f64]) -> Option<Contact> {
         (**self).contact(q)
+    }
+
+    #[inline]
+    fn all_valid(&self, batch: &StateBatch) -> bool {
+        (**self).all_valid(batch)
     }
 }
 

@@ -1,24 +1,51 @@
-//! State validity for a robot arm: joint limits and [`ArmCollision`], as an RRT checker.
+//! State validity for a robot arm: joint limits and [`ArmCollision`], as an RRT checker, with
+//! the vectorised [`SphereCollision`] for bodies of spheres.
 
 use splice_kinematics::Kinematics;
 use splice_kinematics::collision::{ArmCollision, Contact, Part};
-use splice_rrt::ValidityChecker;
+use splice_kinematics::spheres::{LANES, SphereCollision};
+use splice_rrt::{BATCH_LANES, StateBatch, ValidityChecker};
+
+// A batch of states fills the sphere checker's lanes exactly.
+const _: () = assert!(BATCH_LANES == LANES);
 
 /// An arm's validity checker: a configuration is valid when it is within the chain's joint
 /// limits (inclusive) and [`ArmCollision::is_free`] says no part touches an obstacle or another
 /// non-adjacent part.
 ///
-/// Read-only through `&self` and allocation-free per query, like the collision checker it wraps,
-/// so one instance can serve planners on several threads.
+/// Built with [`vectorised`](Self::vectorised), it answers with [`SphereCollision`] instead,
+/// which gives the same answers (its uncertain pairs are decided by the scalar checker) and
+/// checks a [`StateBatch`] of 8 states at once ([`ValidityChecker::all_valid`]).
+///
+/// Read-only through `&self` and allocation-free per query, like the collision checkers it
+/// wraps, so one instance can serve planners on several threads.
 #[derive(Debug, Clone)]
 pub struct ArmChecker {
     collision: ArmCollision,
+    spheres: Option<SphereCollision>,
 }
 
 impl ArmChecker {
     /// A checker over a collision model (which knows its obstacles' names for messages).
     pub fn new(collision: ArmCollision) -> Self {
-        Self { collision }
+        Self {
+            collision,
+            spheres: None,
+        }
+    }
+
+    /// A checker answering with the vectorised sphere checker (messages still come from its
+    /// scalar twin).
+    pub fn vectorised(spheres: SphereCollision) -> Self {
+        Self {
+            collision: spheres.scalar().clone(),
+            spheres: Some(spheres),
+        }
+    }
+
+    /// The vectorised checker, when this checker uses one.
+    pub fn spheres(&self) -> Option<&SphereCollision> {
+        self.spheres.as_ref()
     }
 
     /// The wrapped collision model.
@@ -63,7 +90,31 @@ impl ArmChecker {
 impl ValidityChecker for ArmChecker {
     #[inline]
     fn is_valid(&self, q: &[f64]) -> bool {
-        self.within_limits(q) && self.collision.is_free(q)
+        self.within_limits(q)
+            && match &self.spheres {
+                Some(s) => s.is_free(q),
+                None => self.collision.is_free(q),
+            }
+    }
+
+    /// The joint limits lane by lane, then the vectorised checker on all lanes at once; the
+    /// scalar checker state by state without one.
+    #[inline]
+    fn all_valid(&self, batch: &StateBatch) -> bool {
+        let Some(spheres) = &self.spheres else {
+            return splice_rrt::batch::each_valid(self, batch);
+        };
+        let limits = self.collision.robot().chain.limits();
+        if batch.dim() != limits.len() {
+            return batch.is_empty();
+        }
+        let n = batch.len();
+        let within = batch
+            .lanes()
+            .iter()
+            .zip(limits)
+            .all(|(row, l)| row[..n].iter().all(|&x| l.contains(x)));
+        within && spheres.all_free(batch.lanes(), n)
     }
 
     fn contact(&self, q: &[f64]) -> Option<splice_rrt::Contact> {

@@ -10,6 +10,7 @@
 
 pub mod body;
 pub mod checker;
+pub mod motion;
 pub mod problem;
 pub mod spec;
 pub mod subspace;
@@ -17,7 +18,11 @@ pub mod upright;
 
 pub use body::{BodySource, body_source, robot_body};
 pub use checker::ArmChecker;
-pub use problem::{RobotProblem, problem_obstacles, robot_problem, robot_problem_in_dir};
+pub use motion::RobotMotion;
+pub use problem::{
+    Checking, RobotProblem, problem_obstacles, robot_problem, robot_problem_checked,
+    robot_problem_in_dir,
+};
 pub use spec::{FkReference, RobotSpec};
 pub use subspace::{AffineSubspace, SubspaceChecker};
 pub use upright::{TiltFunction, Upright, upright_constraint};

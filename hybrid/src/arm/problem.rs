@@ -4,22 +4,40 @@
 //! For the shared Panda files that is VAMP's 59-sphere Panda with VAMP's limits, so "solved"
 //! means valid under the file's own rule. The state space is the file's bounds intersected with
 //! those joint limits. The obstacles are the file's spheres and its `scene`
-//! ([`problem_obstacles`]).
+//! ([`problem_obstacles`]). A body of spheres is checked by the vectorised
+//! [`SphereCollision`] with the rake ([`Checking::Auto`]), any other by the scalar checker.
 
 use std::path::Path;
 
 use nalgebra::Isometry3;
 use splice_kinematics::collision::{ArmCollision, Obstacle};
+use splice_kinematics::spheres::{SphereCollision, is_sphere_body};
 use splice_kinematics::{KinError, Kinematics, Primitive, Scene};
-use splice_rrt::{DiscreteMotionValidator, Problem, ProblemFile, RealVectorSpace, StateSpace};
+use splice_rrt::{
+    DiscreteMotionValidator, Problem, ProblemFile, RakeMotionValidator, RealVectorSpace,
+    StateSpace, Unconstrained,
+};
 
 use super::body::robot_body;
 use super::checker::ArmChecker;
+use super::motion::RobotMotion;
 use super::spec::RobotSpec;
 use crate::error::{HybridError, Result};
 
 /// A robot problem ready for any `rrt` planner.
-pub type RobotProblem = Problem<RealVectorSpace, ArmChecker>;
+pub type RobotProblem = Problem<RealVectorSpace, ArmChecker, Unconstrained, RobotMotion>;
+
+/// Which checker a robot problem is built with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Checking {
+    /// The vectorised sphere checker and the rake when every shape of the body is a sphere,
+    /// else the scalar checker state by state.
+    #[default]
+    Auto,
+    /// The scalar checker state by state (the baseline the vectorised one is measured
+    /// against).
+    Scalar,
+}
 
 /// The obstacles of a robot problem file: its `obstacles` spheres (named `sphere0`, `sphere1`,
 /// …), then the obstacles of its `scene` (boxes, cylinders, spheres and capsules with their
@@ -77,6 +95,19 @@ pub fn robot_problem(file: &ProblemFile) -> Result<RobotProblem> {
 /// [`HybridError::EndpointInCollision`] naming the parts that touch at the start or goal;
 /// [`HybridError::Plan`] for bounds that do not overlap the joint limits.
 pub fn robot_problem_in_dir(file: &ProblemFile, dir: Option<&Path>) -> Result<RobotProblem> {
+    robot_problem_checked(file, dir, Checking::Auto)
+}
+
+/// [`robot_problem_in_dir`] with the checker chosen by `checking`. Both checkers accept the
+/// same states and edges; only the speed differs.
+///
+/// # Errors
+/// As [`robot_problem_in_dir`].
+pub fn robot_problem_checked(
+    file: &ProblemFile,
+    dir: Option<&Path>,
+    checking: Checking,
+) -> Result<RobotProblem> {
     let spec = RobotSpec::from_problem(file)?;
     let robot = robot_body(&spec, dir)?;
     let dof = robot.chain.dof();
@@ -93,7 +124,12 @@ pub fn robot_problem_in_dir(file: &ProblemFile, dir: Option<&Path>) -> Result<Ro
         }
     }
     let obstacles = problem_obstacles(file)?;
-    let checker = ArmChecker::new(ArmCollision::new(&robot, &obstacles, &[])?);
+    let vectorised = checking == Checking::Auto && is_sphere_body(&robot);
+    let checker = if vectorised {
+        ArmChecker::vectorised(SphereCollision::new(&robot, &obstacles)?)
+    } else {
+        ArmChecker::new(ArmCollision::new(&robot, &obstacles, &[])?)
+    };
     for (endpoint, q) in [("start", &file.start), ("goal", &file.goal)] {
         match robot.chain.check_limits(q) {
             Err(KinError::OutOfLimits {
@@ -140,8 +176,13 @@ pub fn robot_problem_in_dir(file: &ProblemFile, dir: Option<&Path>) -> Result<Ro
         .collect();
     let space = RealVectorSpace::new(lower, upper)?;
     // The file's motion rule: max step = resolution × the extent of *its* bounds.
-    let motion =
+    let discrete =
         DiscreteMotionValidator::with_max_step(file.resolution * file.space()?.maximum_extent())?;
+    let motion = if vectorised {
+        RobotMotion::Rake(RakeMotionValidator::new(discrete))
+    } else {
+        RobotMotion::Discrete(discrete)
+    };
     Ok(
         Problem::new(space, checker, file.start.clone(), file.goal.clone())?
             .with_motion_validator(motion),

@@ -5,8 +5,8 @@
 
 use std::path::PathBuf;
 
-use splice_hybrid::arm::{ArmChecker, robot_problem_in_dir};
-use splice_rrt::{ProblemFile, ValidityChecker};
+use splice_hybrid::arm::{ArmChecker, Checking, robot_problem_checked, robot_problem_in_dir};
+use splice_rrt::{BATCH_LANES, ProblemFile, StateBatch, ValidityChecker};
 
 /// The directory of the 70 files.
 pub(crate) fn mbm_dir() -> PathBuf {
@@ -84,21 +84,60 @@ fn seventy_problems_in_seven_families_read_their_scene() {
 }
 
 #[test]
-fn the_scalar_checker_agrees_with_every_label_of_the_70_files() {
-    let (mut bad, mut valid, mut total) = (Vec::new(), 0, 0);
+fn both_checkers_agree_with_every_label_of_the_70_files() {
+    for checking in [Checking::Scalar, Checking::Auto] {
+        let (mut bad, mut valid, mut total) = (Vec::new(), 0, 0);
+        for f in &mbm_files() {
+            let p = robot_problem_checked(f, Some(&mbm_dir()), checking).unwrap();
+            assert_eq!(
+                p.checker().spheres().is_some(),
+                checking == Checking::Auto,
+                "{}: the 59-sphere body is checked vectorised unless asked otherwise",
+                f.name
+            );
+            bad.extend(disagreements(f, p.checker()));
+            let s = f.validity_samples.as_ref().unwrap();
+            valid += s.valid.iter().filter(|&&v| v).count();
+            total += s.valid.len();
+        }
+        assert!(
+            bad.is_empty(),
+            "{checking:?}: {} disagreements: {bad:#?}",
+            bad.len()
+        );
+        // Both labels are common, so agreement is informative.
+        assert_eq!(total, 70 * 120);
+        assert!(
+            valid > total / 5 && valid < 4 * total / 5,
+            "{valid} of {total} valid"
+        );
+    }
+}
+
+#[test]
+fn batches_of_labelled_samples_are_valid_iff_all_their_labels_are() {
+    let (mut mixed, mut all_valid) = (0, 0);
     for f in &mbm_files() {
         let p = robot_problem_in_dir(f, Some(&mbm_dir())).unwrap();
-        bad.extend(disagreements(f, p.checker()));
         let s = f.validity_samples.as_ref().unwrap();
-        valid += s.valid.iter().filter(|&&v| v).count();
-        total += s.valid.len();
+        for (k, chunk) in s.configs.chunks(BATCH_LANES).enumerate() {
+            let labels = &s.valid[k * BATCH_LANES..k * BATCH_LANES + chunk.len()];
+            // Every prefix: the batch is valid iff every label in it is.
+            for n in 1..=chunk.len() {
+                let mut batch = StateBatch::new(7).unwrap();
+                for q in &chunk[..n] {
+                    assert!(batch.push(q));
+                }
+                let want = labels[..n].iter().all(|&v| v);
+                assert_eq!(p.checker().all_valid(&batch), want, "{} chunk {k}", f.name);
+                all_valid += usize::from(want);
+                mixed += usize::from(!want && labels[..n].iter().any(|&v| v));
+            }
+        }
     }
-    assert!(bad.is_empty(), "{} disagreements: {bad:#?}", bad.len());
-    // Both labels are common, so agreement is informative.
-    assert_eq!(total, 70 * 120);
     assert!(
-        valid > total / 5 && valid < 4 * total / 5,
-        "{valid} of {total} valid"
+        mixed > 100 && all_valid > 100,
+        "{mixed} mixed, {all_valid} valid batches"
     );
 }
 

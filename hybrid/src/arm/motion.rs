@@ -1,0 +1,50 @@
+//! The motion rule of robot problems: the file's discrete rule, checked state by state in
+//! OMPL's order or in VAMP's rake order (the same states, so the same answers).
+
+use splice_rrt::{
+    CheckStats, DiscreteMotionValidator, MotionValidator, RakeMotionValidator, StateSpace,
+    ValidityChecker,
+};
+
+/// How a robot problem checks its edges; both accept exactly the edges of the file's rule.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum RobotMotion {
+    /// State by state, end first, then coarse to fine (for scalar checkers).
+    Discrete(DiscreteMotionValidator),
+    /// In batches of 8 evenly spread states (for the vectorised sphere checker).
+    Rake(RakeMotionValidator),
+}
+
+impl<S: StateSpace> MotionValidator<S> for RobotMotion {
+    #[inline]
+    fn check_motion<V: ValidityChecker + ?Sized>(
+        &self,
+        space: &S,
+        checker: &V,
+        a: &[f64],
+        b: &[f64],
+        scratch: &mut [f64],
+        stats: &mut CheckStats,
+    ) -> bool {
+        match self {
+            Self::Discrete(m) => m.check_motion(space, checker, a, b, scratch, stats),
+            Self::Rake(m) => m.check_motion(space, checker, a, b, scratch, stats),
+        }
+    }
+
+    #[inline]
+    fn check_motion_to_valid<V: ValidityChecker + ?Sized>(
+        &self,
+        space: &S,
+        checker: &V,
+        a: &[f64],
+        b: &[f64],
+        scratch: &mut [f64],
+        stats: &mut CheckStats,
+    ) -> bool {
+        match self {
+            Self::Discrete(m) => m.check_motion_to_valid(space, checker, a, b, scratch, stats),
+            Self::Rake(m) => m.check_motion_to_valid(space, checker, a, b, scratch, stats),
+        }
+    }
+}

@@ -1,0 +1,91 @@
+//! Lanes: one `f32` per configuration of a batch, in fixed-size arrays that LLVM vectorises at
+//! the default x86-64 target (SSE2: 4 lanes per instruction; AVX2 8, with
+//! `-C target-cpu=native`). Every helper is a plain loop over [`LANES`] with no branches, so
+//! each compiles to a few packed instructions.
+
+#![allow(
+    clippy::excessive_precision,
+    reason = "coefficients as published by Cephes; they round to the intended f32"
+)]
+
+/// Configurations checked at once.
+pub const LANES: usize = 8;
+
+/// One value per configuration.
+pub(crate) type Lane = [f32; LANES];
+
+/// A lane with every entry `x`.
+#[inline(always)]
+pub(crate) fn splat(x: f32) -> Lane {
+    [x; LANES]
+}
+
+/// Bit `l` set where `f(a[l])` holds.
+#[inline(always)]
+pub(crate) fn mask(a: &Lane, f: impl Fn(f32) -> bool) -> u32 {
+    let mut m = 0u32;
+    for (l, &x) in a.iter().enumerate() {
+        m |= u32::from(f(x)) << l;
+    }
+    m
+}
+
+const FRAC_2_PI: f32 = std::f32::consts::FRAC_2_PI;
+/// 1.5 · 2²³: adding and subtracting it rounds an `f32` of magnitude below 2²² to an integer
+/// (`f32::round` is a libm call at the baseline target and would stop vectorisation).
+const ROUND_MAGIC: f32 = 12_582_912.0;
+/// π/2 in two parts (Cody–Waite): the first exact in `f32`, the second the remainder.
+const PIO2_HI: f32 = 1.570_796_370_506_286_6;
+const PIO2_LO: f32 = -4.371_139_000_186_243e-8;
+// Cephes `sinf` / `cosf` minimax polynomials on [−π/4, π/4].
+const S1: f32 = -1.951_529_589_1e-4;
+const S2: f32 = 8.332_160_873_6e-3;
+const S3: f32 = -1.666_665_461_1e-1;
+const C1: f32 = 2.443_315_711_809_948e-5;
+const C2: f32 = -1.388_731_625_493_765e-3;
+const C3: f32 = 4.166_664_568_298_827e-2;
+
+/// `(sin x, cos x)` lane by lane, for joint angles (|x| up to about 1e5; within a few `f32`
+/// ulp). Branch-free: quadrant selection by masks.
+#[inline(always)]
+pub(crate) fn sin_cos(x: &Lane) -> (Lane, Lane) {
+    let mut s = [0.0; LANES];
+    let mut c = [0.0; LANES];
+    for l in 0..LANES {
+        let k = (x[l] * FRAC_2_PI + ROUND_MAGIC) - ROUND_MAGIC;
+        let r = (x[l] - k * PIO2_HI) - k * PIO2_LO;
+        let z = r * r;
+        let ps = ((S1 * z + S2) * z + S3) * z * r + r;
+        let pc = ((C1 * z + C2) * z + C3) * z * z - 0.5 * z + 1.0;
+        let q = k as i32;
+        let swap = q & 1 != 0;
+        let (a, b) = if swap { (pc, ps) } else { (ps, pc) };
+        let sin_neg = q & 2 != 0;
+        let cos_neg = (q + 1) & 2 != 0;
+        s[l] = if sin_neg { -a } else { a };
+        c[l] = if cos_neg { -b } else { b };
+    }
+    (s, c)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sin_cos_is_within_a_few_ulp_of_libm() {
+        let mut worst = 0.0f64;
+        for i in 0..20_000 {
+            let base = -7.0 + 14.0 * i as f32 / 20_000.0;
+            let x: Lane = std::array::from_fn(|l| base + l as f32 * 1e-4);
+            let (s, c) = sin_cos(&x);
+            for l in 0..LANES {
+                let (s0, c0) = f64::from(x[l]).sin_cos();
+                worst = worst
+                    .max((f64::from(s[l]) - s0).abs())
+                    .max((f64::from(c[l]) - c0).abs());
+            }
+        }
+        assert!(worst < 3e-7, "worst deviation {worst}");
+    }
+}

@@ -1,0 +1,505 @@
+//! Vectorised collision checking of a sphere body: [`SphereCollision`] checks [`LANES`]
+//! configurations at once, for any robot whose collision shapes are all spheres (the
+//! MotionBenchMaker / VAMP Panda, a spherized URDF of one's own), with no per-robot code.
+//!
+//! Why: a robot edge is checked state by state, and the scalar checker ([`ArmCollision`]) does
+//! the forward kinematics and every sphere test of one state at a time in `f64`. VAMP showed
+//! that checking 8 states in SIMD lanes, in `f32`, is where a planner's speed comes from. Here
+//! the same layout is built at run time from the robot's chain:
+//!
+//! - **Structure of arrays.** Every quantity is an array of [`LANES`] `f32`, one entry per
+//!   configuration ([`lanes`]); the FK ([`frame`]) and the distance tests ([`obstacle`]) are
+//!   branch-free loops over the lanes that LLVM vectorises at the default target.
+//! - **Link by link, early exit.** The chain is walked once; after each joint, the spheres of
+//!   that body are placed and tested against every obstacle before the next joint is computed,
+//!   so a collision near the base costs one joint of FK. Each body's spheres come in runs of at
+//!   most six ([`crate::collision`]'s groups) with an enclosing sphere, tested first: a run far
+//!   from an obstacle costs one test for all its spheres. Self-collision pairs (the robot's
+//!   rule, [`crate::collision`]) are tested last, also run against run first.
+//! - **Exact answers.** `f32` is not trusted within [`SPHERE_F32_MARGIN`] of contact: a pair
+//!   that close is "uncertain", and a lane with an uncertain pair and no certain collision is
+//!   decided by the scalar `f64` checker of the same robot and obstacles. So every answer is the
+//!   scalar checker's (tested against it and against the MotionBenchMaker labels), and a
+//!   configuration with NaN is never free.
+//!
+//! [`SPHERE_F32_MARGIN`]: crate::defaults::SPHERE_F32_MARGIN
+
+#![allow(
+    clippy::needless_range_loop,
+    reason = "lane loops index several arrays by lane: the form LLVM vectorises"
+)]
+
+mod frame;
+pub mod lanes;
+mod obstacle;
+
+use nalgebra::Vector3;
+
+pub use lanes::LANES;
+
+use crate::collision::{ArmCollision, GROUP_SIZE, Obstacle, checks_body_pair};
+use crate::defaults::{MAX_DOF, MAX_SHAPES, SPHERE_F32_MARGIN};
+use crate::error::{KinError, Result};
+use crate::kinematics::Kinematics;
+use crate::robot::Robot;
+use crate::shape::Primitive;
+use frame::{ConstFrame, LaneFrame};
+use lanes::{Lane, mask, sin_cos, splat};
+use obstacle::LaneObstacle;
+
+/// A run of at most [`GROUP_SIZE`] spheres of one body, with an enclosing sphere.
+#[derive(Debug, Clone, Copy)]
+struct Group {
+    body: usize,
+    /// Centre in the body's internal frame.
+    centre: [f32; 3],
+    radius: f32,
+    /// Its spheres: `start..end` of [`SphereCollision::centres`].
+    start: usize,
+    end: usize,
+}
+
+/// The self-collision sphere pairs between two groups.
+#[derive(Debug, Clone)]
+struct SelfGroup {
+    a: usize,
+    b: usize,
+    pairs: Vec<(u16, u16)>,
+}
+
+/// One actuated joint: the constant frame before it and its motion about/along local z.
+#[derive(Debug, Clone, Copy)]
+struct LaneJoint {
+    pre: ConstFrame,
+    revolute: bool,
+}
+
+/// Whether every collision shape of `robot` is a sphere (and it has at least one), i.e.
+/// whether [`SphereCollision`] can check it.
+pub fn is_sphere_body(robot: &Robot) -> bool {
+    !robot.shapes.is_empty()
+        && robot
+            .shapes
+            .iter()
+            .all(|s| matches!(s.shape, Primitive::Sphere { .. }))
+}
+
+/// The vectorised checker of one sphere robot among obstacles (see the module docs).
+///
+/// Queries take `&self` and allocate nothing (per-query data lives on the stack), so one
+/// instance serves planners on several threads.
+///
+/// # Examples
+/// ```
+/// use nalgebra::Isometry3;
+/// use splice_kinematics::collision::Obstacle;
+/// use splice_kinematics::spheres::{LANES, SphereCollision};
+/// use splice_kinematics::{Primitive, Robot};
+/// let wall = Obstacle::new("wall", Primitive::Box { half_extents: [0.05, 1.0, 1.0] },
+///                          Isometry3::translation(0.6, 0.0, 0.5));
+/// let panda = Robot::panda_spherized();
+/// let cc = SphereCollision::new(&panda, &[wall]).unwrap();
+/// let ready = [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785];
+/// let reach = [0.0, 0.8, 0.0, -0.5, 0.0, 1.3, 0.785];
+/// assert!(cc.is_free(&ready) && !cc.is_free(&reach));
+/// // Eight at once, joint by joint: lane l of `q[j]` is joint j of configuration l.
+/// let q: Vec<[f64; LANES]> = (0..7).map(|j| [ready[j], ready[j], reach[j], ready[j], ready[j], ready[j], ready[j], ready[j]]).collect();
+/// assert_eq!(cc.free_mask(&q, LANES), 0b1111_1011);
+/// assert!(!cc.all_free(&q, LANES) && cc.all_free(&q, 2));
+/// ```
+#[derive(Debug, Clone)]
+pub struct SphereCollision {
+    joints: Vec<LaneJoint>,
+    tool: ConstFrame,
+    /// Sphere centres in their body's internal frame, grouped (see [`Group`]).
+    centres: Vec<[f32; 3]>,
+    radii: Vec<f32>,
+    /// For each grouped sphere, its index in [`Robot::shapes`].
+    original: Vec<usize>,
+    /// Sorted by body.
+    groups: Vec<Group>,
+    self_groups: Vec<SelfGroup>,
+    obstacles: Vec<LaneObstacle>,
+    margin: f32,
+    scalar: ArmCollision,
+}
+
+impl SphereCollision {
+    /// The checker of a sphere robot among obstacles.
+    ///
+    /// # Errors
+    /// [`KinError::InvalidModel`] for a robot shape that is not a sphere (`what = "shape"`, its
+    /// index: use [`ArmCollision`] for other bodies), a robot without shapes, or an obstacle
+    /// the scalar checker refuses (as [`ArmCollision::new`]).
+    pub fn new(robot: &Robot, obstacles: &[Obstacle]) -> Result<Self> {
+        if robot.shapes.is_empty() {
+            return Err(KinError::InvalidModel {
+                what: "shape list",
+                index: 0,
+                reason: "the vectorised checker needs at least one collision sphere",
+            });
+        }
+        let scalar = ArmCollision::new(robot, obstacles, &[])?;
+        let dof = robot.chain.dof();
+        // Sphere centres in internal body frames (f64 until the groups are built).
+        let mut local = Vec::with_capacity(robot.shapes.len());
+        for (i, s) in robot.shapes.iter().enumerate() {
+            let Primitive::Sphere { radius } = s.shape else {
+                return Err(KinError::InvalidModel {
+                    what: "shape",
+                    index: i,
+                    reason: "not a sphere: the vectorised checker needs a body of spheres",
+                });
+            };
+            let c = robot
+                .chain
+                .body_offset(s.body)
+                .apply(&s.pose.translation.vector);
+            local.push((s.body, c, radius));
+        }
+        // Runs of at most GROUP_SIZE spheres per body, in order of appearance, then by body.
+        let mut runs: Vec<(usize, Vec<usize>)> = Vec::new();
+        for (i, &(body, _, _)) in local.iter().enumerate() {
+            match runs
+                .iter_mut()
+                .rev()
+                .find(|(b, r)| *b == body && r.len() < GROUP_SIZE)
+            {
+                Some((_, r)) => r.push(i),
+                None => runs.push((body, vec![i])),
+            }
+        }
+        runs.sort_by_key(|(b, _)| *b);
+        let (mut centres, mut radii, mut original, mut groups) =
+            (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        for (body, run) in &runs {
+            let mean: Vector3<f64> =
+                run.iter().map(|&i| local[i].1).sum::<Vector3<f64>>() / run.len() as f64;
+            let radius = run
+                .iter()
+                .map(|&i| (local[i].1 - mean).norm() + local[i].2)
+                .fold(0.0, f64::max);
+            let start = centres.len();
+            for &i in run {
+                let c = local[i].1;
+                centres.push([c.x as f32, c.y as f32, c.z as f32]);
+                radii.push(local[i].2 as f32);
+                original.push(i);
+            }
+            groups.push(Group {
+                body: *body,
+                centre: [mean.x as f32, mean.y as f32, mean.z as f32],
+                radius: radius as f32,
+                start,
+                end: centres.len(),
+            });
+        }
+        let mut self_groups: Vec<SelfGroup> = Vec::new();
+        for (ga, a) in groups.iter().enumerate() {
+            for (gb, b) in groups.iter().enumerate().skip(ga + 1) {
+                if !checks_body_pair(robot, a.body, b.body) {
+                    continue;
+                }
+                let mut pairs = Vec::new();
+                for i in a.start..a.end {
+                    for j in b.start..b.end {
+                        // Both below MAX_SHAPES (checked by ArmCollision::new above).
+                        pairs.push((i as u16, j as u16));
+                    }
+                }
+                self_groups.push(SelfGroup {
+                    a: ga,
+                    b: gb,
+                    pairs,
+                });
+            }
+        }
+        let obstacles = obstacles
+            .iter()
+            .enumerate()
+            .map(|(i, o)| LaneObstacle::new(o, i))
+            .collect::<Result<Vec<_>>>()?;
+        let joints = robot
+            .chain
+            .joints
+            .iter()
+            .map(|j| LaneJoint {
+                pre: ConstFrame::from_frame(&j.pre),
+                revolute: j.motion == crate::chain::Motion::Revolute,
+            })
+            .collect();
+        debug_assert_eq!(dof, robot.chain.joints.len());
+        Ok(Self {
+            joints,
+            tool: ConstFrame::from_frame(&robot.chain.tool),
+            centres,
+            radii,
+            original,
+            groups,
+            self_groups,
+            obstacles,
+            margin: SPHERE_F32_MARGIN as f32,
+            scalar,
+        })
+    }
+
+    /// The scalar `f64` checker of the same robot and obstacles (it decides the uncertain
+    /// pairs, and explains contacts).
+    pub fn scalar(&self) -> &ArmCollision {
+        &self.scalar
+    }
+
+    /// Degrees of freedom.
+    pub fn dof(&self) -> usize {
+        self.joints.len()
+    }
+
+    /// Number of self-collision sphere pairs (the robot's rule).
+    pub fn self_pair_count(&self) -> usize {
+        self.self_groups.iter().map(|g| g.pairs.len()).sum()
+    }
+
+    /// Bit `l` set for each of the first `active` configurations that is collision-free
+    /// (limits are not checked here). `q[j][l]` is joint `j` of configuration `l`; `q` must
+    /// have one entry per joint (else nothing is free). A configuration with a non-finite
+    /// value is not free. No early exit: every active configuration is decided.
+    pub fn free_mask(&self, q: &[[f64; LANES]], active: usize) -> u32 {
+        let full = active_mask(active);
+        full & !self.colliding(q, active, false)
+    }
+
+    /// Whether all of the first `active` configurations are collision-free (see
+    /// [`free_mask`](Self::free_mask)); returns at the first collision found.
+    pub fn all_free(&self, q: &[[f64; LANES]], active: usize) -> bool {
+        self.colliding(q, active, true) & active_mask(active) == 0
+    }
+
+    /// Whether one configuration is collision-free (it fills one lane; for single states the
+    /// scalar checker may be as fast).
+    pub fn is_free(&self, q: &[f64]) -> bool {
+        if q.len() != self.dof() {
+            return false;
+        }
+        let mut lanes = [[0.0; LANES]; MAX_DOF];
+        for (row, &x) in lanes.iter_mut().zip(q) {
+            *row = [x; LANES];
+        }
+        self.all_free(&lanes[..q.len()], 1)
+    }
+
+    /// World sphere centres and radii `[x, y, z, r]` at `q`, in the order of the robot's
+    /// shapes, as the `f32` lanes compute them. Allocates; for tests and inspection.
+    ///
+    /// # Errors
+    /// [`KinError::DofMismatch`], [`KinError::NonFinite`].
+    pub fn sphere_centres(&self, q: &[f64]) -> Result<Vec<[f64; 4]>> {
+        self.scalar.robot().chain.validate(q)?;
+        let lanes: Vec<[f64; LANES]> = q.iter().map(|&x| [x; LANES]).collect();
+        let mut out = vec![[0.0; 4]; self.centres.len()];
+        self.walk(&lanes, |_, frame, group| {
+            for s in group.start..group.end {
+                let c = frame.apply(&self.centres[s]);
+                out[self.original[s]] = [
+                    f64::from(c[0][0]),
+                    f64::from(c[1][0]),
+                    f64::from(c[2][0]),
+                    f64::from(self.radii[s]),
+                ];
+            }
+            false
+        });
+        Ok(out)
+    }
+
+    /// Walks the chain over the lanes of `q` (already finite and of the right length), calling
+    /// `visit(index, frame, group)` for each group once its body's frame is known; stops when
+    /// `visit` returns `true`.
+    #[inline(always)]
+    fn walk(&self, q: &[[f64; LANES]], mut visit: impl FnMut(usize, &LaneFrame, &Group) -> bool) {
+        let mut next = 0;
+        let mut visit_body = |body: usize, frame: &LaneFrame, next: &mut usize| -> bool {
+            while let Some(g) = self.groups.get(*next).filter(|g| g.body <= body) {
+                *next += 1;
+                if g.body == body && visit(*next - 1, frame, g) {
+                    return true;
+                }
+            }
+            false
+        };
+        let mut frame = LaneFrame::IDENTITY;
+        if visit_body(0, &frame, &mut next) {
+            return;
+        }
+        for (i, (j, qi)) in self.joints.iter().zip(q).enumerate() {
+            if next >= self.groups.len() {
+                return;
+            }
+            frame = frame.mul_const(&j.pre);
+            let x: Lane = qi.map(|v| v as f32);
+            if j.revolute {
+                let (s, c) = sin_cos(&x);
+                frame.rot_z(&c, &s);
+            } else {
+                frame.trans_z(&x);
+            }
+            if visit_body(i + 1, &frame, &mut next) {
+                return;
+            }
+        }
+        if next < self.groups.len() {
+            let tool = frame.mul_const(&self.tool);
+            visit_body(self.joints.len() + 1, &tool, &mut next);
+        }
+    }
+
+    /// The colliding lanes among the first `active` (inactive lanes repeat lane 0). With
+    /// `early`, returns as soon as one is found (then the mask may miss others).
+    fn colliding(&self, q: &[[f64; LANES]], active: usize, early: bool) -> u32 {
+        let active = active.min(LANES);
+        let full = active_mask(active);
+        if active == 0 {
+            return 0;
+        }
+        if q.len() != self.dof() {
+            return full;
+        }
+        // Non-finite lanes collide; the lanes computed are all finite (inactive and
+        // non-finite ones replaced by a finite active lane, or zeros).
+        let mut bad = 0u32;
+        for row in q {
+            for (l, x) in row.iter().enumerate().take(active) {
+                bad |= u32::from(!x.is_finite()) << l;
+            }
+        }
+        if early && bad != 0 {
+            return bad;
+        }
+        let donor = (0..active).find(|l| bad & (1 << l) == 0);
+        let mut lanes = [[0.0f64; LANES]; MAX_DOF];
+        for (row, src) in lanes.iter_mut().zip(q) {
+            for l in 0..LANES {
+                let take = if l < active && bad & (1 << l) == 0 {
+                    Some(l)
+                } else {
+                    donor
+                };
+                row[l] = take.map_or(0.0, |t| src[t]);
+            }
+        }
+        let q = &lanes[..self.dof()];
+        let m = self.margin;
+        let mut collide = bad;
+        let mut uncertain = 0u32;
+        let mut centres = [[splat(0.0); 3]; MAX_SHAPES];
+        let mut group_centres = [[splat(0.0); 3]; MAX_SHAPES];
+        // Lanes with a pair at squared distance d2 below hi² may collide; below lo² they do.
+        let mut test = |d2: &Lane, reach: f32, live: u32, collide: &mut u32| {
+            let hi = (reach + m) * (reach + m);
+            let lo = (reach - m).max(0.0) * (reach - m).max(0.0);
+            let certain = mask(d2, |x| x < lo) & live;
+            let maybe = mask(d2, |x| x < hi) & live;
+            *collide |= certain;
+            uncertain |= maybe & !certain;
+        };
+        let mut stop = false;
+        self.walk(q, |gi, frame, g| {
+            group_centres[gi] = frame.apply(&g.centre);
+            for s in g.start..g.end {
+                centres[s] = frame.apply(&self.centres[s]);
+            }
+            for o in &self.obstacles {
+                let live = full & !collide;
+                let d2 = o.distance_squared(&group_centres[gi]);
+                let reach = g.radius + o.inflate + m;
+                if mask(&d2, |x| x < reach * reach) & live == 0 {
+                    continue;
+                }
+                for s in g.start..g.end {
+                    let d2 = o.distance_squared(&centres[s]);
+                    test(
+                        &d2,
+                        self.radii[s] + o.inflate,
+                        full & !collide,
+                        &mut collide,
+                    );
+                }
+                if early && collide & full != 0 {
+                    stop = true;
+                    return true;
+                }
+            }
+            false
+        });
+        if stop {
+            return collide & full;
+        }
+        for sg in &self.self_groups {
+            let live = full & !collide;
+            if live == 0 {
+                break;
+            }
+            let (ga, gb) = (&self.groups[sg.a], &self.groups[sg.b]);
+            let reach = ga.radius + gb.radius + m;
+            let d2 = distance_squared(&group_centres[sg.a], &group_centres[sg.b]);
+            if mask(&d2, |x| x < reach * reach) & live == 0 {
+                continue;
+            }
+            for &(i, j) in &sg.pairs {
+                let (i, j) = (usize::from(i), usize::from(j));
+                let d2 = distance_squared(&centres[i], &centres[j]);
+                test(
+                    &d2,
+                    self.radii[i] + self.radii[j],
+                    full & !collide,
+                    &mut collide,
+                );
+            }
+            if early && collide & full != 0 {
+                return collide & full;
+            }
+        }
+        // The f64 checker decides the lanes whose only contacts are uncertain.
+        let mut undecided = uncertain & full & !collide;
+        let mut state = [0.0; MAX_DOF];
+        while undecided != 0 {
+            let l = undecided.trailing_zeros() as usize;
+            undecided &= undecided - 1;
+            for (s, row) in state.iter_mut().zip(q) {
+                *s = row[l];
+            }
+            if !self.scalar.is_free(&state[..self.dof()]) {
+                collide |= 1 << l;
+                if early {
+                    break;
+                }
+            }
+        }
+        collide & full
+    }
+}
+
+/// The first `active` lanes.
+#[inline]
+fn active_mask(active: usize) -> u32 {
+    if active >= LANES {
+        (1u32 << LANES) - 1
+    } else {
+        (1u32 << active) - 1
+    }
+}
+
+/// `|a − b|²` per lane.
+#[inline(always)]
+fn distance_squared(a: &[Lane; 3], b: &[Lane; 3]) -> Lane {
+    let mut out = splat(0.0);
+    for k in 0..3 {
+        for l in 0..LANES {
+            let d = a[k][l] - b[k][l];
+            out[l] += d * d;
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,160 @@
+//! Obstacles as the vectorised checker tests them: the squared distance from a batch of points
+//! (one per lane) to a box, cylinder, sphere or capsule with any pose.
+//!
+//! Every test has the form "a robot sphere of radius `r` centred at `c` hits the obstacle iff
+//! `d²(c) < (r + inflate)²`", with `d` the distance from `c` to the obstacle's solid (box,
+//! cylinder), to its centre (sphere, `inflate` = its radius) or to its axis segment (capsule,
+//! `inflate` = its radius). Touching (`d = r + inflate`) is free, as in VAMP and the
+//! MotionBenchMaker rule. Each is exact: the closest point of a box or a cylinder to `c` is `c`
+//! clamped to it in the obstacle's frame.
+
+use super::lanes::{LANES, Lane, splat};
+use crate::collision::Obstacle;
+use crate::error::{KinError, Result};
+use crate::shape::Primitive;
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Kind {
+    Sphere,
+    Box { half: [f32; 3] },
+    Cylinder { radius: f32, half_length: f32 },
+    Capsule { half_length: f32 },
+}
+
+/// One obstacle in `f32`, with the rotation stored transposed (world → obstacle frame).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct LaneObstacle {
+    kind: Kind,
+    /// Rows of Rᵀ: `local = rt (c − t)`.
+    rt: [[f32; 3]; 3],
+    t: [f32; 3],
+    /// Added to the robot sphere's radius (see the module docs).
+    pub(crate) inflate: f32,
+}
+
+impl LaneObstacle {
+    /// The obstacle (index `index`, for messages).
+    ///
+    /// # Errors
+    /// [`KinError::InvalidModel`] for sizes or a pose that are not finite.
+    pub(crate) fn new(o: &Obstacle, index: usize) -> Result<Self> {
+        o.shape
+            .validate(index)
+            .map_err(|_| KinError::InvalidModel {
+                what: "obstacle",
+                index,
+                reason: "sizes must be finite, radii positive, lengths non-negative",
+            })?;
+        let r = o.pose.rotation.to_rotation_matrix().into_inner();
+        let t = o.pose.translation.vector;
+        if !(r.iter().all(|x| x.is_finite()) && t.iter().all(|x| x.is_finite())) {
+            return Err(KinError::InvalidModel {
+                what: "obstacle",
+                index,
+                reason: "pose is not finite",
+            });
+        }
+        // Row i of Rᵀ is column i of R.
+        let rt = std::array::from_fn(|i| std::array::from_fn(|k| r[(k, i)] as f32));
+        let (kind, inflate) = match o.shape {
+            Primitive::Sphere { radius } => (Kind::Sphere, radius as f32),
+            Primitive::Box { half_extents } => (
+                Kind::Box {
+                    half: half_extents.map(|h| h as f32),
+                },
+                0.0,
+            ),
+            Primitive::Cylinder {
+                radius,
+                half_length,
+            } => (
+                Kind::Cylinder {
+                    radius: radius as f32,
+                    half_length: half_length as f32,
+                },
+                0.0,
+            ),
+            Primitive::Capsule {
+                radius,
+                half_length,
+            } => (
+                Kind::Capsule {
+                    half_length: half_length as f32,
+                },
+                radius as f32,
+            ),
+        };
+        Ok(Self {
+            kind,
+            rt,
+            t: [t.x as f32, t.y as f32, t.z as f32],
+            inflate,
+        })
+    }
+
+    /// The points in the obstacle's frame.
+    #[inline(always)]
+    fn local(&self, c: &[Lane; 3]) -> [Lane; 3] {
+        let mut d = [splat(0.0); 3];
+        for (k, dk) in d.iter_mut().enumerate() {
+            for l in 0..LANES {
+                dk[l] = c[k][l] - self.t[k];
+            }
+        }
+        let mut out = [splat(0.0); 3];
+        for (i, o) in out.iter_mut().enumerate() {
+            let row = &self.rt[i];
+            for l in 0..LANES {
+                o[l] = row[0] * d[0][l] + row[1] * d[1][l] + row[2] * d[2][l];
+            }
+        }
+        out
+    }
+
+    /// `d²` of the module docs, per lane.
+    #[inline(always)]
+    pub(crate) fn distance_squared(&self, c: &[Lane; 3]) -> Lane {
+        let mut out = splat(0.0);
+        match self.kind {
+            Kind::Sphere => {
+                for l in 0..LANES {
+                    let (x, y, z) = (
+                        c[0][l] - self.t[0],
+                        c[1][l] - self.t[1],
+                        c[2][l] - self.t[2],
+                    );
+                    out[l] = x * x + y * y + z * z;
+                }
+            }
+            Kind::Box { half } => {
+                let p = self.local(c);
+                for l in 0..LANES {
+                    let dx = (p[0][l].abs() - half[0]).max(0.0);
+                    let dy = (p[1][l].abs() - half[1]).max(0.0);
+                    let dz = (p[2][l].abs() - half[2]).max(0.0);
+                    out[l] = dx * dx + dy * dy + dz * dz;
+                }
+            }
+            Kind::Cylinder {
+                radius,
+                half_length,
+            } => {
+                let p = self.local(c);
+                for l in 0..LANES {
+                    let radial = (p[0][l] * p[0][l] + p[1][l] * p[1][l]).sqrt();
+                    let dr = (radial - radius).max(0.0);
+                    let dz = (p[2][l].abs() - half_length).max(0.0);
+                    out[l] = dr * dr + dz * dz;
+                }
+            }
+            Kind::Capsule { half_length } => {
+                let p = self.local(c);
+                for l in 0..LANES {
+                    let dz = (p[2][l].abs() - half_length).max(0.0);
+                    out[l] = p[0][l] * p[0][l] + p[1][l] * p[1][l] + dz * dz;
+                }
+            }
+        }
+        out
+    }
+}

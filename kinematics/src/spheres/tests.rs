@@ -1,0 +1,188 @@
+//! The vectorised checker against the scalar one: same answers on random configurations among
+//! random boxes, cylinders, spheres and capsules, lane by lane, and the same sphere centres.
+
+use super::*;
+use nalgebra::{Isometry3, Vector3};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+fn clutter(seed: u64, n: usize) -> Vec<Obstacle> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    (0..n)
+        .map(|i| {
+            let pose = Isometry3::new(
+                Vector3::new(
+                    rng.random_range(-0.8..0.8),
+                    rng.random_range(-0.8..0.8),
+                    rng.random_range(-0.2..1.0),
+                ),
+                Vector3::new(
+                    rng.random_range(-3.0..3.0),
+                    rng.random_range(-3.0..3.0),
+                    rng.random_range(-3.0..3.0),
+                ),
+            );
+            let shape = match i % 4 {
+                0 => Primitive::Box {
+                    half_extents: [
+                        rng.random_range(0.01..0.2),
+                        rng.random_range(0.01..0.2),
+                        rng.random_range(0.01..0.2),
+                    ],
+                },
+                1 => Primitive::Sphere {
+                    radius: rng.random_range(0.02..0.15),
+                },
+                2 => Primitive::Cylinder {
+                    radius: rng.random_range(0.02..0.1),
+                    half_length: rng.random_range(0.02..0.2),
+                },
+                _ => Primitive::Capsule {
+                    radius: rng.random_range(0.02..0.1),
+                    half_length: rng.random_range(0.02..0.2),
+                },
+            };
+            Obstacle::new(&format!("o{i}"), shape, pose)
+        })
+        .collect()
+}
+
+fn random_q(robot: &Robot, rng: &mut ChaCha8Rng) -> Vec<f64> {
+    robot
+        .chain
+        .limits()
+        .iter()
+        .map(|l| rng.random_range(l.lo..l.hi))
+        .collect()
+}
+
+fn lanes_of(states: &[Vec<f64>], dof: usize) -> Vec<[f64; LANES]> {
+    (0..dof)
+        .map(|j| std::array::from_fn(|l| states[l.min(states.len() - 1)][j]))
+        .collect()
+}
+
+#[test]
+fn agrees_with_the_scalar_checker_lane_by_lane() {
+    let robot = Robot::panda_spherized();
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    let (mut hits, mut total) = (0, 0);
+    for scene in 0..8 {
+        let obstacles = clutter(scene, 4 + 2 * scene as usize);
+        let scalar = ArmCollision::new(&robot, &obstacles, &[]).unwrap();
+        let fast = SphereCollision::new(&robot, &obstacles).unwrap();
+        for _ in 0..60 {
+            let states: Vec<Vec<f64>> = (0..LANES).map(|_| random_q(&robot, &mut rng)).collect();
+            let want: u32 = states
+                .iter()
+                .enumerate()
+                .map(|(l, q)| u32::from(scalar.is_free(q)) << l)
+                .sum();
+            let q = lanes_of(&states, 7);
+            assert_eq!(fast.free_mask(&q, LANES), want, "scene {scene}");
+            assert_eq!(fast.all_free(&q, LANES), want == 0xff);
+            for active in [1, 3, 5] {
+                let m = (1u32 << active) - 1;
+                assert_eq!(fast.free_mask(&q, active), want & m);
+                assert_eq!(fast.all_free(&q, active), want & m == m);
+            }
+            assert_eq!(fast.is_free(&states[0]), want & 1 == 1);
+            hits += LANES - want.count_ones() as usize;
+            total += LANES;
+        }
+    }
+    // Free and colliding configurations are both common, so agreement is informative.
+    assert!(
+        hits > total / 5 && hits < 4 * total / 5,
+        "{hits} of {total} collide"
+    );
+}
+
+#[test]
+fn self_collision_alone_agrees_with_the_scalar_checker() {
+    let robot = Robot::panda_spherized();
+    let scalar = ArmCollision::new(&robot, &[], &[]).unwrap();
+    let fast = SphereCollision::new(&robot, &[]).unwrap();
+    assert_eq!(fast.self_pair_count(), scalar.self_pair_count());
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let mut colliding = 0;
+    for _ in 0..300 {
+        let states: Vec<Vec<f64>> = (0..LANES).map(|_| random_q(&robot, &mut rng)).collect();
+        let want: u32 = states
+            .iter()
+            .enumerate()
+            .map(|(l, q)| u32::from(scalar.is_free(q)) << l)
+            .sum();
+        assert_eq!(fast.free_mask(&lanes_of(&states, 7), LANES), want);
+        colliding += LANES - want.count_ones() as usize;
+    }
+    assert!(colliding > 20, "{colliding} self-colliding");
+}
+
+#[test]
+fn f32_centres_are_within_a_tenth_of_the_margin_of_the_f64_ones() {
+    let robot = Robot::panda_spherized();
+    let scalar = ArmCollision::new(&robot, &[], &[]).unwrap();
+    let fast = SphereCollision::new(&robot, &[]).unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(2);
+    let mut worst = 0.0f64;
+    for _ in 0..2000 {
+        let q = random_q(&robot, &mut rng);
+        let want = scalar.shape_positions(&q).unwrap();
+        let got = fast.sphere_centres(&q).unwrap();
+        for (w, g) in want.iter().zip(&got) {
+            for k in 0..3 {
+                worst = worst.max((w[k] - g[k]).abs());
+            }
+        }
+    }
+    assert!(
+        worst < SPHERE_F32_MARGIN / 10.0,
+        "worst centre error {worst} m"
+    );
+}
+
+#[test]
+fn nan_and_wrong_lengths_are_never_free_and_other_bodies_are_refused() {
+    let robot = Robot::panda_spherized();
+    let fast = SphereCollision::new(&robot, &[]).unwrap();
+    let ready = [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785];
+    let mut states = vec![ready.to_vec(); LANES];
+    states[2][4] = f64::NAN;
+    assert_eq!(fast.free_mask(&lanes_of(&states, 7), LANES), 0xff & !0b100);
+    assert!(!fast.all_free(&lanes_of(&states, 7), 3));
+    assert!(fast.all_free(&lanes_of(&states, 7), 2));
+    assert!(!fast.is_free(&ready[..6]));
+    assert_eq!(fast.free_mask(&lanes_of(&states, 6), LANES), 0);
+    assert!(matches!(
+        SphereCollision::new(&Robot::panda(), &[]),
+        Err(KinError::InvalidModel { what: "shape", .. })
+    ));
+    assert!(!is_sphere_body(&Robot::katana()));
+    assert!(is_sphere_body(&robot));
+}
+
+#[test]
+fn a_tenth_of_a_millimetre_decides_against_a_box_face() {
+    // The base sphere (body 0) against a small box whose face is `gap` from it.
+    let robot = Robot::panda_spherized();
+    let base = robot.shapes.iter().find(|s| s.body == 0).unwrap();
+    let Primitive::Sphere { radius } = base.shape else {
+        unreachable!()
+    };
+    let c = base.pose.translation.vector;
+    let wall = |gap: f64| {
+        Obstacle::new(
+            "wall",
+            Primitive::Box {
+                half_extents: [0.1, 0.01, 0.01],
+            },
+            Isometry3::translation(c.x - radius - 0.1 - gap, c.y, c.z),
+        )
+    };
+    let ready = [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785];
+    for (gap, free) in [(1e-3, true), (1e-4, true), (-1e-4, false), (-1e-3, false)] {
+        let fast = SphereCollision::new(&robot, &[wall(gap)]).unwrap();
+        assert_eq!(fast.is_free(&ready), free, "gap {gap}");
+    }
+}

@@ -1,0 +1,238 @@
+//! VAMP's "rake": motion checking in batches of evenly spread states.
+//!
+//! [`RakeMotionValidator`] checks exactly the states of the discrete rule
+//! ([`DiscreteMotionValidator`]: `a + (b − a)·i/n`, `i = 1..n`, the end state itself for
+//! `i = n`), computed by the same arithmetic, so it accepts an edge iff the state-by-state rule
+//! does (a property test holds it to that). Only the order differs: the `n` states are split
+//! into [`BATCH_LANES`] runs of `m = ⌈n / 8⌉`, and round `r` checks the `r`-th state of every
+//! run in one [`ValidityChecker::all_valid`] call; the first round holds the end state and
+//! states `m, 2m, …` spread along the whole edge, so a collision anywhere is found within a
+//! few rounds. With a checker that tests 8 states in SIMD lanes, each round costs about one
+//! state; with any other checker, `all_valid` asks state by state and the rake is the discrete
+//! rule in another order.
+
+use crate::batch::{BATCH_LANES, StateBatch};
+use crate::error::Result;
+use crate::motion::{CheckStats, DiscreteMotionValidator, MotionValidator};
+use crate::space::StateSpace;
+use crate::validity::ValidityChecker;
+
+/// The discrete motion rule, checked in rake order (see the module docs).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RakeMotionValidator {
+    discrete: DiscreteMotionValidator,
+}
+
+impl RakeMotionValidator {
+    /// The rake of a discrete rule (same longest valid segment, same states).
+    pub fn new(discrete: DiscreteMotionValidator) -> Self {
+        Self { discrete }
+    }
+
+    /// A rake whose longest valid segment is `max_step`.
+    ///
+    /// # Errors
+    /// As [`DiscreteMotionValidator::with_max_step`].
+    pub fn with_max_step(max_step: f64) -> Result<Self> {
+        Ok(Self::new(DiscreteMotionValidator::with_max_step(max_step)?))
+    }
+
+    /// The discrete rule it checks.
+    pub fn discrete(&self) -> &DiscreteMotionValidator {
+        &self.discrete
+    }
+
+    /// Checks the endpoint not assumed valid (`a` when `to_valid`, else `b`) and the interior
+    /// of `a → b`.
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    fn check<S: StateSpace, V: ValidityChecker + ?Sized>(
+        &self,
+        space: &S,
+        checker: &V,
+        a: &[f64],
+        b: &[f64],
+        to_valid: bool,
+        scratch: &mut [f64],
+        stats: &mut CheckStats,
+    ) -> bool {
+        let Some(mut batch) = StateBatch::new(space.dimension()) else {
+            // More than MAX_BATCH_DIM dimensions: the discrete rule, state by state.
+            return if to_valid {
+                self.discrete
+                    .check_motion_to_valid(space, checker, a, b, scratch, stats)
+            } else {
+                self.discrete
+                    .check_motion(space, checker, a, b, scratch, stats)
+            };
+        };
+        let endpoint = if to_valid { a } else { b };
+        stats.motion_checks += 1;
+        let n = self.discrete.segment_count(space.distance(a, b));
+        // Slot 0: the endpoint; slot i in 1..n: interior state i. `n = 0`: the endpoint only.
+        let slots = n.max(1);
+        let inv = 1.0 / n as f64;
+        let rounds = slots.div_ceil(BATCH_LANES);
+        for r in 0..rounds {
+            batch.clear();
+            let mut s = r;
+            while s < slots {
+                if s == 0 {
+                    batch.push(endpoint);
+                } else {
+                    space.interpolate(a, b, s as f64 * inv, scratch);
+                    batch.push(scratch);
+                }
+                s += rounds;
+            }
+            stats.state_checks += batch.len() as u64;
+            if !checker.all_valid(&batch) {
+                return false;
+            }
+        }
+        true
+    }
+}
+
+impl<S: StateSpace> MotionValidator<S> for RakeMotionValidator {
+    #[inline]
+    fn check_motion<V: ValidityChecker + ?Sized>(
+        &self,
+        space: &S,
+        checker: &V,
+        a: &[f64],
+        b: &[f64],
+        scratch: &mut [f64],
+        stats: &mut CheckStats,
+    ) -> bool {
+        self.check(space, checker, a, b, false, scratch, stats)
+    }
+
+    #[inline]
+    fn check_motion_to_valid<V: ValidityChecker + ?Sized>(
+        &self,
+        space: &S,
+        checker: &V,
+        a: &[f64],
+        b: &[f64],
+        scratch: &mut [f64],
+        stats: &mut CheckStats,
+    ) -> bool {
+        self.check(space, checker, a, b, true, scratch, stats)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::space::RealVectorSpace;
+    use proptest::prelude::*;
+    use std::cell::RefCell;
+
+    /// Records every state it is asked about; invalid inside any of the balls.
+    struct Balls {
+        balls: Vec<(Vec<f64>, f64)>,
+        seen: RefCell<Vec<Vec<u64>>>,
+    }
+
+    impl ValidityChecker for Balls {
+        fn is_valid(&self, q: &[f64]) -> bool {
+            self.seen
+                .borrow_mut()
+                .push(q.iter().map(|x| x.to_bits()).collect());
+            self.balls
+                .iter()
+                .all(|(c, r)| c.iter().zip(q).map(|(a, b)| (a - b) * (a - b)).sum::<f64>() >= r * r)
+        }
+    }
+
+    /// Accepted, the states visited (sorted, as bits), the counters.
+    type Outcome = (bool, Vec<Vec<u64>>, CheckStats);
+
+    fn check_both(
+        balls: &Balls,
+        dim: usize,
+        a: &[f64],
+        b: &[f64],
+        step: f64,
+        to_valid: bool,
+    ) -> (Outcome, Outcome) {
+        let space = RealVectorSpace::new(vec![-2.0; dim], vec![2.0; dim]).unwrap();
+        let discrete = DiscreteMotionValidator::with_max_step(step).unwrap();
+        let rake = RakeMotionValidator::new(discrete);
+        let mut scratch = vec![0.0; dim];
+        let mut run = |mv: &dyn Fn(&mut [f64], &mut CheckStats) -> bool| {
+            balls.seen.borrow_mut().clear();
+            let mut st = CheckStats::default();
+            let ok = mv(&mut scratch, &mut st);
+            let mut seen = balls.seen.borrow().clone();
+            seen.sort();
+            (ok, seen, st)
+        };
+        let d = run(&|s, st| {
+            if to_valid {
+                discrete.check_motion_to_valid(&space, balls, a, b, s, st)
+            } else {
+                discrete.check_motion(&space, balls, a, b, s, st)
+            }
+        });
+        let r = run(&|s, st| {
+            if to_valid {
+                rake.check_motion_to_valid(&space, balls, a, b, s, st)
+            } else {
+                rake.check_motion(&space, balls, a, b, s, st)
+            }
+        });
+        (d, r)
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(300))]
+
+        /// The rake accepts exactly the edges the state-by-state rule accepts, and on an
+        /// accepted edge it visits exactly the same states, bit for bit.
+        #[test]
+        fn rake_agrees_with_the_discrete_rule(
+            dim in 1usize..=7,
+            coords in proptest::collection::vec(-1.5f64..1.5, 14),
+            centres in proptest::collection::vec(-1.5f64..1.5, 21),
+            radii in proptest::collection::vec(0.01f64..0.4, 3),
+            step in 0.001f64..0.5,
+            to_valid in any::<bool>(),
+        ) {
+            let a = &coords[..dim];
+            let b = &coords[7..7 + dim];
+            let balls = Balls {
+                balls: (0..3).map(|k| (centres[7 * k..7 * k + dim].to_vec(), radii[k])).collect(),
+                seen: RefCell::new(Vec::new()),
+            };
+            let ((d_ok, d_seen, d_st), (r_ok, r_seen, r_st)) =
+                check_both(&balls, dim, a, b, step, to_valid);
+            prop_assert_eq!(d_ok, r_ok);
+            if d_ok {
+                prop_assert_eq!(d_seen, r_seen);
+                prop_assert_eq!(d_st, r_st);
+            }
+        }
+    }
+
+    #[test]
+    fn the_first_round_spreads_along_the_edge_and_starts_with_the_end() {
+        let space = RealVectorSpace::new(vec![0.0], vec![100.0]).unwrap();
+        let rake = RakeMotionValidator::with_max_step(1.0).unwrap();
+        let seen = RefCell::new(Vec::new());
+        let wall = |q: &[f64]| {
+            seen.borrow_mut().push(q[0]);
+            !(30.5..33.0).contains(&q[0])
+        };
+        let mut st = CheckStats::default();
+        assert!(!rake.check_motion(&space, &wall, &[0.0], &[64.0], &mut [0.0], &mut st));
+        // 64 states in 8 runs of 8: the end, then 8, 16, …, 56; 32 is in the wall.
+        assert_eq!(
+            *seen.borrow(),
+            vec![64.0, 8.0, 16.0, 24.0, 32.0],
+            "the default all_valid stops at the first invalid state"
+        );
+        assert_eq!(st.state_checks, 8);
+    }
+}
