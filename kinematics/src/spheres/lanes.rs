@@ -20,16 +20,6 @@ pub(crate) fn splat(x: f32) -> Lane {
     [x; LANES]
 }
 
-/// Bit `l` set where `f(a[l])` holds.
-#[inline(always)]
-pub(crate) fn mask(a: &Lane, f: impl Fn(f32) -> bool) -> u32 {
-    let mut m = 0u32;
-    for (l, &x) in a.iter().enumerate() {
-        m |= u32::from(f(x)) << l;
-    }
-    m
-}
-
 const FRAC_2_PI: f32 = std::f32::consts::FRAC_2_PI;
 /// 1.5 · 2²³: adding and subtracting it rounds an `f32` of magnitude below 2²² to an integer
 /// (`f32::round` is a libm call at the baseline target and would stop vectorisation).

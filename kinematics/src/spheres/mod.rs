@@ -44,7 +44,7 @@ use crate::kinematics::Kinematics;
 use crate::robot::Robot;
 use crate::shape::Primitive;
 use frame::{ConstFrame, LaneFrame};
-use lanes::{Lane, mask, sin_cos, splat};
+use lanes::{Lane, sin_cos, splat};
 use obstacle::LaneObstacle;
 
 /// A run of at most [`GROUP_SIZE`] spheres of one body, with an enclosing sphere.
@@ -59,12 +59,48 @@ struct Group {
     end: usize,
 }
 
-/// The self-collision sphere pairs between two groups.
-#[derive(Debug, Clone)]
+/// Two groups whose spheres are tested pairwise for self-collision.
+#[derive(Debug, Clone, Copy)]
 struct SelfGroup {
     a: usize,
     b: usize,
-    pairs: Vec<(u16, u16)>,
+}
+
+/// Squared distances below `lo` are contacts for certain, below `hi` possibly, for spheres
+/// whose centres touch at distance `reach` (margin `m`).
+#[inline(always)]
+fn band(reach: f32, m: f32) -> (f32, f32) {
+    let lo = (reach - m).max(0.0);
+    (lo * lo, (reach + m) * (reach + m))
+}
+
+/// Lane by lane: whether some pair was certainly, or possibly, in contact (0 or 1 per lane:
+/// branch-free accumulation, reduced to bit masks once per run of pairs).
+#[derive(Debug, Clone, Copy, Default)]
+struct Hits {
+    certain: [u32; LANES],
+    maybe: [u32; LANES],
+}
+
+impl Hits {
+    #[inline(always)]
+    fn add(&mut self, d2: &Lane, lo: f32, hi: f32) {
+        for l in 0..LANES {
+            self.certain[l] |= u32::from(d2[l] < lo);
+            self.maybe[l] |= u32::from(d2[l] < hi);
+        }
+    }
+
+    /// The certain lanes, and the possible but not certain ones, among `live`.
+    #[inline(always)]
+    fn masks(&self, live: u32) -> (u32, u32) {
+        let (mut c, mut m) = (0u32, 0u32);
+        for l in 0..LANES {
+            c |= self.certain[l] << l;
+            m |= self.maybe[l] << l;
+        }
+        (c & live, m & !c & live)
+    }
 }
 
 /// One actuated joint: the constant frame before it and its motion about/along local z.
@@ -200,18 +236,7 @@ impl SphereCollision {
                 if !checks_body_pair(robot, a.body, b.body) {
                     continue;
                 }
-                let mut pairs = Vec::new();
-                for i in a.start..a.end {
-                    for j in b.start..b.end {
-                        // Both below MAX_SHAPES (checked by ArmCollision::new above).
-                        pairs.push((i as u16, j as u16));
-                    }
-                }
-                self_groups.push(SelfGroup {
-                    a: ga,
-                    b: gb,
-                    pairs,
-                });
+                self_groups.push(SelfGroup { a: ga, b: gb });
             }
         }
         let obstacles = obstacles
@@ -256,7 +281,8 @@ impl SphereCollision {
 
     /// Number of self-collision sphere pairs (the robot's rule).
     pub fn self_pair_count(&self) -> usize {
-        self.self_groups.iter().map(|g| g.pairs.len()).sum()
+        let size = |g: usize| self.groups[g].end - self.groups[g].start;
+        self.self_groups.iter().map(|g| size(g.a) * size(g.b)).sum()
     }
 
     /// Bit `l` set for each of the first `active` configurations that is collision-free
@@ -392,15 +418,7 @@ impl SphereCollision {
         let mut uncertain = 0u32;
         let mut centres = [[splat(0.0); 3]; MAX_SHAPES];
         let mut group_centres = [[splat(0.0); 3]; MAX_SHAPES];
-        // Lanes with a pair at squared distance d2 below hi² may collide; below lo² they do.
-        let mut test = |d2: &Lane, reach: f32, live: u32, collide: &mut u32| {
-            let hi = (reach + m) * (reach + m);
-            let lo = (reach - m).max(0.0) * (reach - m).max(0.0);
-            let certain = mask(d2, |x| x < lo) & live;
-            let maybe = mask(d2, |x| x < hi) & live;
-            *collide |= certain;
-            uncertain |= maybe & !certain;
-        };
+        let mut dead = dead_lanes(full & !collide);
         let mut stop = false;
         self.walk(q, |gi, frame, g| {
             group_centres[gi] = frame.apply(&g.centre);
@@ -408,21 +426,23 @@ impl SphereCollision {
                 centres[s] = frame.apply(&self.centres[s]);
             }
             for o in &self.obstacles {
-                let live = full & !collide;
                 let d2 = o.distance_squared(&group_centres[gi]);
                 let reach = g.radius + o.inflate + m;
-                if mask(&d2, |x| x < reach * reach) & live == 0 {
+                if !any_below(&d2, &dead, reach * reach) {
                     continue;
                 }
+                let live = full & !collide;
+                let mut hits = Hits::default();
                 for s in g.start..g.end {
-                    let d2 = o.distance_squared(&centres[s]);
-                    test(
-                        &d2,
-                        self.radii[s] + o.inflate,
-                        full & !collide,
-                        &mut collide,
-                    );
+                    let (lo, hi) = band(self.radii[s] + o.inflate, m);
+                    hits.add(&o.distance_squared(&centres[s]), lo, hi);
                 }
+                let (certain, maybe) = hits.masks(live);
+                if certain != 0 {
+                    collide |= certain;
+                    dead = dead_lanes(full & !collide);
+                }
+                uncertain |= maybe;
                 if early && collide & full != 0 {
                     stop = true;
                     return true;
@@ -441,19 +461,29 @@ impl SphereCollision {
             let (ga, gb) = (&self.groups[sg.a], &self.groups[sg.b]);
             let reach = ga.radius + gb.radius + m;
             let d2 = distance_squared(&group_centres[sg.a], &group_centres[sg.b]);
-            if mask(&d2, |x| x < reach * reach) & live == 0 {
+            if !any_below(&d2, &dead, reach * reach) {
                 continue;
             }
-            for &(i, j) in &sg.pairs {
-                let (i, j) = (usize::from(i), usize::from(j));
-                let d2 = distance_squared(&centres[i], &centres[j]);
-                test(
-                    &d2,
-                    self.radii[i] + self.radii[j],
-                    full & !collide,
-                    &mut collide,
-                );
+            let mut hits = Hits::default();
+            // Each sphere of one run against the other run's enclosing sphere first.
+            for i in ga.start..ga.end {
+                let ri = self.radii[i];
+                let reach = ri + gb.radius + m;
+                let d2 = distance_squared(&centres[i], &group_centres[sg.b]);
+                if !any_below(&d2, &dead, reach * reach) {
+                    continue;
+                }
+                for j in gb.start..gb.end {
+                    let (lo, hi) = band(ri + self.radii[j], m);
+                    hits.add(&distance_squared(&centres[i], &centres[j]), lo, hi);
+                }
             }
+            let (certain, maybe) = hits.masks(live);
+            if certain != 0 {
+                collide |= certain;
+                dead = dead_lanes(full & !collide);
+            }
+            uncertain |= maybe;
             if early && collide & full != 0 {
                 return collide & full;
             }
@@ -486,6 +516,31 @@ fn active_mask(active: usize) -> u32 {
     } else {
         (1u32 << active) - 1
     }
+}
+
+/// 0 for each lane in `live`, +∞ for the others (added to distances, it hides dead lanes
+/// from [`any_below`]).
+#[inline]
+fn dead_lanes(live: u32) -> Lane {
+    std::array::from_fn(|l| {
+        if live & (1 << l) != 0 {
+            0.0
+        } else {
+            f32::INFINITY
+        }
+    })
+}
+
+/// Whether some live lane has `d2 < t` (a min reduction, which vectorises, instead of a bit
+/// mask, which does not at the baseline target).
+#[inline(always)]
+fn any_below(d2: &Lane, dead: &Lane, t: f32) -> bool {
+    let mut low = f32::INFINITY;
+    for l in 0..LANES {
+        let x = d2[l] + dead[l];
+        low = if x < low { x } else { low };
+    }
+    low < t
 }
 
 /// `|a − b|²` per lane.
