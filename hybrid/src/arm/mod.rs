@@ -9,6 +9,7 @@
 //! uses only this module.
 
 pub mod body;
+pub mod certify;
 pub mod checker;
 pub mod motion;
 pub mod problem;
@@ -17,6 +18,7 @@ pub mod subspace;
 pub mod upright;
 
 pub use body::{BodySource, body_source, robot_body};
+pub use certify::{Certified, solve_certified};
 pub use checker::ArmChecker;
 pub use motion::RobotMotion;
 pub use problem::{

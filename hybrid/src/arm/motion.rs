@@ -15,6 +15,16 @@ pub enum RobotMotion {
     Rake(RakeMotionValidator),
 }
 
+impl RobotMotion {
+    /// The longest valid segment of the rule.
+    pub fn max_step(&self) -> f64 {
+        match self {
+            Self::Discrete(m) => m.max_step(),
+            Self::Rake(m) => m.discrete().max_step(),
+        }
+    }
+}
+
 impl<S: StateSpace> MotionValidator<S> for RobotMotion {
     #[inline]
     fn check_motion<V: ValidityChecker + ?Sized>(

@@ -155,3 +155,37 @@ fn a_scene_that_is_not_a_scene_is_refused_with_the_problem_name() {
     let e = robot_problem_in_dir(&f, None).unwrap_err().to_string();
     assert!(e.contains("`x`") && e.contains("half_extents"), "{e}");
 }
+
+/// The acceptance: every path returned on the 70 problems × 10 seeds is valid under
+/// the file's body (the scalar `f64` checker) re-checked state by state at 10× the file's
+/// resolution, with exact endpoints, and at least 99 % are solved within 1 s each.
+#[test]
+fn seventy_problems_times_ten_seeds_solved_and_valid_at_ten_times_finer_resolution() {
+    use splice_hybrid::arm::solve_certified;
+    use splice_rrt::{RrtConnect, RrtConnectParams, StateSpace, TimeLimit};
+    let (mut solved, mut refined, mut runs) = (0, 0, 0);
+    let mut invalid = Vec::new();
+    for f in &mbm_files() {
+        let fast = robot_problem_in_dir(f, Some(&mbm_dir())).unwrap();
+        let reference = robot_problem_checked(f, Some(&mbm_dir()), Checking::Scalar).unwrap();
+        let fine = f.resolution * f.space().unwrap().maximum_extent() / 10.0;
+        for seed in 0..10 {
+            let mut rrt: RrtConnect = RrtConnect::new(RrtConnectParams {
+                seed,
+                ..Default::default()
+            });
+            let c = solve_certified(&mut rrt, &fast, TimeLimit::seconds(1.0), 10).unwrap();
+            runs += 1;
+            refined += usize::from(c.refined);
+            if c.solution.is_exact() {
+                solved += 1;
+                if let Err(e) = c.solution.path.check_at_resolution(&reference, fine) {
+                    invalid.push(format!("{} seed {seed}: {e:?}", f.name));
+                }
+            }
+        }
+    }
+    assert!(invalid.is_empty(), "{invalid:#?}");
+    assert!(100 * solved >= 99 * runs, "{solved} of {runs} solved");
+    eprintln!("{solved} of {runs} solved, {refined} re-solved at the finer resolution");
+}

@@ -149,3 +149,29 @@ fn all_1000_self_collision_labels_agree_with_vamp() {
         "{self_colliding} self-colliding labels"
     );
 }
+
+#[test]
+fn vectorised_sphere_centres_match_vamp_and_so_do_its_labels() {
+    let file = cage();
+    let problem = robot_problem(&file).unwrap();
+    let spheres = problem
+        .checker()
+        .spheres()
+        .expect("the 59-sphere body is checked vectorised");
+    for (k, r) in FkReference::from_problem(&file).unwrap().iter().enumerate() {
+        let ours = spheres.sphere_centres(&r.q).unwrap();
+        for (i, (s, p)) in r.spheres_xyzr.iter().zip(&ours).enumerate() {
+            for d in 0..3 {
+                // f32 lanes: VAMP's own precision, within the file's rounding.
+                assert!(
+                    (p[d] - s[d]).abs() <= 2.0 * CENTRE_TOLERANCE,
+                    "reference {k}, sphere {i}: ours {p:?}, VAMP {s:?}"
+                );
+            }
+            assert!((p[3] - s[3]).abs() < 1e-7, "radius of sphere {i}");
+        }
+    }
+    let samples = file.validity_samples.as_ref().unwrap();
+    let bad = disagreements(problem.checker(), &samples.configs, &samples.valid);
+    assert!(bad.is_empty(), "{} disagreements: {bad:?}", bad.len());
+}
