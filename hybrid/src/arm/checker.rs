@@ -13,7 +13,7 @@ const _: () = assert!(BATCH_LANES == LANES);
 /// limits (inclusive) and [`ArmCollision::is_free`] says no part touches an obstacle or another
 /// non-adjacent part.
 ///
-/// Built with [`vectorised`](Self::vectorised), it answers with [`SphereCollision`] instead,
+/// Built with [`vectorised`](Self::vectorised), it answers batches with [`SphereCollision`],
 /// which gives the same answers (its uncertain pairs are decided by the scalar checker) and
 /// checks a [`StateBatch`] of 8 states at once ([`ValidityChecker::all_valid`]).
 ///
@@ -88,13 +88,12 @@ impl ArmChecker {
 }
 
 impl ValidityChecker for ArmChecker {
+    /// One state: the scalar checker even with a vectorised one, which computes all 8 lanes
+    /// for one state and is slower there (`sphere_check/*/vectorised_single_x8` against
+    /// `scalar_x8` in the `spheres` bench); the answers are the same.
     #[inline]
     fn is_valid(&self, q: &[f64]) -> bool {
-        self.within_limits(q)
-            && match &self.spheres {
-                Some(s) => s.is_free(q),
-                None => self.collision.is_free(q),
-            }
+        self.within_limits(q) && self.collision.is_free(q)
     }
 
     /// The joint limits lane by lane, then the vectorised checker on all lanes at once; the
