@@ -143,6 +143,7 @@ pub fn narrow_shell(d: usize, flips: usize, seed: u64) -> Result<ProblemFile> {
         bounds: Bounds { lower, upper },
         obstacles,
         workspace_obstacles: None,
+        scene: None,
         robot_radius: None,
         start,
         goal,
