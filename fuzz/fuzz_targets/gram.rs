@@ -1,0 +1,148 @@
+//! Kernel Gram matrices (`splice_gp::Kernel`): σ_f² · {SE, Matérn-3/2, Matérn-5/2} with
+//! isotropic or ARD length scales, optionally plus white noise, on up to 8 arbitrary points in
+//! 1–3 dimensions.
+//!
+//! Invariants, for hyperparameters the constructors accept and finite points:
+//! - the Gram matrix is n × n, finite, symmetric (to 4 ulps of the larger entry), with a
+//!   diagonal ≥ 0 equal to `diag`;
+//! - every entry obeys Cauchy–Schwarz, |k(a, b)| ≤ √(k(a, a) k(b, b)) (to 4 ulps), as any
+//!   covariance does;
+//! - `gram_with_grad` returns the same Gram matrix and one symmetric, finite derivative per free
+//!   hyperparameter;
+//! - the cross-covariance of the points with themselves equals the Gram matrix without the white
+//!   term (off the diagonal, with one). Non-finite points only need to give no panic.
+#![no_main]
+
+use arbitrary::Arbitrary;
+use faer::Mat;
+use libfuzzer_sys::fuzz_target;
+use splice_fuzz::Num;
+use splice_gp::Kernel;
+use splice_gp::kernel::{
+    Constant, LengthScaleKernel, LengthScales, Matern32, Matern52, SquaredExponential, White,
+};
+
+#[derive(Debug, Arbitrary)]
+enum Radial {
+    Se,
+    M32,
+    M52,
+}
+
+#[derive(Debug, Arbitrary)]
+struct Input {
+    radial: Radial,
+    dim: u8,
+    ard: bool,
+    signal_variance: Num,
+    length_scales: [Num; 3],
+    white: Option<Num>,
+    points: Vec<[Num; 3]>,
+}
+
+const ULPS: f64 = 4.0 * f64::EPSILON;
+
+fn check<K: Kernel>(k: &K, x: &Mat<f64>, has_white: bool) {
+    let n = x.nrows();
+    let g = k.gram(x.as_ref());
+    assert_eq!((g.nrows(), g.ncols()), (n, n));
+    let finite = (0..n).all(|i| (0..x.ncols()).all(|j| x[(i, j)].is_finite()));
+    if !finite {
+        let _ = k.gram_with_grad(x.as_ref());
+        let _ = k.diag(x.as_ref());
+        return;
+    }
+    let diag = k.diag(x.as_ref());
+    for i in 0..n {
+        assert!(g[(i, i)] >= 0.0, "diagonal {i}: {}", g[(i, i)]);
+        assert!(
+            (g[(i, i)] - diag[i]).abs() <= ULPS * g[(i, i)].abs(),
+            "diag {i}: gram {} vs diag {}",
+            g[(i, i)],
+            diag[i]
+        );
+        for j in 0..n {
+            let (a, b) = (g[(i, j)], g[(j, i)]);
+            assert!(a.is_finite(), "entry ({i}, {j}) = {a}");
+            assert!(
+                (a - b).abs() <= ULPS * a.abs().max(b.abs()),
+                "asymmetric ({i}, {j}): {a} vs {b}"
+            );
+            let bound = (g[(i, i)] * g[(j, j)]).sqrt();
+            assert!(
+                a.abs() <= bound * (1.0 + ULPS) + f64::MIN_POSITIVE,
+                "({i}, {j}) = {a} above √(k_ii k_jj) = {bound}"
+            );
+        }
+    }
+    let (g2, grads) = k.gram_with_grad(x.as_ref());
+    assert_eq!(grads.len(), k.n_free());
+    for i in 0..n {
+        for j in 0..n {
+            let (a, b) = (g[(i, j)], g2[(i, j)]);
+            assert!(
+                (a - b).abs() <= ULPS * a.abs().max(b.abs()),
+                "gram_with_grad ({i}, {j}): {b} vs gram {a}"
+            );
+        }
+    }
+    for (p, d) in grads.iter().enumerate() {
+        assert_eq!((d.nrows(), d.ncols()), (n, n));
+        for i in 0..n {
+            for j in 0..n {
+                let (a, b) = (d[(i, j)], d[(j, i)]);
+                assert!(a.is_finite(), "dK/dθ{p} ({i}, {j}) = {a}");
+                assert!(
+                    (a - b).abs() <= ULPS * a.abs().max(b.abs()) + f64::MIN_POSITIVE,
+                    "dK/dθ{p} asymmetric ({i}, {j})"
+                );
+            }
+        }
+    }
+    let c = k.cross(x.as_ref(), x.as_ref());
+    for i in 0..n {
+        for j in 0..n {
+            if i != j || !has_white {
+                let (a, b) = (g[(i, j)], c[(i, j)]);
+                assert!(
+                    (a - b).abs() <= ULPS * a.abs().max(b.abs()),
+                    "cross ({i}, {j}): {b} vs gram {a}"
+                );
+            }
+        }
+    }
+}
+
+fn run<B: LengthScaleKernel>(input: &Input, x: &Mat<f64>) {
+    let d = x.ncols();
+    let ls = if input.ard {
+        LengthScales::ard(input.length_scales[..d].iter().map(|n| n.0).collect())
+    } else {
+        LengthScales::isotropic(input.length_scales[0].0)
+    };
+    let (Ok(signal), Ok(ls)) = (Constant::new(input.signal_variance.0), ls) else {
+        return;
+    };
+    let base = signal * B::from_length_scales(ls);
+    match input.white {
+        None => check(&base, x, false),
+        Some(w) => {
+            let Ok(white) = White::new(w.0) else { return };
+            check(&(base + white), x, true);
+        }
+    }
+}
+
+fuzz_target!(|input: Input| {
+    if input.points.len() > 8 {
+        return;
+    }
+    let d = 1 + usize::from(input.dim % 3);
+    let p = &input.points;
+    let x = Mat::from_fn(p.len(), d, |i, j| p[i][j].0);
+    match input.radial {
+        Radial::Se => run::<SquaredExponential>(&input, &x),
+        Radial::M32 => run::<Matern32>(&input, &x),
+        Radial::M52 => run::<Matern52>(&input, &x),
+    }
+});
