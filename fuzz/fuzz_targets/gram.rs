@@ -7,8 +7,8 @@
 //!   diagonal ≥ 0 equal to `diag`;
 //! - every entry obeys Cauchy–Schwarz, |k(a, b)| ≤ √(k(a, a) k(b, b)) (to 4 ulps), as any
 //!   covariance does;
-//! - `gram_with_grad` returns the same Gram matrix and one symmetric, finite derivative per free
-//!   hyperparameter;
+//! - `gram_with_grad` returns the same Gram matrix (to 64 ε (1 + r²), the rounding of its
+//!   pre-scaled inputs) and one symmetric, finite derivative per free hyperparameter;
 //! - the cross-covariance of the points with themselves equals the Gram matrix without the white
 //!   term (off the diagonal, with one). Non-finite points only need to give no panic.
 #![no_main]
@@ -42,7 +42,8 @@ struct Input {
 
 const ULPS: f64 = 4.0 * f64::EPSILON;
 
-fn check<K: Kernel>(k: &K, x: &Mat<f64>, has_white: bool) {
+/// `r2[i * n + j]`: the squared distance of points i and j in units of the length scales.
+fn check<K: Kernel>(k: &K, x: &Mat<f64>, r2: &[f64], has_white: bool) {
     let n = x.nrows();
     let g = k.gram(x.as_ref());
     assert_eq!((g.nrows(), g.ncols()), (n, n));
@@ -79,10 +80,17 @@ fn check<K: Kernel>(k: &K, x: &Mat<f64>, has_white: bool) {
     assert_eq!(grads.len(), k.n_free());
     for i in 0..n {
         for j in 0..n {
+            // `gram_with_grad` scales the inputs by 1/ℓ before subtracting, `gram` divides the
+            // difference: r² agrees to a few ulps (≤ 4(d + 2) ε ≤ 20 ε relative), and
+            // |d ln k / d r²| ≤ 3/2 for these kernels (Matérn-3/2 at r = 0), so k agrees to
+            // 30 ε r² relative, plus the rounding of σ_f² · and + white: 64 ε (1 + r²) allowed.
+            let r2 = r2[i * n + j];
             let (a, b) = (g[(i, j)], g2[(i, j)]);
+            let tol =
+                64.0 * f64::EPSILON * (1.0 + r2) * a.abs().max(b.abs()) + 16.0 * f64::MIN_POSITIVE;
             assert!(
-                (a - b).abs() <= ULPS * a.abs().max(b.abs()),
-                "gram_with_grad ({i}, {j}): {b} vs gram {a}"
+                (a - b).abs() <= tol,
+                "gram_with_grad ({i}, {j}): {b} vs gram {a} (r² = {r2})"
             );
         }
     }
@@ -123,12 +131,21 @@ fn run<B: LengthScaleKernel>(input: &Input, x: &Mat<f64>) {
     let (Ok(signal), Ok(ls)) = (Constant::new(input.signal_variance.0), ls) else {
         return;
     };
-    let base = signal * B::from_length_scales(ls);
+    let n = x.nrows();
+    let ell = |k: usize| ls.values()[if ls.is_isotropic() { 0 } else { k }];
+    let r2: Vec<f64> = (0..n * n)
+        .map(|ij| {
+            (0..d)
+                .map(|k| ((x[(ij / n, k)] - x[(ij % n, k)]) / ell(k)).powi(2))
+                .sum()
+        })
+        .collect();
+    let base = signal * B::from_length_scales(ls.clone());
     match input.white {
-        None => check(&base, x, false),
+        None => check(&base, x, &r2, false),
         Some(w) => {
             let Ok(white) = White::new(w.0) else { return };
-            check(&(base + white), x, true);
+            check(&(base + white), x, &r2, true);
         }
     }
 }

@@ -328,15 +328,25 @@ fn checked_information(factor: usize, i: &Information, n: usize) -> Result<Infor
     check_dim(factor, n)?;
     check_vector(factor, Part::Information, &i.info, n)?;
     let precision = symmetric(factor, Part::Precision, &i.precision, n)?;
-    let eig = precision.clone().symmetric_eigenvalues();
-    let scale = eig.amax();
-    let min = eig.min();
+    let eig = precision.clone().symmetric_eigen();
+    let scale = eig.eigenvalues.amax();
+    let min = eig.eigenvalues.min();
     if min < -PSD_TOLERANCE * scale {
         return Err(ProductError::NotPositiveSemidefinite {
             factor,
             min_eigenvalue: min,
         });
     }
+    // A negative eigenvalue inside the tolerance is round-off of a zero one: it is taken as
+    // zero (the matrix projected onto the semidefinite cone), else the factor would *remove*
+    // precision along that direction and the product could be less certain than another factor.
+    let precision = if min < 0.0 {
+        let mut eig = eig;
+        eig.eigenvalues.apply(|l| *l = l.max(0.0));
+        symmetrise(eig.recompose())
+    } else {
+        precision
+    };
     Ok(Information {
         precision,
         info: i.info.clone(),

@@ -18,14 +18,22 @@ const SQRT3: f64 = 1.732_050_807_568_877_2;
 const SQRT5: f64 = 2.236_067_977_499_79;
 
 /// dk/dr = -3 r e^{-√3 r} and ∂r/∂ln ℓ_k = -s_k²/r give g = 3 e^{-√3 r}.
+/// Points infinitely far apart (in units of ℓ) have k = g = 0, the limit, not ∞ · 0.
 fn profile32(r2: f64) -> (f64, f64) {
+    if r2 == f64::INFINITY {
+        return (0.0, 0.0);
+    }
     let r = r2.sqrt();
     let e = (-SQRT3 * r).exp();
     ((1.0 + SQRT3 * r) * e, 3.0 * e)
 }
 
 /// dk/dr = -(5/3) r (1 + √5 r) e^{-√5 r} gives g = (5/3)(1 + √5 r) e^{-√5 r}.
+/// As [`profile32`] at r = ∞.
 fn profile52(r2: f64) -> (f64, f64) {
+    if r2 == f64::INFINITY {
+        return (0.0, 0.0);
+    }
     let r = r2.sqrt();
     let e = (-SQRT5 * r).exp();
     (

@@ -171,6 +171,15 @@ impl LengthScales {
                     .collect::<Vec<_>>()
             })
             .collect();
+        // Finite inputs whose scaled value overflows (a huge input, a tiny ℓ, or an ℓ whose
+        // reciprocal is infinite): ∞ − ∞ would make the Gram matrix NaN where `eval`, which
+        // divides the difference, gives the right limit. Such inputs take the slow path.
+        let prescaled = (0..n).all(|i| {
+            x.row(i)
+                .iter()
+                .zip(&z[i * d..(i + 1) * d])
+                .all(|(v, w)| w.is_finite() || !v.is_finite())
+        });
         let mut scaled = vec![0.0; d];
         for j in 0..n {
             let b = &z[j * d..(j + 1) * d];
@@ -181,12 +190,23 @@ impl LengthScales {
                 .collect();
             for (off, kv) in kcol.iter_mut().enumerate() {
                 let i = j + off;
-                let a = &z[i * d..(i + 1) * d];
-                let r2 = if d == 1 {
+                let r2 = if !prescaled {
+                    let mut r2 = 0.0;
+                    for (kk, ((s, p), q)) in
+                        scaled.iter_mut().zip(x.row(i)).zip(x.row(j)).enumerate()
+                    {
+                        let t = (p - q) / self.ell(kk);
+                        *s = t * t;
+                        r2 += *s;
+                    }
+                    r2
+                } else if d == 1 {
+                    let a = &z[i * d..(i + 1) * d];
                     let s = a[0] - b[0];
                     scaled[0] = s * s;
                     scaled[0]
                 } else {
+                    let a = &z[i * d..(i + 1) * d];
                     let mut r2 = 0.0;
                     for ((s, p), q) in scaled.iter_mut().zip(a).zip(b) {
                         *s = (p - q) * (p - q);
@@ -196,12 +216,15 @@ impl LengthScales {
                 };
                 let (value, g) = profile(r2);
                 *kv = value;
+                // Points infinitely far apart (in units of ℓ) have k = 0 and g = 0: the
+                // derivative is 0 too, not 0 · ∞.
+                let grad = |s: f64| if g == 0.0 { 0.0 } else { g * s };
                 match gcols.as_mut_slice() {
                     [] => {}
-                    [only] if n_grad == 1 => only[off] = g * r2,
+                    [only] if n_grad == 1 => only[off] = grad(r2),
                     cols => {
                         for (col, s) in cols.iter_mut().zip(&scaled) {
-                            col[off] = g * s;
+                            col[off] = grad(*s);
                         }
                     }
                 }

@@ -2,6 +2,7 @@
 
 mod common;
 mod errors;
+mod fuzz_regressions;
 mod gpr;
 mod kernels;
 mod multi;

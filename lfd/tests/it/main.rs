@@ -5,6 +5,7 @@ mod demo_align;
 mod demo_io;
 mod demo_validate;
 mod fusion;
+mod fuzz_regressions;
 mod lasa;
 mod lasa_loo;
 mod product_errors;

@@ -330,7 +330,14 @@ impl<N: NearestNeighbors> RrtConnect<N> {
         tg.reset();
         ts.add(space, problem.start(), ROOT);
         tg.add(space, problem.goal(), ROOT);
-        let same = problem.start() == problem.goal();
+        // Bit for bit, as `Path::check` compares ends: a start of -0.0 and a goal of 0.0 are
+        // equal numbers but different states, joined by a (zero-length) motion.
+        let same = problem.start().len() == problem.goal().len()
+            && problem
+                .start()
+                .iter()
+                .zip(problem.goal())
+                .all(|(a, b)| a.to_bits() == b.to_bits());
         Ok(Search {
             started,
             range,

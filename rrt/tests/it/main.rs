@@ -5,6 +5,7 @@ mod common;
 mod conformance;
 mod constrained;
 mod files;
+mod fuzz_regressions;
 mod laws;
 mod parallel;
 mod path_ops;

@@ -1,0 +1,66 @@
+//! Inputs the fuzzer (`fuzz/`, target `gram`) found, kept as tests: each failed before its fix.
+
+use faer::Mat;
+use splice_gp::{Constant, Kernel, Matern32, Matern52, SquaredExponential};
+
+fn column(x: &[f64]) -> Mat<f64> {
+    Mat::from_fn(x.len(), 1, |i, _| x[i])
+}
+
+fn assert_same_gram<K: Kernel>(k: &K, x: &Mat<f64>) {
+    let g = k.gram(x.as_ref());
+    let (g2, grads) = k.gram_with_grad(x.as_ref());
+    for i in 0..x.nrows() {
+        for j in 0..x.nrows() {
+            assert!(g[(i, j)].is_finite(), "gram ({i}, {j}) = {}", g[(i, j)]);
+            assert_eq!(
+                g[(i, j)].to_bits(),
+                g2[(i, j)].to_bits(),
+                "gram_with_grad ({i}, {j}): {} vs {}",
+                g2[(i, j)],
+                g[(i, j)]
+            );
+            for (p, d) in grads.iter().enumerate() {
+                assert!(d[(i, j)].is_finite(), "dK/dθ{p} ({i}, {j}) = {}", d[(i, j)]);
+            }
+        }
+    }
+}
+
+/// σ_f² = 6.875 · Matérn-3/2 with ℓ = 5e-324 (the smallest subnormal, which the constructor
+/// accepts as positive and finite) at one point: 1/ℓ is infinite, and the pre-scaled inputs of
+/// `gram_with_grad` were 0 · ∞ = NaN where `gram` gives 6.875.
+#[test]
+fn gram_with_grad_of_a_subnormal_length_scale_is_finite() {
+    let k = Constant::new(6.875).unwrap() * Matern32::new(5e-324).unwrap();
+    let x = column(&[0.0]);
+    assert_same_gram(&k, &x);
+    assert_eq!(
+        k.gram_with_grad(x.as_ref()).0[(0, 0)].to_bits(),
+        6.875f64.to_bits()
+    );
+}
+
+/// Finite inputs whose scaled value overflows (1e300 / 1e-10): ∞ − ∞ on the diagonal.
+#[test]
+fn gram_with_grad_of_huge_inputs_is_finite() {
+    let k = Matern52::new(1e-10).unwrap();
+    assert_same_gram(&k, &column(&[1e300, -1e300, 0.0]));
+    let se = SquaredExponential::new(1e-10).unwrap();
+    assert_same_gram(&se, &column(&[1e300, 1e300]));
+}
+
+/// Points infinitely far apart in units of ℓ (r² overflows to ∞): Matérn's (1 + √3 r) e^{−√3 r}
+/// was ∞ · 0 = NaN; its limit, 0, is the covariance, and the derivatives are 0 too.
+#[test]
+fn matern_at_infinite_scaled_distance_is_zero() {
+    for x in [column(&[0.0, 1e300]), column(&[-1e200, 1e200])] {
+        let m32 = Matern32::new(1e-5).unwrap();
+        let m52 = Matern52::new(1e-5).unwrap();
+        assert_eq!(m32.gram(x.as_ref())[(0, 1)].to_bits(), 0.0f64.to_bits());
+        assert_eq!(m52.gram(x.as_ref())[(1, 0)].to_bits(), 0.0f64.to_bits());
+        assert_same_gram(&m32, &x);
+        assert_same_gram(&m52, &x);
+        assert_same_gram(&SquaredExponential::new(1e-5).unwrap(), &x);
+    }
+}
