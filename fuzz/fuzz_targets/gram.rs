@@ -69,7 +69,7 @@ fn check<K: Kernel>(k: &K, x: &Mat<f64>, r2: &[f64], has_white: bool) {
                 (a - b).abs() <= ULPS * a.abs().max(b.abs()),
                 "asymmetric ({i}, {j}): {a} vs {b}"
             );
-            let bound = (g[(i, i)] * g[(j, j)]).sqrt();
+            let bound = g[(i, i)].sqrt() * g[(j, j)].sqrt(); // no underflow of the product
             assert!(
                 a.abs() <= bound * (1.0 + ULPS) + f64::MIN_POSITIVE,
                 "({i}, {j}) = {a} above √(k_ii k_jj) = {bound}"

@@ -306,6 +306,12 @@ fn solve(sum: Information, factors: usize) -> Result<Gaussian> {
     if !all_finite(&cov, &mean) {
         return Err(ProductError::ProductOverflow { factors });
     }
+    // Pivots above the floor still allow κ(Λ) up to ~1/(n ε): the computed inverse then carries
+    // a relative error of order one and need not be positive definite (a 4 × 4 Λ = A Aᵀ found by
+    // the `gaussian_product` fuzz target). Such a sum is numerically singular: no covariance.
+    if Cholesky::new(cov.clone()).is_none() {
+        return Err(ProductError::SumNotPositiveDefinite { factors });
+    }
     Ok(Gaussian { mean, cov })
 }
 

@@ -4,6 +4,13 @@
 /// OMPL's `MAX_MOTION_LENGTH_AS_SPACE_EXTENT_FRACTION`.
 pub const RANGE_AS_EXTENT_FRACTION: f64 = 0.2;
 
+/// The smallest range a solve accepts, as a fraction of the space's maximum extent. One CONNECT
+/// takes up to extent / range steps inside a single iteration, each adding a state, so an
+/// iteration budget bounds a solve only if this ratio is bounded: at 10⁻⁶ a CONNECT across the
+/// whole space is a million steps (a second or so); a range of 10⁻¹⁶ of the extent made one
+/// iteration of a 10-iteration solve run for hours (found by the `rrt_connect` fuzz target).
+pub const MIN_RANGE_AS_EXTENT_FRACTION: f64 = 1e-6;
+
 /// Parallel RRT-Connect: iterations the first worker makes alone before the others start.
 /// Starting a thread costs tens of microseconds, about a thousand cheap iterations; most
 /// problems that are not narrow are solved within this many.

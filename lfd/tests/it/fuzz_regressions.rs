@@ -1,6 +1,7 @@
 //! Inputs the fuzzer (`fuzz/`) found, kept as tests: each failed before its fix.
 
 use nalgebra::{DMatrix, DVector, dvector};
+use splice_lfd::ProductError;
 use splice_lfd::product::{Factor, Gaussian, Information, product_of};
 
 /// Target `gaussian_product`: an information factor whose precision has eigenvalues
@@ -37,4 +38,44 @@ fn an_accepted_semidefinite_precision_never_removes_information() {
     let diff = DMatrix::identity(4, 4) * 2.0 - &p.cov;
     let min = diff.symmetric_eigenvalues().min();
     assert!(min >= -1e-9, "Σ₁ − Σ has eigenvalue {min}");
+}
+
+/// Target `gaussian_product`: one information factor Λ = A Aᵀ (4 × 4) so close to singular
+/// (κ ≈ 10¹⁶) that its Cholesky pivots pass the floor but the computed Σ = Λ⁻¹ was not positive
+/// definite (entries of 4.6e15 with the wrong curvature). Now the product either has a positive
+/// definite covariance or reports the sum as not positive definite.
+#[test]
+fn a_product_is_never_an_indefinite_covariance() {
+    let a: Vec<f64> = vec![
+        -1.9375,
+        -1.9375,
+        -1.9375,
+        -1.9375,
+        -3.9375,
+        -5.8e-7,
+        -4e-12,
+        -5.8e-7,
+        -5.8e-7,
+        -5.8e-7,
+        -0.0,
+        -0.059000000000000004,
+        -5.022317946523421e-166,
+        7.90541001e-315,
+        0.0,
+        0.0,
+    ];
+    let a = DMatrix::from_vec(4, 4, a);
+    let precision = &a * a.transpose();
+    let factors = [Factor::Information(Information::new(
+        precision,
+        DVector::zeros(4),
+    ))];
+    match product_of(&factors) {
+        Ok(p) => assert!(
+            p.cov.clone().cholesky().is_some(),
+            "indefinite covariance {}",
+            p.cov
+        ),
+        Err(e) => assert_eq!(e, ProductError::SumNotPositiveDefinite { factors: 1 }),
+    }
 }

@@ -184,10 +184,21 @@ impl<N: NearestNeighbors> RrtConnect<N> {
     /// The range a solve of this space uses.
     ///
     /// # Errors
-    /// [`PlanError::InvalidParameter`] for a given range that is not finite and > 0.
+    /// [`PlanError::InvalidParameter`] for a given range that is not finite and > 0, or below
+    /// [`defaults::MIN_RANGE_AS_EXTENT_FRACTION`] of the space's maximum extent.
     pub fn range_for<S: StateSpace>(&self, space: &S) -> Result<f64> {
         match self.params.range {
-            Some(r) if r.is_finite() && r > 0.0 => Ok(r),
+            Some(r) if r.is_finite() && r > 0.0 => {
+                if r < defaults::MIN_RANGE_AS_EXTENT_FRACTION * space.maximum_extent() {
+                    return Err(PlanError::InvalidParameter {
+                        name: "range",
+                        value: r,
+                        reason: "must be at least 1e-6 of the space's extent (one CONNECT \
+                                 takes up to extent / range steps)",
+                    });
+                }
+                Ok(r)
+            }
             Some(r) => Err(PlanError::InvalidParameter {
                 name: "range",
                 value: r,
@@ -238,6 +249,16 @@ where
     if dist2 > range * range {
         space.interpolate(near, target, range / dist2.sqrt(), new);
         reach = false;
+        // A step that rounding swallowed (coordinates too large for the range to move them)
+        // makes no progress: a CONNECT would add the same state forever.
+        if C::IS_UNCONSTRAINED
+            && new
+                .iter()
+                .zip(near)
+                .all(|(a, b)| a.to_bits() == b.to_bits())
+        {
+            return Grow::Trapped;
+        }
     } else {
         new.copy_from_slice(target);
     }

@@ -2,8 +2,8 @@
 //! fix.
 
 use splice_rrt::{
-    IterationLimit, ParallelParams, ParallelRrtConnect, Planner, Problem, RealVectorSpace,
-    RrtConnect, RrtConnectParams, SphereWorld,
+    IterationLimit, ParallelParams, ParallelRrtConnect, PlanError, Planner, Problem,
+    RealVectorSpace, RrtConnect, RrtConnectParams, SphereWorld,
 };
 
 /// Start (-0.0, 0.0) and goal (0.0, 0.0): equal numbers, different states. The planner took
@@ -50,4 +50,51 @@ fn a_start_of_negative_zero_is_not_the_goal() {
             );
         }
     }
+}
+
+/// Target `rrt_connect` (a timeout): a range of 2.2e-16 in a box of extent 2.56 made one CONNECT
+/// take ~10¹⁶ steps inside a single iteration, so a 10-iteration budget did not bound the solve.
+/// Ranges below `MIN_RANGE_AS_EXTENT_FRACTION` of the extent are now a typed error.
+#[test]
+fn a_range_too_small_for_the_space_is_an_error() {
+    let (lower, upper) = (vec![0.0, 0.0], vec![1e-8, 2.5625]);
+    let world = SphereWorld::new(lower.clone(), upper.clone(), &[]).unwrap();
+    let space = RealVectorSpace::new(lower, upper).unwrap();
+    let goal = vec![2.0 / 255.0 * 1e-8, 0.0];
+    let problem = Problem::new(space, world, vec![0.0, 0.0], goal).unwrap();
+    let mut rrt = RrtConnect::new(RrtConnectParams {
+        range: Some(f64::EPSILON),
+        seed: 279275991990272,
+    });
+    match rrt.solve(&problem, IterationLimit(10)) {
+        Err(PlanError::InvalidParameter { name: "range", .. }) => {}
+        other => panic!("{other:?}"),
+    }
+    // At the smallest accepted range the solve is bounded: one CONNECT is ≤ 10⁶ steps.
+    let mut rrt = RrtConnect::new(RrtConnectParams {
+        range: Some(2.6e-6),
+        seed: 1,
+    });
+    let sol = rrt.solve(&problem, IterationLimit(3)).unwrap();
+    assert!(sol.stats.iterations <= 3);
+}
+
+/// A step the coordinates' rounding swallows (bounds at 10¹⁶, where one ulp is 2, and a range
+/// of 10⁻⁴) made no progress, and a CONNECT would add the same state forever. Such a step is now
+/// TRAPPED, and the solve ends within its budget.
+#[test]
+fn a_step_rounding_swallows_is_trapped() {
+    let (lower, upper) = (vec![1e16, 1e16], vec![1e16 + 8.0, 1e16 + 8.0]);
+    let world = SphereWorld::new(lower.clone(), upper.clone(), &[]).unwrap();
+    let space = RealVectorSpace::new(lower, upper).unwrap();
+    let problem =
+        Problem::new(space, world, vec![1e16, 1e16], vec![1e16 + 8.0, 1e16 + 8.0]).unwrap();
+    let mut rrt = RrtConnect::new(RrtConnectParams {
+        range: Some(1.2e-5),
+        seed: 3,
+    });
+    let sol = rrt.solve(&problem, IterationLimit(50)).unwrap();
+    assert!(sol.stats.iterations <= 50);
+    assert!(!sol.is_exact());
+    assert_eq!(sol.path.state(0), problem.start());
 }
