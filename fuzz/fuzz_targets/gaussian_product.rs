@@ -14,7 +14,9 @@
 //! Tolerances: Σ is Λ⁻¹ with Λ = ∑ Σᵢ⁻¹ formed from Cholesky factors, so its relative error is
 //! of order n ε κ(Σ) (1 + κ(Σᵢ)) (the error of Σᵢ⁻¹, relative to ‖Λ‖, amplified by κ(Λ) =
 //! κ(Σ)); the checks allow 64 times that, relative to the factor's scale. They are strict for
-//! well-conditioned factors and loosen exactly as conditioning does.
+//! well-conditioned factors and loosen exactly as conditioning does. (The mean of a single factor
+//! goes through η = Σ⁻¹μ and back, so its check allows κ(Σ)² instead: the information form's
+//! known loss of accuracy, visible only for κ ≳ 10⁸.)
 #![no_main]
 
 use arbitrary::Arbitrary;
@@ -121,8 +123,9 @@ fuzz_target!(|input: Input| {
                 if factors.len() == 1 {
                     let dm = (&g.mean - mean).amax();
                     let scale = g.mean.amax() + 1.0;
+                    // μ goes through η = Σ⁻¹μ and back: its error grows as κ(Σ)², not κ(Σ).
                     assert!(
-                        dm <= eps * kappa * scale * 1e3,
+                        dm <= eps * kappa * (1.0 + kappa) * scale,
                         "single factor: mean moved by {dm}"
                     );
                     assert!(

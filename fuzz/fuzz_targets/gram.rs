@@ -89,7 +89,7 @@ fn check<K: Kernel>(k: &K, x: &Mat<f64>, r2: &[f64], has_white: bool) {
             let tol =
                 64.0 * f64::EPSILON * (1.0 + r2) * a.abs().max(b.abs()) + 16.0 * f64::MIN_POSITIVE;
             assert!(
-                (a - b).abs() <= tol,
+                a.to_bits() == b.to_bits() || (a - b).abs() <= tol,
                 "gram_with_grad ({i}, {j}): {b} vs gram {a} (r² = {r2})"
             );
         }

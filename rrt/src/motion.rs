@@ -140,7 +140,11 @@ impl DiscreteMotionValidator {
                 if !checker.is_valid(scratch) {
                     return false;
                 }
-                i += step;
+                // n may be usize::MAX (a saturated count): the last i + step overflows.
+                match i.checked_add(step) {
+                    Some(next) => i = next,
+                    None => break,
+                }
             }
             first = false;
             stride /= 2;

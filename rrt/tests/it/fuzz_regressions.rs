@@ -2,8 +2,9 @@
 //! fix.
 
 use splice_rrt::{
-    IterationLimit, ParallelParams, ParallelRrtConnect, PlanError, Planner, Problem,
-    RealVectorSpace, RrtConnect, RrtConnectParams, SphereWorld,
+    CheckStats, DiscreteMotionValidator, IterationLimit, MotionValidator, ParallelParams,
+    ParallelRrtConnect, PlanError, Planner, Problem, RealVectorSpace, RrtConnect, RrtConnectParams,
+    SphereWorld,
 };
 
 /// Start (-0.0, 0.0) and goal (0.0, 0.0): equal numbers, different states. The planner took
@@ -97,4 +98,35 @@ fn a_step_rounding_swallows_is_trapped() {
     assert!(sol.stats.iterations <= 50);
     assert!(!sol.is_exact());
     assert_eq!(sol.path.state(0), problem.start());
+}
+
+/// Target `rrt_connect`: a resolution of 3.8e-270 makes a motion's segment count saturate at
+/// `usize::MAX`, and the coarse-to-fine visit overflowed `i + step` after its first state (a
+/// panic with overflow checks, a wrapped index without). The visit now stops at the end of the
+/// index range, and the check goes on with the next, finer stride.
+#[test]
+fn a_saturated_segment_count_does_not_overflow() {
+    use std::cell::Cell;
+    let space = RealVectorSpace::new(vec![0.0, 0.0], vec![2.8e-7, 0.5]).unwrap();
+    let mv = DiscreteMotionValidator::with_resolution(&space, 3.786221906975094e-270).unwrap();
+    assert_eq!(mv.segment_count(0.5), usize::MAX);
+    // Valid for the first three interior states, then not: the visit must get past the end of
+    // its first stride (i = 2⁶³, then i + 2⁶³ overflows) to see the fourth.
+    let calls = Cell::new(0u32);
+    let checker = |_: &[f64]| {
+        calls.set(calls.get() + 1);
+        calls.get() <= 4
+    };
+    let mut scratch = [0.0; 2];
+    let mut stats = CheckStats::default();
+    let ok = mv.check_motion(
+        &space,
+        &checker,
+        &[0.0, 0.0],
+        &[0.0, 0.5],
+        &mut scratch,
+        &mut stats,
+    );
+    assert!(!ok);
+    assert_eq!(calls.get(), 5, "the end state, then four interior states");
 }
