@@ -11,7 +11,8 @@
 # installed. FUZZ_ASAN=1 adds AddressSanitizer, which needs `-Zsanitizer` and so
 # RUSTC_BOOTSTRAP=1 on stable (the library is safe Rust; ASan only matters for the dependencies'
 # unsafe code). FUZZ_JOBS=N runs N targets at a time (default 1). FUZZ_NICE sets the niceness
-# (default 10). Exits non-zero if any target finds a crash, a timeout or a leak.
+# (default 10). FUZZ_SEED=N fixes libFuzzer's random seed (CI does, so its smoke repeats the same
+# mutations run after run). Exits non-zero if any target finds a crash, a timeout or a leak.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${1:-60}"
@@ -55,14 +56,15 @@ mkdir -p "$log"
 run_one() {
   local t="$1"
   mkdir -p "fuzz/corpus/$t" "fuzz/artifacts/$t"
-  local seeds=()
+  local seeds=() extra=()
   [[ -d "fuzz/seeds/$t" ]] && seeds=("fuzz/seeds/$t")
+  [[ -n "${FUZZ_SEED:-}" ]] && extra=(-seed="$FUZZ_SEED")
   # Files are small, numeric inputs smaller; the skill and problem seeds are ~4 KB.
   local max_len=4096
   case "$t" in skill_json|problem_json|urdf) max_len=16384 ;; esac
   # -timeout: one input taking over 10 s is a hang; -rss_limit_mb: a runaway allocation is a bug.
   if nice -n "$niceness" "$bin/$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
-      -max_len="$max_len" -print_final_stats=1 -artifact_prefix="fuzz/artifacts/$t/" \
+      -max_len="$max_len" -print_final_stats=1 -artifact_prefix="fuzz/artifacts/$t/" "${extra[@]}" \
       "fuzz/corpus/$t" "${seeds[@]}" >"$log/$t.log" 2>&1; then
     echo "ok    $t: $(grep -E '^#[0-9]+.*(DONE|pulse|NEW|REDUCE)' "$log/$t.log" | tail -1)"
   else

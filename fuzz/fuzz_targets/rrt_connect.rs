@@ -4,7 +4,7 @@
 //!
 //! Invariants:
 //! - the problem builds or says why not (bounds, obstacles, start or goal in collision);
-//! - under an iteration budget (≤ 400) the planner reports at most that many iterations; an
+//! - under an iteration budget (≤ 400, ranges ≥ 1 % of the extent) the planner reports at most that many iterations; an
 //!   exact path passes `Path::check` (start and goal exact, bit for bit, every state and edge
 //!   valid under the problem's motion validator); an approximate one starts at the start, bit
 //!   for bit, with every edge valid; a fresh planner with the same seed returns the same path;
@@ -133,6 +133,12 @@ fn plan<N, M>(
             Ok(sol) => check_solution(problem, &sol),
             Err(e) => check_message(&e),
         }
+        return;
+    }
+    // Under an iteration budget only ordinary ranges (≥ 1 % of the extent): one CONNECT takes
+    // up to extent / range steps, each scanning the tree, so a range of 10⁻⁶ of the extent makes
+    // an execution take minutes, slow but not wrong. Small ranges are tried under a time limit.
+    if problem.space().maximum_extent() * 1e-2 > params.range.unwrap_or(f64::INFINITY) {
         return;
     }
     let budget = u64::from(input.budget % 401);

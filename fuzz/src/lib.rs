@@ -82,13 +82,24 @@ pub fn nums(v: &[Num]) -> Vec<f64> {
     v.iter().map(|n| n.0).collect()
 }
 
-/// A symmetric matrix's eigenvalues (ascending); `None` if any entry is not finite.
+/// The eigenvalues (ascending) of a matrix's symmetric part, computed on the matrix scaled to a
+/// largest entry of 1 (entries near `f64::MAX` must not overflow inside the solver); `None` if
+/// an entry or a scaled-back eigenvalue is not finite.
 pub fn sym_eigenvalues(m: &nalgebra::DMatrix<f64>) -> Option<Vec<f64>> {
     if !m.iter().all(|x| x.is_finite()) {
         return None;
     }
-    let sym = (m + m.transpose()) * 0.5;
-    let mut ev: Vec<f64> = sym.symmetric_eigenvalues().iter().copied().collect();
+    let scale = m.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+    if scale == 0.0 {
+        return Some(vec![0.0; m.nrows()]);
+    }
+    let unit = m / scale;
+    let sym = (&unit + unit.transpose()) * 0.5;
+    let mut ev: Vec<f64> = sym
+        .symmetric_eigenvalues()
+        .iter()
+        .map(|l| l * scale)
+        .collect();
     ev.sort_by(f64::total_cmp);
-    Some(ev)
+    ev.iter().all(|l| l.is_finite()).then_some(ev)
 }

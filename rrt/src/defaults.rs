@@ -5,10 +5,12 @@
 pub const RANGE_AS_EXTENT_FRACTION: f64 = 0.2;
 
 /// The smallest range a solve accepts, as a fraction of the space's maximum extent. One CONNECT
-/// takes up to extent / range steps inside a single iteration, each adding a state, so an
-/// iteration budget bounds a solve only if this ratio is bounded: at 10⁻⁶ a CONNECT across the
-/// whole space is a million steps (a second or so); a range of 10⁻¹⁶ of the extent made one
-/// iteration of a 10-iteration solve run for hours (found by the `rrt_connect` fuzz target).
+/// takes up to extent / range steps inside a single iteration, each adding a state and asking
+/// the nearest neighbour, so an iteration budget bounds the work only through this ratio: at
+/// 10⁻⁶ a CONNECT across the space is at most a million states. A range of 10⁻¹⁶ of the extent
+/// made one iteration of a 10-iteration solve add states until memory ran out (found by the
+/// `rrt_connect` fuzz target). Small ranges are still slow (the scan per step grows with the
+/// tree): a time limit, not an iteration budget, bounds such a solve in seconds.
 pub const MIN_RANGE_AS_EXTENT_FRACTION: f64 = 1e-6;
 
 /// Parallel RRT-Connect: iterations the first worker makes alone before the others start.

@@ -64,3 +64,14 @@ fn matern_at_infinite_scaled_distance_is_zero() {
         assert_same_gram(&SquaredExponential::new(1e-5).unwrap(), &x);
     }
 }
+
+/// Matérn-5/2 at a finite r² of 9.8e307 (inputs 0 and 7.06e154, ℓ = 7.125): 5 r²/3 overflowed
+/// to ∞ while e^{−√5 r} underflowed to 0, and the entry was ∞ · 0 = NaN. Where the exponential
+/// underflows the covariance is its limit, 0.
+#[test]
+fn matern52_where_the_polynomial_overflows_is_zero() {
+    let x = column(&[0.0, 7.062851345455384e154]);
+    let k = Constant::new(0.625).unwrap() * Matern52::new(7.125).unwrap();
+    assert_eq!(k.gram(x.as_ref())[(0, 1)].to_bits(), 0.0f64.to_bits());
+    assert_same_gram(&k, &x);
+}
