@@ -265,8 +265,13 @@ impl<K: Kinematics + ?Sized> IkSolver<K> for DlsIk {
                 q.extend(seed.iter().zip(limits).map(|(&x, l)| l.clamp(x)));
             } else {
                 q.extend(seed.iter().zip(limits).map(|(&x, l)| {
-                    if l.is_finite() {
+                    if l.is_finite() && (l.hi - l.lo).is_finite() {
                         rng.random_range(l.lo..=l.hi)
+                    } else if l.is_finite() {
+                        // A width beyond f64::MAX (e.g. ±1.8e308) makes `random_range` panic;
+                        // the convex combination cannot overflow.
+                        let t: f64 = rng.random();
+                        l.clamp(l.lo * (1.0 - t) + l.hi * t)
                     } else {
                         l.clamp(x + rng.random_range(-std::f64::consts::PI..std::f64::consts::PI))
                     }

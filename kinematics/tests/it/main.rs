@@ -3,6 +3,7 @@
 mod alloc;
 mod chain;
 mod collision;
+mod fuzz_regressions;
 mod ik;
 mod jacobian;
 mod pinv;
