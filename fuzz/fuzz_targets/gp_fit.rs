@@ -165,18 +165,16 @@ fn run<B: LengthScaleKernel>(input: &Input, matern: bool) {
     }
     let y_scale = 1.0 + y.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     let var_scale = sf2 + max_noise;
-    for i in 0..at.len() {
+    for (i, t) in at.iter().enumerate() {
         let (ma, md) = (pa.mean[i], pd.mean[i]);
         assert!(
             (ma - md).abs() <= 1e-6 * y_scale,
-            "mean at {}: state space {ma}, dense {md}",
-            at[i]
+            "mean at {t}: state space {ma}, dense {md}"
         );
         let (va, vd) = (pa.latent_var[i], pd.latent_var[i]);
         assert!(
             (va - vd).abs() <= 1e-6 * var_scale,
-            "variance at {}: state space {va}, dense {vd}",
-            at[i]
+            "variance at {t}: state space {va}, dense {vd}"
         );
     }
 }

@@ -90,19 +90,17 @@ fn run<B: LengthScaleKernel>(input: &Input) {
     let am = Mat::from_fn(at.len(), 1, |i, _| at[i]);
     match gp.predict(am.as_ref()) {
         Ok(p) => {
-            for i in 0..at.len() {
-                assert!(p.mean[i].is_finite(), "mean {} at {}", p.mean[i], at[i]);
+            for (i, t) in at.iter().enumerate() {
+                assert!(p.mean[i].is_finite(), "mean {} at {t}", p.mean[i]);
                 assert!(
                     p.latent_var[i].is_finite() && p.latent_var[i] >= 0.0,
-                    "latent variance {} at {}",
-                    p.latent_var[i],
-                    at[i]
+                    "latent variance {} at {t}",
+                    p.latent_var[i]
                 );
                 assert!(
                     p.noise_var[i].is_finite() && p.noise_var[i] > 0.0,
-                    "noise variance {} at {}",
-                    p.noise_var[i],
-                    at[i]
+                    "noise variance {} at {t}",
+                    p.noise_var[i]
                 );
             }
         }

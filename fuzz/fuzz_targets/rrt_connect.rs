@@ -196,7 +196,8 @@ fuzz_target!(|input: Input| {
     };
     // Without a clock, a resolution finer than 2^-10 of the extent makes one execution slow, not
     // wrong: such resolutions are tried under a time limit only.
-    if input.time_limit_ms.is_none() && !(resolution >= 0.5f64.powi(10)) && !input.exact_motion {
+    let coarse = resolution >= 0.5f64.powi(10); // false for NaN
+    if input.time_limit_ms.is_none() && !coarse && !input.exact_motion {
         return;
     }
     let motion = match DiscreteMotionValidator::with_resolution(&space, resolution) {

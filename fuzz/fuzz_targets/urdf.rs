@@ -1,7 +1,7 @@
 //! URDF (`splice_kinematics::urdf::parse_urdf`).
 //!
 //! There is no URDF writer, so instead of a round trip the loaded robot is checked against
-//! itself. Invariants: `Ok` or an error with a message; an `Ok` robot has one finite limit pair
+//! itself. Invariants: `Ok` or an error with a message; an `Ok` robot has one limit pair
 //! `lo ≤ hi` per degree of freedom, link bodies that index its bodies, and forward kinematics
 //! at a configuration inside the limits that is finite and agrees with its link frames and its
 //! Jacobian's dimensions.
@@ -37,7 +37,7 @@ fuzz_target!(|text: &str| {
         .limits()
         .iter()
         .map(|l| {
-            assert!(!(l.lo > l.hi), "limit [{}, {}]", l.lo, l.hi);
+            assert!(l.lo <= l.hi, "limit [{}, {}]", l.lo, l.hi);
             let mid = 0.5 * l.lo + 0.5 * l.hi;
             if mid.is_finite() { mid } else { l.clamp(0.0) }
         })
