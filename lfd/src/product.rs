@@ -306,6 +306,12 @@ fn solve(sum: Information, factors: usize) -> Result<Gaussian> {
     if !all_finite(&cov, &mean) {
         return Err(ProductError::ProductOverflow { factors });
     }
+    // Pivots above the floor still allow κ(Λ) up to ~1/(n ε): the computed inverse then carries
+    // a relative error of order one and need not be positive definite (a 4 × 4 Λ = A Aᵀ found by
+    // the `gaussian_product` fuzz target). Such a sum is numerically singular: no covariance.
+    if Cholesky::new(cov.clone()).is_none() {
+        return Err(ProductError::SumNotPositiveDefinite { factors });
+    }
     Ok(Gaussian { mean, cov })
 }
 
@@ -328,15 +334,25 @@ fn checked_information(factor: usize, i: &Information, n: usize) -> Result<Infor
     check_dim(factor, n)?;
     check_vector(factor, Part::Information, &i.info, n)?;
     let precision = symmetric(factor, Part::Precision, &i.precision, n)?;
-    let eig = precision.clone().symmetric_eigenvalues();
-    let scale = eig.amax();
-    let min = eig.min();
+    let eig = precision.clone().symmetric_eigen();
+    let scale = eig.eigenvalues.amax();
+    let min = eig.eigenvalues.min();
     if min < -PSD_TOLERANCE * scale {
         return Err(ProductError::NotPositiveSemidefinite {
             factor,
             min_eigenvalue: min,
         });
     }
+    // A negative eigenvalue inside the tolerance is round-off of a zero one: it is taken as
+    // zero (the matrix projected onto the semidefinite cone), else the factor would *remove*
+    // precision along that direction and the product could be less certain than another factor.
+    let precision = if min < 0.0 {
+        let mut eig = eig;
+        eig.eigenvalues.apply(|l| *l = l.max(0.0));
+        symmetrise(eig.recompose())
+    } else {
+        precision
+    };
     Ok(Information {
         precision,
         info: i.info.clone(),
