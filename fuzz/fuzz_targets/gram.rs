@@ -57,16 +57,21 @@ fn check<K: Kernel>(k: &K, x: &Mat<f64>, r2: &[f64], has_white: bool) {
     for i in 0..n {
         assert!(g[(i, i)] >= 0.0, "diagonal {i}: {}", g[(i, i)]);
         assert!(
-            (g[(i, i)] - diag[i]).abs() <= ULPS * g[(i, i)].abs(),
+            g[(i, i)].to_bits() == diag[i].to_bits()
+                || (g[(i, i)] - diag[i]).abs() <= ULPS * g[(i, i)].abs(),
             "diag {i}: gram {} vs diag {}",
             g[(i, i)],
             diag[i]
         );
         for j in 0..n {
             let (a, b) = (g[(i, j)], g[(j, i)]);
-            assert!(a.is_finite(), "entry ({i}, {j}) = {a}");
+            // σ_f² + white may overflow for finite hyperparameters (σ_f² = f64::MAX plus white
+            // noise): the diagonal is then +∞, the correctly rounded sum, and `diag` must say
+            // the same; every other entry stays finite.
+            let overflowed_diagonal = i == j && a == f64::INFINITY && diag[i] == f64::INFINITY;
+            assert!(a.is_finite() || overflowed_diagonal, "entry ({i}, {j}) = {a}");
             assert!(
-                (a - b).abs() <= ULPS * a.abs().max(b.abs()),
+                a.to_bits() == b.to_bits() || (a - b).abs() <= ULPS * a.abs().max(b.abs()),
                 "asymmetric ({i}, {j}): {a} vs {b}"
             );
             let bound = g[(i, i)].sqrt() * g[(j, j)].sqrt(); // no underflow of the product
