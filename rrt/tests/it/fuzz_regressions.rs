@@ -3,8 +3,8 @@
 
 use splice_rrt::{
     CheckStats, DiscreteMotionValidator, IterationLimit, MotionValidator, ParallelParams,
-    ParallelRrtConnect, PlanError, Planner, Problem, RealVectorSpace, RrtConnect, RrtConnectParams,
-    SphereWorld,
+    ParallelRrtConnect, PlanError, Planner, Problem, Race, RealVectorSpace, RrtConnect,
+    RrtConnectParams, SphereWorld,
 };
 
 /// Start (-0.0, 0.0) and goal (0.0, 0.0): equal numbers, different states. The planner took
@@ -39,7 +39,7 @@ fn a_start_of_negative_zero_is_not_the_goal() {
         let parallel = ParallelRrtConnect::new(ParallelParams {
             rrt: params,
             threads: 2,
-            solo_iterations: 0,
+            race: Race::FewestIterations { solo_iterations: 0 },
         })
         .solve(&problem, IterationLimit(budget))
         .unwrap();
