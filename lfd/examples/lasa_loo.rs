@@ -82,6 +82,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for context in [Context::Own, Context::OwnAndJoint, Context::All] {
         for shrinkage in [
             Shrinkage::Auto,
+            Shrinkage::Evidence,
             Shrinkage::Fixed(0.0),
             Shrinkage::Fixed(0.1),
             Shrinkage::Fixed(0.25),

@@ -72,6 +72,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                             .flat_map(|context| {
                                 [
                                     Shrinkage::Auto,
+                                    Shrinkage::Evidence,
                                     Shrinkage::Fixed(0.1),
                                     Shrinkage::Fixed(0.25),
                                 ]

@@ -143,7 +143,7 @@ pub const SKILL_NO_ROBOT: &str = "none";
 /// Coupling: whether [`crate::skill::Skill::learn`] learns the start coupling by default.
 pub const COUPLING_ENABLED: bool = true;
 /// Coupling: shrinkage of the demonstrations' cross-time covariance toward the per-step model.
-pub const COUPLING_SHRINKAGE: crate::coupling::Shrinkage = crate::coupling::Shrinkage::Auto;
+pub const COUPLING_SHRINKAGE: crate::coupling::Shrinkage = crate::coupling::Shrinkage::Evidence;
 /// Coupling: what each frame is conditioned on.
 pub const COUPLING_CONTEXT: crate::coupling::Context = crate::coupling::Context::All;
 /// Coupling: relative jitter added to the start block of the covariance before it is inverted,

@@ -50,19 +50,21 @@
 //! of several frames, so an object frame also learns how the route depends on where the
 //! *other* objects and the start are; Ŝ(k, 0) is then d × c and Ŝ(0, 0) c × c.
 //!
-//! # Measured (why it is on by default, with [`Context::All`], [`Shrinkage::Auto`] and the
-//! sample-mean intercept)
+//! # Measured (why it is on by default, with [`Context::All`], [`Shrinkage::Evidence`] and
+//! the sample-mean intercept)
 //! LASA leave-one-out (`examples/lasa_loo.rs`, 21 reproductions, RMSE median / p90 in mm):
-//! uncoupled 3.63 / 4.98; own start only 3.01 / 4.73; own and joint 2.69 / 4.36; all 2.66 /
-//! 4.78 with the GP-mean intercept, 2.62 / 4.38 with the sample-mean one (the default;
-//! `Multi_Models_1` 1.12 / 1.56 against ProMP's 1.00 / 1.57); fixed λ = 0 2.93 / 6.33 (it
-//! over-fits 6 demonstrations), λ = 0.5 2.67 / 4.28. Synthetic grasp-and-empty, 4
+//! uncoupled 3.67 / 4.96; Schäfer–Strimmer's single λ ([`Shrinkage::Auto`]) 2.62 / 4.39; λ per
+//! context block by the evidence 2.69 / 4.34 (`Multi_Models_1` 1.00 / 1.57, ProMP's 1.00 /
+//! 1.57); fixed λ = 0 over-fits 6 demonstrations (2.93 / 6.33). Synthetic grasp-and-empty, 4
 //! demonstrations differing in their objects only, own scene (`examples/own_scene.rs`, worst
-//! step): Katana 17.6 mm uncoupled, 15.7 own and joint, 9.7 all with the GP-mean intercept,
-//! 10.8 with the sample-mean one; Panda 16.6, 13.8, 11.1, 10.0. New scenes
-//! (`examples/generalise.rs`, 50 scenes, max grasp error): Katana 0.8 → 1.0 mm, Panda 0.6 →
-//! 1.6 mm with the coupling (far inside the 1 cm the issue asks). The data-driven λ lands at
-//! 0.5–0.9 on the robots' 4 demonstrations.
+//! step over the 4 demonstrations): Katana 17.6 mm uncoupled, 10.2 with `Auto`, 9.1 with
+//! `Evidence`; Panda 14.5, 11.4, 6.3. `Auto`'s one λ regresses the route on every context
+//! coordinate alike, so when every demonstration starts at the same pose the start's sensor
+//! noise counts as much as where the objects are; the evidence gives that block λ = 1 and the
+//! objects' a small λ. With the full variation (start, via-point and timing jitter) the two are
+//! within a few millimetres of each other. New scenes (`examples/generalise.rs`, 50 scenes,
+//! max grasp / end error): Katana 0.93 / 0.92 mm, Panda 1.28 / 0.80 mm. The evidence search
+//! adds 4–8 ms to a learn.
 //!
 //! The intercept: the GP shrinks its mean toward the prior where r(t) is large, but much of
 //! that r(t) is what the start explains; the regression on the start is the least-squares line
@@ -115,6 +117,14 @@ pub enum Shrinkage {
     /// λ near 1; a strong, consistent coupling a λ near 0. With fewer than 3 demonstrations
     /// λ = 1 (no coupling): two give every sample correlation ±1.
     Auto,
+    /// λ that maximises the demonstrations' marginal likelihood (type-II maximum likelihood):
+    /// the shrunk conditioning is Bayesian linear regression of each step on the context with
+    /// prior weights ∝ diag(r₀)⁻¹ and a noise-to-signal ratio γ = (n−1)λ/(1−λ); every step's
+    /// channel has its own signal scale (profiled out), and λ is the one value that makes the
+    /// residuals of all steps most probable. Where the context
+    /// explains the route (the demonstrations differ in their objects only), it chooses a small
+    /// λ; where the demonstrations also vary independently of it, a large one.
+    Evidence,
 }
 
 /// What each frame is conditioned on: the step-0 values of which frames (always in the

@@ -240,10 +240,14 @@ fn mean_path_errors(l: &Learned, params: &SynthParams, g: &Generated, coupled: b
 /// there (`cargo run --release -p splice-lfd --example own_scene` prints both).
 ///
 /// Measured (seed 7, default configuration: start coupling with every frame's start as
-/// context, regression through the sample means): worst step per demonstration Katana 5.6,
-/// 4.5, 10.8, 6.9 mm; Panda 9.2, 10.0, 7.9, 7.2 mm — 1 cm is missed by 0.8 mm (Katana, demo 3,
-/// step 8, early in the reach) and met within 0.1 mm on the Panda: asserted 1.2 cm, not 1.
-/// Without the coupling: Katana 8.5, 6.0, 17.6, 11.9 mm; Panda 11.1, 12.1, 10.2, 16.6 mm.
+/// context, λ per context block by the evidence, regression through the sample means): worst
+/// step per demonstration Katana 3.9, 5.0, 9.1, 5.4 mm; Panda 6.3, 2.1, 3.8, 1.3 mm
+/// (`examples/own_scene.rs`, "all Evidence"). The one-λ Schäfer–Strimmer estimate
+/// ([`Shrinkage::Auto`]) reached 10.2 mm on the Katana: it regressed on the start's sensor
+/// noise as much as on the objects. Without the coupling: Katana 6.5, 7.8, 17.6, 10.0 mm;
+/// Panda 9.5, 14.0, 13.8, 14.5 mm.
+///
+/// [`Shrinkage::Auto`]: splice_lfd::coupling::Shrinkage::Auto
 #[test]
 fn reproduction_in_a_demonstrations_own_scene_follows_its_mean_path() {
     let objects_only = |mut p: SynthParams| {
@@ -258,12 +262,12 @@ fn reproduction_in_a_demonstrations_own_scene_follows_its_mean_path() {
         (
             Robot::katana(),
             objects_only(SynthParams::katana(Task::GraspAndEmpty)),
-            0.012,
+            0.01,
         ),
         (
             Robot::panda(),
             objects_only(SynthParams::panda(Task::GraspAndEmpty)),
-            0.012,
+            0.01,
         ),
     ] {
         let name = robot.name.clone();
