@@ -19,6 +19,7 @@ pub mod robot;
 pub mod scene;
 pub mod shape;
 pub mod spheres;
+pub mod spherize;
 pub(crate) mod trig;
 pub mod urdf;
 

@@ -14,6 +14,17 @@
 //! Katana's published outer dimensions (housing diameter about 0.09–0.15 m); they are not derived
 //! from the meshes.
 //!
+//! # Katana sphere body (`Robot::katana_spherized`)
+//! The same chain with every shape above replaced by its sphere cover
+//! ([`crate::spherize::spherize_robot`], 1 cm excess, at most 8 spheres a shape): 19 spheres
+//! that enclose the capsules and the base column (tested by sampling each shape). Per body:
+//! base column 1 sphere (the 7.5 cm-radius, 14 cm-tall cylinder needs more than 8 spheres for
+//! 1 cm, so its excess grows to 3.8 cm), pan housing 2, upper arm 5, forearm 4, wrist 4,
+//! gripper 3, each sticking out by at most 1 cm. It is the body the vectorised checker
+//! ([`crate::spheres::SphereCollision`]) tests the Katana with, as a broad phase: its answers
+//! stay those of the capsules. As a body of its own it is a larger robot (a different
+//! question), like the MotionBenchMaker Panda next to Franka's capsules.
+//!
 //! # Franka Panda (`Robot::panda`)
 //! Modified DH table of Franka's documentation ("control_parameters", Denavit–Hartenberg
 //! parameters), limits from libfranka (method notes §3.2), tool frame = flange = `panda_link8`,
@@ -206,7 +217,8 @@ impl Robot {
         }
     }
 
-    /// A built-in robot by name (`katana`, `panda` or `panda_spherized`, case-insensitive).
+    /// A built-in robot by name (`katana`, `katana_spherized`, `panda` or `panda_spherized`,
+    /// case-insensitive).
     ///
     /// # Errors
     /// [`KinError::UnknownRobot`].
@@ -215,6 +227,7 @@ impl Robot {
             "katana" | "katana6m180" => Ok(Self::katana()),
             "panda" | "franka" => Ok(Self::panda()),
             "panda_spherized" | "vamp_panda" => Ok(Self::panda_spherized()),
+            "katana_spherized" => Ok(Self::katana_spherized()),
             _ => Err(KinError::UnknownRobot {
                 name: name.to_owned(),
             }),
@@ -226,6 +239,22 @@ impl Robot {
         match katana_model() {
             Ok(r) => r,
             Err(e) => unreachable!("built-in Katana model is valid: {e}"),
+        }
+    }
+
+    /// The Katana's sphere body: each of its shapes replaced by the sphere cover the vectorised
+    /// checker tests it with ([`crate::spherize::spherize_robot`] with
+    /// [`crate::spheres::COVER_EXCESS`] and [`crate::spheres::COVER_MAX_SPHERES`]); it encloses
+    /// every link of [`Robot::katana`]. See the module docs for its spheres and excess.
+    pub fn katana_spherized() -> Self {
+        let katana = Self::katana();
+        match crate::spherize::spherize_robot(
+            &katana,
+            crate::spheres::COVER_EXCESS,
+            crate::spheres::COVER_MAX_SPHERES,
+        ) {
+            Ok(r) => r,
+            Err(e) => unreachable!("the Katana's sphere cover builds: {e}"),
         }
     }
 

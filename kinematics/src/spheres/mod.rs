@@ -1,6 +1,6 @@
-//! Vectorised collision checking of a sphere body: [`SphereCollision`] checks [`LANES`]
-//! configurations at once, for any robot whose collision shapes are all spheres (the
-//! MotionBenchMaker / VAMP Panda, a spherized URDF of one's own), with no per-robot code.
+//! Vectorised collision checking: [`SphereCollision`] checks [`LANES`] configurations at
+//! once, for any robot (the MotionBenchMaker / VAMP Panda, a spherized URDF of one's own, the
+//! Katana's capsules), with objects attached to the tool, and with no per-robot code.
 //!
 //! Why: a robot edge is checked state by state, and the scalar checker ([`ArmCollision`]) does
 //! the forward kinematics and every sphere test of one state at a time in `f64`. VAMP showed
@@ -21,6 +21,13 @@
 //!   decided by the scalar `f64` checker of the same robot and obstacles. So every answer is the
 //!   scalar checker's (tested against it and against the MotionBenchMaker labels), and a
 //!   configuration with NaN is never free.
+//! - **Any shape, through its sphere cover.** A body whose shapes are all spheres is tested
+//!   as it is. Any other shape, and every attached object, is replaced by a cover of spheres
+//!   that encloses it ([`crate::spherize`]; [`cover`]). Each cover sphere also carries the
+//!   radius of the ball about its centre that lies inside the shape: overlap of that inner
+//!   ball is a contact for certain, overlap of the cover only possibly one, and the scalar
+//!   checker decides those lanes as above. The base does not move, so its contacts with the
+//!   obstacles are decided once, when the checker is built.
 //!
 //! [`SPHERE_F32_MARGIN`]: crate::defaults::SPHERE_F32_MARGIN
 
@@ -29,20 +36,23 @@
     reason = "lane loops index several arrays by lane: the form LLVM vectorises"
 )]
 
+mod cover;
 mod frame;
 pub mod lanes;
 mod obstacle;
 
 use nalgebra::Vector3;
 
+pub use cover::{COVER_EXCESS, COVER_MAX_SPHERES};
 pub use lanes::LANES;
 
-use crate::collision::{ArmCollision, GROUP_SIZE, Obstacle, checks_body_pair};
+use crate::collision::{ArmCollision, Attachment, GROUP_SIZE, Obstacle, checks_body_pair};
 use crate::defaults::{MAX_DOF, MAX_SHAPES, SPHERE_F32_MARGIN};
 use crate::error::{KinError, Result};
 use crate::kinematics::Kinematics;
 use crate::robot::Robot;
 use crate::shape::Primitive;
+use cover::{LocalSphere, body_spheres};
 use frame::{ConstFrame, LaneFrame};
 use lanes::{Lane, sin_cos, splat};
 use obstacle::LaneObstacle;
@@ -51,6 +61,8 @@ use obstacle::LaneObstacle;
 #[derive(Debug, Clone, Copy)]
 struct Group {
     body: usize,
+    /// Spheres of attached objects (never in self-collision pairs).
+    attached: bool,
     /// Centre in the body's internal frame.
     centre: [f32; 3],
     radius: f32,
@@ -67,10 +79,11 @@ struct SelfGroup {
 }
 
 /// Squared distances below `lo` are contacts for certain, below `hi` possibly, for spheres
-/// whose centres touch at distance `reach` (margin `m`).
+/// whose inner balls touch at centre distance `inner` and whose covers at `reach` (margin
+/// `m`; for two sphere shapes `inner = reach`).
 #[inline(always)]
-fn band(reach: f32, m: f32) -> (f32, f32) {
-    let lo = (reach - m).max(0.0);
+fn band(inner: f32, reach: f32, m: f32) -> (f32, f32) {
+    let lo = (inner - m).max(0.0);
     (lo * lo, (reach + m) * (reach + m))
 }
 
@@ -110,8 +123,9 @@ struct LaneJoint {
     revolute: bool,
 }
 
-/// Whether every collision shape of `robot` is a sphere (and it has at least one), i.e.
-/// whether [`SphereCollision`] can check it.
+/// Whether every collision shape of `robot` is a sphere (and it has at least one): then every
+/// test of [`SphereCollision`] is exact in the lanes; any other body is checked through its
+/// shapes' sphere covers, with the scalar checker deciding where a cover may touch.
 pub fn is_sphere_body(robot: &Robot) -> bool {
     !robot.shapes.is_empty()
         && robot
@@ -120,7 +134,16 @@ pub fn is_sphere_body(robot: &Robot) -> bool {
             .all(|s| matches!(s.shape, Primitive::Sphere { .. }))
 }
 
-/// The vectorised checker of one sphere robot among obstacles (see the module docs).
+/// The vectorised checker of one robot among obstacles, with optional attached objects (see
+/// the module docs).
+///
+/// Sphere shapes are tested as they are. Every other shape, robot link or attached object, is
+/// tested through its sphere cover ([`crate::spherize`], [`COVER_EXCESS`]): a lane whose cover
+/// spheres are clear is free, a lane where a cover's inner ball overlaps collides, and a lane
+/// in between is decided by the scalar checker, so the answers are [`ArmCollision`]'s with the
+/// same attachments. Attached objects are tested against the obstacles only, as there. The
+/// base (body 0) does not move: its contacts with the obstacles are decided once, when the
+/// checker is built.
 ///
 /// Queries take `&self` and allocate nothing (per-query data lives on the stack), so one
 /// instance serves planners on several threads.
@@ -142,6 +165,11 @@ pub fn is_sphere_body(robot: &Robot) -> bool {
 /// let q: Vec<[f64; LANES]> = (0..7).map(|j| [ready[j], ready[j], reach[j], ready[j], ready[j], ready[j], ready[j], ready[j]]).collect();
 /// assert_eq!(cc.free_mask(&q, LANES), 0b1111_1011);
 /// assert!(!cc.all_free(&q, LANES) && cc.all_free(&q, 2));
+/// // The Katana's capsules and base cylinder, through their covers: the same answers.
+/// let wall = Obstacle::new("wall", Primitive::Box { half_extents: [0.05, 1.0, 1.0] },
+///                          Isometry3::translation(0.5, 0.0, 0.0));
+/// let katana = SphereCollision::new(&Robot::katana(), &[wall]).unwrap();
+/// assert!(!katana.is_free(&[0.0; 5]) && katana.is_free(&[1.5, 0.0, 0.0, 0.0, 0.0]));
 /// ```
 #[derive(Debug, Clone)]
 pub struct SphereCollision {
@@ -149,81 +177,95 @@ pub struct SphereCollision {
     tool: ConstFrame,
     /// Sphere centres in their body's internal frame, grouped (see [`Group`]).
     centres: Vec<[f32; 3]>,
+    /// Cover radii (the shape is inside).
     radii: Vec<f32>,
-    /// For each grouped sphere, its index in [`Robot::shapes`].
+    /// Inner radii (inside the shape; equal to `radii` for sphere shapes).
+    inner: Vec<f32>,
+    /// For each grouped sphere, its index in [`body_spheres`]' order.
     original: Vec<usize>,
     /// Sorted by body.
     groups: Vec<Group>,
     self_groups: Vec<SelfGroup>,
     obstacles: Vec<LaneObstacle>,
+    /// Whether the base touches an obstacle (then nothing is free).
+    base_blocked: bool,
     margin: f32,
     scalar: ArmCollision,
 }
 
 impl SphereCollision {
-    /// The checker of a sphere robot among obstacles.
+    /// The checker of a robot among obstacles (no attached objects).
     ///
     /// # Errors
-    /// [`KinError::InvalidModel`] for a robot shape that is not a sphere (`what = "shape"`, its
-    /// index: use [`ArmCollision`] for other bodies), a robot without shapes, or an obstacle
-    /// the scalar checker refuses (as [`ArmCollision::new`]).
+    /// As [`with_attachments`](Self::with_attachments).
     pub fn new(robot: &Robot, obstacles: &[Obstacle]) -> Result<Self> {
+        Self::with_attachments(robot, obstacles, &[])
+    }
+
+    /// The checker of a robot among obstacles with objects attached to its tool frame; it
+    /// answers as `ArmCollision::new(robot, obstacles, attachments)`.
+    ///
+    /// # Errors
+    /// [`KinError::InvalidModel`] for a robot without shapes (`what = "shape list"`), more
+    /// cover spheres than [`MAX_SHAPES`] (`what = "sphere cover"`: use [`ArmCollision`]), or
+    /// an obstacle or attachment the scalar checker refuses (as [`ArmCollision::new`]).
+    pub fn with_attachments(
+        robot: &Robot,
+        obstacles: &[Obstacle],
+        attachments: &[Attachment],
+    ) -> Result<Self> {
         if robot.shapes.is_empty() {
             return Err(KinError::InvalidModel {
                 what: "shape list",
                 index: 0,
-                reason: "the vectorised checker needs at least one collision sphere",
+                reason: "the vectorised checker needs at least one collision shape",
             });
         }
-        let scalar = ArmCollision::new(robot, obstacles, &[])?;
+        let scalar = ArmCollision::new(robot, obstacles, attachments)?;
         let dof = robot.chain.dof();
-        // Sphere centres in internal body frames (f64 until the groups are built).
-        let mut local = Vec::with_capacity(robot.shapes.len());
-        for (i, s) in robot.shapes.iter().enumerate() {
-            let Primitive::Sphere { radius } = s.shape else {
-                return Err(KinError::InvalidModel {
-                    what: "shape",
-                    index: i,
-                    reason: "not a sphere: the vectorised checker needs a body of spheres",
-                });
-            };
-            let c = robot
-                .chain
-                .body_offset(s.body)
-                .apply(&s.pose.translation.vector);
-            local.push((s.body, c, radius));
+        let local: Vec<LocalSphere> = body_spheres(robot, attachments)?;
+        if local.len() > MAX_SHAPES {
+            return Err(KinError::InvalidModel {
+                what: "sphere cover",
+                index: local.len(),
+                reason: "more cover spheres than defaults::MAX_SHAPES",
+            });
         }
-        // Runs of at most GROUP_SIZE spheres per body, in order of appearance, then by body.
-        let mut runs: Vec<(usize, Vec<usize>)> = Vec::new();
-        for (i, &(body, _, _)) in local.iter().enumerate() {
+        // Runs of at most GROUP_SIZE spheres per body (attached objects apart), in order of
+        // appearance, then by body.
+        let mut runs: Vec<((usize, bool), Vec<usize>)> = Vec::new();
+        for (i, s) in local.iter().enumerate() {
+            let key = (s.body, s.attached);
             match runs
                 .iter_mut()
                 .rev()
-                .find(|(b, r)| *b == body && r.len() < GROUP_SIZE)
+                .find(|(k, r)| *k == key && r.len() < GROUP_SIZE)
             {
                 Some((_, r)) => r.push(i),
-                None => runs.push((body, vec![i])),
+                None => runs.push((key, vec![i])),
             }
         }
-        runs.sort_by_key(|(b, _)| *b);
-        let (mut centres, mut radii, mut original, mut groups) =
-            (Vec::new(), Vec::new(), Vec::new(), Vec::new());
-        for (body, run) in &runs {
+        runs.sort_by_key(|((b, _), _)| *b);
+        let (mut centres, mut radii, mut inner, mut original, mut groups) =
+            (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        for ((body, attached), run) in &runs {
             let mean: Vector3<f64> =
-                run.iter().map(|&i| local[i].1).sum::<Vector3<f64>>() / run.len() as f64;
+                run.iter().map(|&i| local[i].centre).sum::<Vector3<f64>>() / run.len() as f64;
             let radius = run
                 .iter()
-                .map(|&i| (local[i].1 - mean).norm() + local[i].2)
+                .map(|&i| (local[i].centre - mean).norm() + local[i].radius)
                 .fold(0.0, f64::max);
             let start = centres.len();
             for &i in run {
-                let c = local[i].1;
+                let c = local[i].centre;
                 centres.push([c.x as f32, c.y as f32, c.z as f32]);
-                radii.push(local[i].2 as f32);
+                radii.push(local[i].radius as f32);
+                inner.push(local[i].inner as f32);
                 original.push(i);
             }
             groups.push(Group {
                 body: *body,
+                attached: *attached,
                 centre: [mean.x as f32, mean.y as f32, mean.z as f32],
                 radius: radius as f32,
                 start,
@@ -233,13 +275,13 @@ impl SphereCollision {
         let mut self_groups: Vec<SelfGroup> = Vec::new();
         for (ga, a) in groups.iter().enumerate() {
             for (gb, b) in groups.iter().enumerate().skip(ga + 1) {
-                if !checks_body_pair(robot, a.body, b.body) {
+                if a.attached || b.attached || !checks_body_pair(robot, a.body, b.body) {
                     continue;
                 }
                 self_groups.push(SelfGroup { a: ga, b: gb });
             }
         }
-        let obstacles = obstacles
+        let lane_obstacles = obstacles
             .iter()
             .enumerate()
             .map(|(i, o)| LaneObstacle::new(o, i))
@@ -259,17 +301,24 @@ impl SphereCollision {
             tool: ConstFrame::from_frame(&robot.chain.tool),
             centres,
             radii,
+            inner,
             original,
             groups,
             self_groups,
-            obstacles,
+            obstacles: lane_obstacles,
+            base_blocked: base_blocked(robot, obstacles)?,
             margin: SPHERE_F32_MARGIN as f32,
             scalar,
         })
     }
 
-    /// The scalar `f64` checker of the same robot and obstacles (it decides the uncertain
-    /// pairs, and explains contacts).
+    /// Number of spheres tested (the covers of the robot's shapes and attachments).
+    pub fn sphere_count(&self) -> usize {
+        self.centres.len()
+    }
+
+    /// The scalar `f64` checker of the same robot, obstacles and attachments (it decides the
+    /// uncertain lanes, and explains contacts).
     pub fn scalar(&self) -> &ArmCollision {
         &self.scalar
     }
@@ -279,7 +328,7 @@ impl SphereCollision {
         self.joints.len()
     }
 
-    /// Number of self-collision sphere pairs (the robot's rule).
+    /// Number of self-collision sphere pairs (the robot's rule, between cover spheres).
     pub fn self_pair_count(&self) -> usize {
         let size = |g: usize| self.groups[g].end - self.groups[g].start;
         self.self_groups.iter().map(|g| size(g.a) * size(g.b)).sum()
@@ -313,8 +362,9 @@ impl SphereCollision {
         self.all_free(&lanes[..q.len()], 1)
     }
 
-    /// World sphere centres and radii `[x, y, z, r]` at `q`, in the order of the robot's
-    /// shapes, as the `f32` lanes compute them. Allocates; for tests and inspection.
+    /// World sphere centres and cover radii `[x, y, z, r]` at `q`, as the `f32` lanes compute
+    /// them: the robot's shapes in order (each shape's cover in turn; one sphere per sphere
+    /// shape), then the attachments'. Allocates; for tests and inspection.
     ///
     /// # Errors
     /// [`KinError::DofMismatch`], [`KinError::NonFinite`].
@@ -386,7 +436,7 @@ impl SphereCollision {
         if active == 0 {
             return 0;
         }
-        if q.len() != self.dof() {
+        if q.len() != self.dof() || self.base_blocked {
             return full;
         }
         // Non-finite lanes collide; the lanes computed are all finite (inactive and
@@ -425,7 +475,13 @@ impl SphereCollision {
             for s in g.start..g.end {
                 centres[s] = frame.apply(&self.centres[s]);
             }
-            for o in &self.obstacles {
+            // The base's contacts with obstacles were decided when the checker was built.
+            let obstacles = if g.body == 0 {
+                &[][..]
+            } else {
+                &self.obstacles[..]
+            };
+            for o in obstacles {
                 let d2 = o.distance_squared(&group_centres[gi]);
                 let reach = g.radius + o.inflate + m;
                 if !any_below(&d2, &dead, reach * reach) {
@@ -434,7 +490,7 @@ impl SphereCollision {
                 let live = full & !collide;
                 let mut hits = Hits::default();
                 for s in g.start..g.end {
-                    let (lo, hi) = band(self.radii[s] + o.inflate, m);
+                    let (lo, hi) = band(self.inner[s] + o.inflate, self.radii[s] + o.inflate, m);
                     hits.add(&o.distance_squared(&centres[s]), lo, hi);
                 }
                 let (certain, maybe) = hits.masks(live);
@@ -467,14 +523,14 @@ impl SphereCollision {
             let mut hits = Hits::default();
             // Each sphere of one run against the other run's enclosing sphere first.
             for i in ga.start..ga.end {
-                let ri = self.radii[i];
+                let (ri, ii) = (self.radii[i], self.inner[i]);
                 let reach = ri + gb.radius + m;
                 let d2 = distance_squared(&centres[i], &group_centres[sg.b]);
                 if !any_below(&d2, &dead, reach * reach) {
                     continue;
                 }
                 for j in gb.start..gb.end {
-                    let (lo, hi) = band(ri + self.radii[j], m);
+                    let (lo, hi) = band(ii + self.inner[j], ri + self.radii[j], m);
                     hits.add(&distance_squared(&centres[i], &centres[j]), lo, hi);
                 }
             }
@@ -506,6 +562,21 @@ impl SphereCollision {
         }
         collide & full
     }
+}
+
+/// Whether the robot's base (body 0, which no joint moves) touches an obstacle, as the scalar
+/// checker decides it for any configuration.
+///
+/// # Errors
+/// As [`ArmCollision::new`].
+fn base_blocked(robot: &Robot, obstacles: &[Obstacle]) -> Result<bool> {
+    let mut base = robot.clone();
+    base.shapes.retain(|s| s.body == 0);
+    if base.shapes.is_empty() || obstacles.is_empty() {
+        return Ok(false);
+    }
+    let q = vec![0.0; robot.chain.dof()];
+    Ok(!ArmCollision::new(&base, obstacles, &[])?.is_free(&q))
 }
 
 /// The first `active` lanes.
@@ -556,5 +627,7 @@ fn distance_squared(a: &[Lane; 3], b: &[Lane; 3]) -> Lane {
     out
 }
 
+#[cfg(test)]
+mod cover_tests;
 #[cfg(test)]
 mod tests;

@@ -6,7 +6,7 @@ use nalgebra::{Isometry3, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-fn clutter(seed: u64, n: usize) -> Vec<Obstacle> {
+pub(super) fn clutter(seed: u64, n: usize) -> Vec<Obstacle> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     (0..n)
         .map(|i| {
@@ -47,7 +47,7 @@ fn clutter(seed: u64, n: usize) -> Vec<Obstacle> {
         .collect()
 }
 
-fn random_q(robot: &Robot, rng: &mut ChaCha8Rng) -> Vec<f64> {
+pub(super) fn random_q(robot: &Robot, rng: &mut ChaCha8Rng) -> Vec<f64> {
     robot
         .chain
         .limits()
@@ -56,7 +56,7 @@ fn random_q(robot: &Robot, rng: &mut ChaCha8Rng) -> Vec<f64> {
         .collect()
 }
 
-fn lanes_of(states: &[Vec<f64>], dof: usize) -> Vec<[f64; LANES]> {
+pub(super) fn lanes_of(states: &[Vec<f64>], dof: usize) -> Vec<[f64; LANES]> {
     (0..dof)
         .map(|j| std::array::from_fn(|l| states[l.min(states.len() - 1)][j]))
         .collect()
@@ -143,7 +143,7 @@ fn f32_centres_are_within_a_tenth_of_the_margin_of_the_f64_ones() {
 }
 
 #[test]
-fn nan_and_wrong_lengths_are_never_free_and_other_bodies_are_refused() {
+fn nan_and_wrong_lengths_are_never_free() {
     let robot = Robot::panda_spherized();
     let fast = SphereCollision::new(&robot, &[]).unwrap();
     let ready = [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785];
@@ -154,10 +154,6 @@ fn nan_and_wrong_lengths_are_never_free_and_other_bodies_are_refused() {
     assert!(fast.all_free(&lanes_of(&states, 7), 2));
     assert!(!fast.is_free(&ready[..6]));
     assert_eq!(fast.free_mask(&lanes_of(&states, 6), LANES), 0);
-    assert!(matches!(
-        SphereCollision::new(&Robot::panda(), &[]),
-        Err(KinError::InvalidModel { what: "shape", .. })
-    ));
     assert!(!is_sphere_body(&Robot::katana()));
     assert!(is_sphere_body(&robot));
 }
