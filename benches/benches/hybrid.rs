@@ -9,7 +9,10 @@
 //! grasp-and-empty skill from 4 synthetic demonstrations, reproduced where demonstration seed
 //! 1001 put the cup and the trash, a 6 cm box on the GP path in the middle of the transfer), and
 //! its split: GP reproduction, classification, splicing (planning + simplification + re-timing,
-//! the collision checks of kept segments included) and re-timing alone.
+//! the collision checks of kept segments included) and re-timing alone. `splice` checks with
+//! the vectorised checker through the robot's sphere covers (the default,
+//! [`Checking::Auto`]), `splice_scalar` with the scalar one: the same reproduction (asserted
+//! before measuring), so their ratio is what the vectorised checker buys the splicer.
 
 #![allow(missing_docs)]
 
@@ -18,10 +21,10 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use splice_hybrid::arm::{robot_problem, upright_constraint};
+use splice_hybrid::arm::{Checking, robot_problem, upright_constraint};
 use splice_hybrid::classify::{SegmentClassifier, SegmentKind};
 use splice_hybrid::scenario::obstacle_on_path;
-use splice_hybrid::splice::{Outcome, retime::retime};
+use splice_hybrid::splice::{Outcome, retime::retime, world::World};
 use splice_hybrid::{SpliceParams, Splicer};
 use splice_kinematics::{Kinematics, Robot};
 use splice_lfd::demo::Demonstration;
@@ -123,6 +126,19 @@ fn hybrid(c: &mut Criterion) {
         );
         let times: Vec<f64> = rows[from..=to].iter().map(|s| s.t).collect();
         let classifier = SegmentClassifier::default();
+        let mut scalar = Splicer::new(
+            RrtConnect::new(RrtConnectParams::default()),
+            SpliceParams {
+                checking: Checking::Scalar,
+                ..SpliceParams::default()
+            },
+        )
+        .expect("valid parameters");
+        let same = scalar.splice(&robot, &boxed, &policy).expect("splices");
+        assert_eq!(
+            same.trajectory, r.trajectory,
+            "both checkers, one reproduction"
+        );
 
         let mut g = c.benchmark_group(format!("hybrid/{}", robot.name));
         g.bench_function("end_to_end", |b| {
@@ -135,7 +151,29 @@ fn hybrid(c: &mut Criterion) {
         g.bench_function("splice", |b| {
             b.iter(|| black_box(splicer.splice(&robot, &boxed, &policy)))
         });
+        g.bench_function("splice_scalar", |b| {
+            b.iter(|| black_box(scalar.splice(&robot, &boxed, &policy)))
+        });
         g.bench_function("retime", |b| b.iter(|| black_box(retime(&path, &times))));
+        // Building the collision world of one reproduction (the vectorised checkers' covers
+        // and tables, or the scalar checkers alone).
+        let frames: Vec<String> = policy.steps[0]
+            .frames
+            .iter()
+            .map(|f| f.object.clone())
+            .collect();
+        let grasp = (
+            r.carried.as_ref().expect("a carried cup").0.as_str(),
+            start.as_slice(),
+        );
+        for (name, checking) in [
+            ("world_vectorised", Checking::Auto),
+            ("world_scalar", Checking::Scalar),
+        ] {
+            g.bench_function(name, |b| {
+                b.iter(|| World::checked(&robot, &boxed, &frames, Some(grasp), checking))
+            });
+        }
         g.finish();
     }
 }

@@ -1,10 +1,14 @@
 //! State validity for a robot arm: joint limits and [`ArmCollision`], as an RRT checker, with
 //! the vectorised [`SphereCollision`] for bodies of spheres.
 
-use splice_kinematics::Kinematics;
-use splice_kinematics::collision::{ArmCollision, Contact, Part};
+use splice_kinematics::collision::{ArmCollision, Attachment, Contact, Obstacle, Part};
 use splice_kinematics::spheres::{LANES, SphereCollision};
-use splice_rrt::{BATCH_LANES, StateBatch, ValidityChecker};
+use splice_kinematics::{KinError, Kinematics, Robot};
+use splice_rrt::{
+    BATCH_LANES, DiscreteMotionValidator, RakeMotionValidator, StateBatch, ValidityChecker,
+};
+
+use super::motion::RobotMotion;
 
 // A batch of states fills the sphere checker's lanes exactly.
 const _: () = assert!(BATCH_LANES == LANES);
@@ -40,6 +44,39 @@ impl ArmChecker {
         Self {
             collision: spheres.scalar().clone(),
             spheres: Some(spheres),
+        }
+    }
+
+    /// The vectorised checker of a robot among obstacles with attached objects when it can be
+    /// built (any body whose sphere covers fit [`splice_kinematics::defaults::MAX_SHAPES`]),
+    /// else the scalar one: the answers are the same, the vectorised checker answers batches
+    /// faster.
+    ///
+    /// # Errors
+    /// As [`ArmCollision::new`] (an obstacle or attachment that does not validate).
+    pub fn auto(
+        robot: &Robot,
+        obstacles: &[Obstacle],
+        attachments: &[Attachment],
+    ) -> splice_kinematics::error::Result<Self> {
+        match SphereCollision::with_attachments(robot, obstacles, attachments) {
+            Ok(spheres) => Ok(Self::vectorised(spheres)),
+            Err(KinError::InvalidModel {
+                what: "sphere cover" | "shape list",
+                ..
+            }) => Ok(Self::new(ArmCollision::new(robot, obstacles, attachments)?)),
+            Err(e) => Err(e),
+        }
+    }
+
+    /// The motion rule `discrete` as this checker checks it fastest: the rake (batches of 8
+    /// states) with a vectorised checker, state by state without one. Both accept exactly the
+    /// edges of `discrete`.
+    pub fn motion_rule(&self, discrete: DiscreteMotionValidator) -> RobotMotion {
+        if self.spheres.is_some() {
+            RobotMotion::Rake(RakeMotionValidator::new(discrete))
+        } else {
+            RobotMotion::Discrete(discrete)
         }
     }
 

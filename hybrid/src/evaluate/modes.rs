@@ -14,7 +14,6 @@
 
 use std::time::{Duration, Instant};
 
-use splice_kinematics::collision::ArmCollision;
 use splice_kinematics::{Kinematics, Scene};
 use splice_lfd::reproduce::Policy;
 use splice_rrt::{
@@ -169,8 +168,13 @@ impl Mode for PlanOnlyMode {
             )));
         };
         let robot = &input.setup.robot;
-        let checker = match ArmCollision::from_scene(robot, input.scene, &[]) {
-            Ok(cc) => ArmChecker::new(cc),
+        let checker = match input
+            .scene
+            .collision_obstacles()
+            .map_err(splice_kinematics::KinError::from)
+            .and_then(|obstacles| ArmChecker::auto(robot, &obstacles, &[]))
+        {
+            Ok(c) => c,
             Err(e) => {
                 return reported(Reported::Failed(Cause::new(
                     CauseKind::ReproductionError,
@@ -200,7 +204,11 @@ impl Mode for PlanOnlyMode {
             }
         };
         let problem = match Problem::new(space, checker, first.mean.clone(), last.mean.clone()) {
-            Ok(p) => p,
+            // The same motion rule, in batches when the checker is vectorised.
+            Ok(p) => {
+                let rule = p.checker().motion_rule(*p.motion_validator());
+                p.with_motion_validator(rule)
+            }
             Err(e) => {
                 return reported(Reported::Infeasible(Cause::new(
                     CauseKind::BoundaryInCollision,

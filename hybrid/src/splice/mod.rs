@@ -41,10 +41,10 @@ use splice_kinematics::{Kinematics, Robot, Scene};
 use splice_lfd::reproduce::{Policy, PolicyKind};
 use splice_rrt::{
     Constraint, DiscreteMotionValidator, EqualityFunction, IterationLimit, Path, Problem,
-    RealVectorSpace, Replanner, Simplifier, SimplifyParams, ValidityChecker,
+    RealVectorSpace, Replanner, Simplifier, SimplifyParams, StateBatch, ValidityChecker,
 };
 
-use crate::arm::{ArmChecker, TiltFunction, Upright};
+use crate::arm::{ArmChecker, Checking, RobotMotion, TiltFunction, Upright};
 use crate::classify::{Classification, SegmentClassifier, SegmentKind};
 use crate::defaults;
 use crate::error::{HybridError, Result};
@@ -127,6 +127,10 @@ pub struct SpliceParams {
     pub tilt: TiltParams,
     /// Which object is carried.
     pub carry: Carry,
+    /// Which collision checker plans and checks ([`Checking::Auto`]: the vectorised one where
+    /// it builds). Both give the same answers, so the same reproductions; only the speed
+    /// differs.
+    pub checking: Checking,
 }
 
 impl Default for SpliceParams {
@@ -140,6 +144,7 @@ impl Default for SpliceParams {
             max_step: defaults::PLAN_MAX_STEP,
             tilt: TiltParams::default(),
             carry: Carry::Auto,
+            checking: Checking::Auto,
         }
     }
 }
@@ -454,11 +459,12 @@ impl<P: Replanner> Splicer<P> {
             .map(|s| s.frames.iter().map(|f| f.object.clone()).collect())
             .unwrap_or_default();
         let carried = self.carried(policy, &classification);
-        let world = World::new(
+        let world = World::checked(
             robot,
             scene,
             &frames,
             carried.as_ref().map(|(name, k)| (name.as_str(), q[*k])),
+            self.params.checking,
         )?;
         let attach = carried.as_ref().map(|c| c.1);
         let mut gp = Path::new(dof);
@@ -647,6 +653,8 @@ impl<P: Replanner> Splicer<P> {
         };
         let motion = DiscreteMotionValidator::with_max_step(self.params.max_step)
             .map_err(|e| refused(&e))?;
+        // The planner checks the same rule in batches when the checker is vectorised.
+        let rule = checker.motion_rule(motion);
         if to <= from + 1 {
             // Nothing between the anchors: the GP motion between them is all there is.
             let mut scratch = vec![0.0; q(from).len()];
@@ -702,7 +710,7 @@ impl<P: Replanner> Splicer<P> {
             let space = limits_space(robot).map_err(|e| refused(&e))?;
             let base = Problem::new(space, Borrowed(checker), q(a).to_vec(), q(b).to_vec())
                 .map_err(|e| refused(&e))?
-                .with_motion_validator(motion);
+                .with_motion_validator(rule);
             let piece = match held {
                 Some(h) => {
                     // Projected onto the reference's orientation (on the GP path, so the
@@ -757,7 +765,7 @@ impl<P: Replanner> Splicer<P> {
     #[allow(clippy::type_complexity)]
     fn plan<C: Constraint + Sync>(
         &mut self,
-        problem: &Problem<RealVectorSpace, Borrowed<'_>, C, DiscreteMotionValidator>,
+        problem: &Problem<RealVectorSpace, Borrowed<'_>, C, RobotMotion>,
         index: usize,
         times: &[f64],
     ) -> std::result::Result<(Path, usize, f64, usize, Duration), Infeasible> {
@@ -953,6 +961,9 @@ fn limits_space(robot: &Robot) -> splice_rrt::Result<RealVectorSpace> {
 }
 
 /// Whether the straight motion `a → b` is free at the validator's resolution (`b` included).
+/// The states are checked in batches of [`splice_rrt::BATCH_LANES`] ([`ValidityChecker::all_valid`]: in
+/// SIMD lanes with a vectorised checker, state by state without one); the answer does not
+/// depend on it.
 fn motion_free(
     motion: &DiscreteMotionValidator,
     checker: &ArmChecker,
@@ -967,13 +978,27 @@ fn motion_free(
         .sum::<f64>()
         .sqrt();
     let n = (d / motion.max_step()).ceil().max(1.0) as usize;
+    let mut batch = StateBatch::new(a.len());
     for i in 1..=n {
         let u = i as f64 / n as f64;
         for ((s, x), y) in scratch.iter_mut().zip(a).zip(b) {
             *s = x + u * (y - x);
         }
-        if !checker.is_valid(scratch) {
-            return false;
+        match &mut batch {
+            Some(batch) => {
+                batch.push(scratch);
+                if batch.is_full() || i == n {
+                    if !checker.all_valid(batch) {
+                        return false;
+                    }
+                    batch.clear();
+                }
+            }
+            None => {
+                if !checker.is_valid(scratch) {
+                    return false;
+                }
+            }
         }
     }
     true
