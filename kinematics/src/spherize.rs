@@ -66,7 +66,7 @@ impl CoverSphere {
 /// ```
 pub fn spherize(shape: &Primitive, max_excess: f64) -> Result<Vec<CoverSphere>> {
     check(shape, max_excess)?;
-    cover(shape, max_excess).ok_or(KinError::InvalidModel {
+    cover(shape, max_excess, MAX_COVER_SPHERES).ok_or(KinError::InvalidModel {
         what: "sphere cover",
         index: 0,
         reason: "more spheres than spherize::MAX_COVER_SPHERES: allow a larger excess",
@@ -86,8 +86,10 @@ fn check(shape: &Primitive, max_excess: f64) -> Result<()> {
     }
 }
 
-/// The cover of a valid shape, `None` when it needs more than [`MAX_COVER_SPHERES`].
-fn cover(shape: &Primitive, e: f64) -> Option<Vec<CoverSphere>> {
+/// The cover of a valid shape, `None` when it needs more than `max` spheres (at most
+/// [`MAX_COVER_SPHERES`]).
+fn cover(shape: &Primitive, e: f64, max: usize) -> Option<Vec<CoverSphere>> {
+    let max = max.min(MAX_COVER_SPHERES);
     match *shape {
         Primitive::Sphere { radius } => Some(vec![CoverSphere {
             centre: [0.0; 3],
@@ -97,12 +99,12 @@ fn cover(shape: &Primitive, e: f64) -> Option<Vec<CoverSphere>> {
         Primitive::Capsule {
             radius,
             half_length,
-        } => capsule(radius, half_length, e),
-        Primitive::Box { half_extents } => cuboid(half_extents, e),
+        } => capsule(radius, half_length, e, max),
+        Primitive::Box { half_extents } => cuboid(half_extents, e, max),
         Primitive::Cylinder {
             radius,
             half_length,
-        } => cylinder(radius, half_length, e),
+        } => cylinder(radius, half_length, e, max),
     }
 }
 
@@ -131,7 +133,7 @@ pub fn spherize_at_most(
     // excess for a box or cylinder, the half length for a capsule), so the loop ends.
     let mut e = max_excess;
     loop {
-        if let Some(c) = cover(shape, e).filter(|c| c.len() <= max_spheres) {
+        if let Some(c) = cover(shape, e, max_spheres) {
             return Ok((c, e));
         }
         e *= 1.25;
@@ -182,11 +184,11 @@ pub fn spherize_robot(robot: &Robot, max_excess: f64, max_spheres: usize) -> Res
 
 /// A capsule is the union of balls of radius `r` on its segment; centres `h/k` apart at most
 /// from every segment point cover it with radius `√(r² + (h/k)²)`, and each centre is `r` deep.
-fn capsule(r: f64, h: f64, e: f64) -> Option<Vec<CoverSphere>> {
+fn capsule(r: f64, h: f64, e: f64, max: usize) -> Option<Vec<CoverSphere>> {
     // Largest half spacing whose spheres stick out by at most e.
     let s = ((r + e) * (r + e) - r * r).sqrt();
     let k = (h / s).ceil();
-    if k + 1.0 > MAX_COVER_SPHERES as f64 {
+    if k.is_nan() || (k >= 1.0 && k + 1.0 > max as f64) {
         return None;
     }
     if k < 1.0 {
@@ -218,7 +220,7 @@ fn cell_centres(h: f64, n: usize) -> impl Iterator<Item = f64> {
 
 /// A grid of `n[0] × n[1] × n[2]` cells, each in its circumscribed sphere: the boundary cells'
 /// centres are `min(a)` deep, so the excess is `|a| − min(a)` with `a` the cell's half sizes.
-fn cuboid(h: [f64; 3], e: f64) -> Option<Vec<CoverSphere>> {
+fn cuboid(h: [f64; 3], e: f64, max: usize) -> Option<Vec<CoverSphere>> {
     let mut n = [1usize; 3];
     let cell = |n: &[usize; 3]| -> [f64; 3] { std::array::from_fn(|i| h[i] / n[i] as f64) };
     loop {
@@ -230,7 +232,7 @@ fn cuboid(h: [f64; 3], e: f64) -> Option<Vec<CoverSphere>> {
         }
         let longest = (0..3).max_by(|&i, &j| a[i].total_cmp(&a[j])).unwrap_or(0);
         n[longest] += 1;
-        if n.iter().product::<usize>() > MAX_COVER_SPHERES {
+        if n.iter().product::<usize>() > max {
             return None;
         }
     }
@@ -269,7 +271,7 @@ struct DiscLayout {
 /// The fewest sectors per ring such that every sphere of a slab of half height `t`, whose
 /// centre is `depth_z` from the end faces at most, sticks out by at most `e`; `None` when a
 /// ring would need more than [`MAX_COVER_SPHERES`].
-fn disc_layout(r: f64, m: usize, t: f64, depth_z: f64, e: f64) -> Option<DiscLayout> {
+fn disc_layout(r: f64, m: usize, t: f64, depth_z: f64, e: f64, max: usize) -> Option<DiscLayout> {
     let fits = |reach2d: f64, depth: f64| reach2d.hypot(t) - depth.min(depth_z) <= e;
     let w = r / m as f64;
     // Central disc: centre on the axis, reach w, depth r from the rim.
@@ -310,25 +312,28 @@ fn disc_layout(r: f64, m: usize, t: f64, depth_z: f64, e: f64) -> Option<DiscLay
         let half = std::f64::consts::PI / n as f64;
         let reach = reach(half);
         cells.extend((0..n).map(|i| (rho, 2.0 * half * i as f64, reach, depth)));
+        if cells.len() > max {
+            return None;
+        }
     }
     Some(DiscLayout { cells })
 }
 
 /// `k` equal slabs along the axis, each covered by the same disc layout; the layout with the
 /// fewest spheres that fits is chosen over 1–8 rings and any slab count.
-fn cylinder(r: f64, h: f64, e: f64) -> Option<Vec<CoverSphere>> {
+fn cylinder(r: f64, h: f64, e: f64, max: usize) -> Option<Vec<CoverSphere>> {
     let mut best: Option<(usize, DiscLayout)> = None;
     for m in 1..=8 {
-        for k in 1..=MAX_COVER_SPHERES {
-            // k slabs hold at least k spheres: no more slabs can beat the best so far.
-            let limit = best
-                .as_ref()
-                .map_or(MAX_COVER_SPHERES + 1, |(bk, l)| bk * l.cells.len());
-            if k >= limit {
+        for k in 1..=max {
+            // k slabs hold at least k spheres (and m rings 3m − 2 a slab): no more slabs can
+            // beat the best so far.
+            let limit = best.as_ref().map_or(max + 1, |(bk, l)| bk * l.cells.len());
+            if k * (3 * m - 2) >= limit {
                 break;
             }
             let t = h / k as f64;
-            if let Some(layout) = disc_layout(r, m, t, t, e).filter(|l| k * l.cells.len() < limit) {
+            let layout = disc_layout(r, m, t, t, e, (limit - 1) / k);
+            if let Some(layout) = layout.filter(|l| k * l.cells.len() < limit) {
                 best = Some((k, layout));
             }
         }
