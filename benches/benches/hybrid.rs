@@ -13,6 +13,13 @@
 //! the vectorised checker through the robot's sphere covers (the default,
 //! [`Checking::Auto`]), `splice_scalar` with the scalar one: the same reproduction (asserted
 //! before measuring), so their ratio is what the vectorised checker buys the splicer.
+//! `world_vectorised` / `world_scalar`: building the reproduction's two checkers.
+//!
+//! Measured 2026-12-22 on this 2-core AMD EPYC VM (shared), one sitting,
+//! `cargo bench -p splice-benches --bench hybrid -- "hybrid/.*/(world|splice)"`:
+//! Katana `splice` 1.24 ms against `splice_scalar` 5.73 ms (4.6×), Panda 7.07 ms against
+//! 13.4 ms (1.9×); the worlds take 32 µs against 6 µs (Katana) and 43 µs against 12 µs
+//! (Panda), counted in `splice`.
 
 #![allow(missing_docs)]
 
