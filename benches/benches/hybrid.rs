@@ -9,7 +9,17 @@
 //! grasp-and-empty skill from 4 synthetic demonstrations, reproduced where demonstration seed
 //! 1001 put the cup and the trash, a 6 cm box on the GP path in the middle of the transfer), and
 //! its split: GP reproduction, classification, splicing (planning + simplification + re-timing,
-//! the collision checks of kept segments included) and re-timing alone.
+//! the collision checks of kept segments included) and re-timing alone. `splice` checks with
+//! the vectorised checker through the robot's sphere covers (the default,
+//! [`Checking::Auto`]), `splice_scalar` with the scalar one: the same reproduction (asserted
+//! before measuring), so their ratio is what the vectorised checker buys the splicer.
+//! `world_vectorised` / `world_scalar`: building the reproduction's two checkers.
+//!
+//! Measured 2026-12-22 on this 2-core AMD EPYC VM (shared), one sitting,
+//! `cargo bench -p splice-benches --bench hybrid -- "hybrid/.*/(world|splice)"`:
+//! Katana `splice` 1.24 ms against `splice_scalar` 5.73 ms (4.6×), Panda 7.07 ms against
+//! 13.4 ms (1.9×); the worlds take 32 µs against 6 µs (Katana) and 43 µs against 12 µs
+//! (Panda), counted in `splice`.
 
 #![allow(missing_docs)]
 
@@ -18,10 +28,10 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use splice_hybrid::arm::{robot_problem, upright_constraint};
+use splice_hybrid::arm::{Checking, robot_problem, upright_constraint};
 use splice_hybrid::classify::{SegmentClassifier, SegmentKind};
 use splice_hybrid::scenario::obstacle_on_path;
-use splice_hybrid::splice::{Outcome, retime::retime};
+use splice_hybrid::splice::{Outcome, retime::retime, world::World};
 use splice_hybrid::{SpliceParams, Splicer};
 use splice_kinematics::{Kinematics, Robot};
 use splice_lfd::demo::Demonstration;
@@ -123,6 +133,19 @@ fn hybrid(c: &mut Criterion) {
         );
         let times: Vec<f64> = rows[from..=to].iter().map(|s| s.t).collect();
         let classifier = SegmentClassifier::default();
+        let mut scalar = Splicer::new(
+            RrtConnect::new(RrtConnectParams::default()),
+            SpliceParams {
+                checking: Checking::Scalar,
+                ..SpliceParams::default()
+            },
+        )
+        .expect("valid parameters");
+        let same = scalar.splice(&robot, &boxed, &policy).expect("splices");
+        assert_eq!(
+            same.trajectory, r.trajectory,
+            "both checkers, one reproduction"
+        );
 
         let mut g = c.benchmark_group(format!("hybrid/{}", robot.name));
         g.bench_function("end_to_end", |b| {
@@ -135,7 +158,29 @@ fn hybrid(c: &mut Criterion) {
         g.bench_function("splice", |b| {
             b.iter(|| black_box(splicer.splice(&robot, &boxed, &policy)))
         });
+        g.bench_function("splice_scalar", |b| {
+            b.iter(|| black_box(scalar.splice(&robot, &boxed, &policy)))
+        });
         g.bench_function("retime", |b| b.iter(|| black_box(retime(&path, &times))));
+        // Building the collision world of one reproduction (the vectorised checkers' covers
+        // and tables, or the scalar checkers alone).
+        let frames: Vec<String> = policy.steps[0]
+            .frames
+            .iter()
+            .map(|f| f.object.clone())
+            .collect();
+        let grasp = (
+            r.carried.as_ref().expect("a carried cup").0.as_str(),
+            start.as_slice(),
+        );
+        for (name, checking) in [
+            ("world_vectorised", Checking::Auto),
+            ("world_scalar", Checking::Scalar),
+        ] {
+            g.bench_function(name, |b| {
+                b.iter(|| World::checked(&robot, &boxed, &frames, Some(grasp), checking))
+            });
+        }
         g.finish();
     }
 }
