@@ -1,7 +1,7 @@
 //! Rigid frames of a batch of configurations, one lane per configuration (structure of arrays),
 //! and the constant frames of a chain in `f32`.
 
-use super::lanes::{LANES, Lane, splat};
+use super::lanes::{LANES, Lane, sin_cos, splat};
 use crate::frame::Frame;
 
 /// A constant frame (`x_parent = r x_child + p`), `r[col][row]`, in `f32`.
@@ -90,5 +90,66 @@ impl LaneFrame {
                 self.p[i][l] += self.r[2][i][l] * d[l];
             }
         }
+    }
+}
+
+/// One actuated joint: the constant frame before it and its motion about/along local z.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct LaneJoint {
+    pub(crate) pre: ConstFrame,
+    pub(crate) revolute: bool,
+}
+
+/// Forward kinematics over the lanes, one body at a time: body 0 is the base, body `j + 1`
+/// moves with joint `j`, body `dof + 1` is the tool. A plain struct rather than a visitor
+/// closure, so that the whole check inlines into one function and is compiled for the ISA of
+/// its caller (the AVX2 kernel of [`super::SphereCollision`]).
+#[derive(Debug)]
+pub(crate) struct ChainWalk<'a> {
+    joints: &'a [LaneJoint],
+    tool: &'a ConstFrame,
+    q: &'a [[f64; LANES]],
+    frame: LaneFrame,
+    body: usize,
+}
+
+impl<'a> ChainWalk<'a> {
+    /// At the base; `q` has one row per joint.
+    #[inline(always)]
+    pub(crate) fn new(
+        joints: &'a [LaneJoint],
+        tool: &'a ConstFrame,
+        q: &'a [[f64; LANES]],
+    ) -> Self {
+        Self {
+            joints,
+            tool,
+            q,
+            frame: LaneFrame::IDENTITY,
+            body: 0,
+        }
+    }
+
+    /// The frame of `body` (at most `dof + 1`, and not before the current one: bodies are
+    /// visited in order).
+    #[inline(always)]
+    pub(crate) fn advance_to(&mut self, body: usize) -> &LaneFrame {
+        while self.body < body && self.body <= self.joints.len() {
+            match (self.joints.get(self.body), self.q.get(self.body)) {
+                (Some(j), Some(qj)) => {
+                    self.frame = self.frame.mul_const(&j.pre);
+                    let x: Lane = qj.map(|v| v as f32);
+                    if j.revolute {
+                        let (s, c) = sin_cos(&x);
+                        self.frame.rot_z(&c, &s);
+                    } else {
+                        self.frame.trans_z(&x);
+                    }
+                }
+                _ => self.frame = self.frame.mul_const(self.tool),
+            }
+            self.body += 1;
+        }
+        &self.frame
     }
 }

@@ -33,6 +33,8 @@ mod frame;
 pub mod lanes;
 mod obstacle;
 
+use std::mem::MaybeUninit;
+
 use nalgebra::Vector3;
 
 pub use lanes::LANES;
@@ -43,8 +45,8 @@ use crate::error::{KinError, Result};
 use crate::kinematics::Kinematics;
 use crate::robot::Robot;
 use crate::shape::Primitive;
-use frame::{ConstFrame, LaneFrame};
-use lanes::{Lane, sin_cos, splat};
+use frame::{ChainWalk, ConstFrame, LaneJoint};
+use lanes::{Lane, splat};
 use obstacle::LaneObstacle;
 
 /// A run of at most [`GROUP_SIZE`] spheres of one body, with an enclosing sphere.
@@ -103,13 +105,6 @@ impl Hits {
     }
 }
 
-/// One actuated joint: the constant frame before it and its motion about/along local z.
-#[derive(Debug, Clone, Copy)]
-struct LaneJoint {
-    pre: ConstFrame,
-    revolute: bool,
-}
-
 /// Whether every collision shape of `robot` is a sphere (and it has at least one), i.e.
 /// whether [`SphereCollision`] can check it.
 pub fn is_sphere_body(robot: &Robot) -> bool {
@@ -158,6 +153,8 @@ pub struct SphereCollision {
     obstacles: Vec<LaneObstacle>,
     margin: f32,
     scalar: ArmCollision,
+    /// Whether the running CPU has AVX2, so the AVX2 copy of the kernel is used.
+    avx2: bool,
 }
 
 impl SphereCollision {
@@ -180,6 +177,13 @@ impl SphereCollision {
         // Sphere centres in internal body frames (f64 until the groups are built).
         let mut local = Vec::with_capacity(robot.shapes.len());
         for (i, s) in robot.shapes.iter().enumerate() {
+            if s.body > dof + 1 {
+                return Err(KinError::InvalidModel {
+                    what: "shape",
+                    index: i,
+                    reason: "body index beyond dof + 1",
+                });
+            }
             let Primitive::Sphere { radius } = s.shape else {
                 return Err(KinError::InvalidModel {
                     what: "shape",
@@ -265,6 +269,7 @@ impl SphereCollision {
             obstacles,
             margin: SPHERE_F32_MARGIN as f32,
             scalar,
+            avx2: avx2_available(),
         })
     }
 
@@ -322,8 +327,10 @@ impl SphereCollision {
         self.scalar.robot().chain.validate(q)?;
         let lanes: Vec<[f64; LANES]> = q.iter().map(|&x| [x; LANES]).collect();
         let mut out = vec![[0.0; 4]; self.centres.len()];
-        self.walk(&lanes, |_, frame, group| {
-            for s in group.start..group.end {
+        let mut walk = ChainWalk::new(&self.joints, &self.tool, &lanes);
+        for g in &self.groups {
+            let frame = walk.advance_to(g.body);
+            for s in g.start..g.end {
                 let c = frame.apply(&self.centres[s]);
                 out[self.original[s]] = [
                     f64::from(c[0][0]),
@@ -332,55 +339,40 @@ impl SphereCollision {
                     f64::from(self.radii[s]),
                 ];
             }
-            false
-        });
+        }
         Ok(out)
-    }
-
-    /// Walks the chain over the lanes of `q` (already finite and of the right length), calling
-    /// `visit(index, frame, group)` for each group once its body's frame is known; stops when
-    /// `visit` returns `true`.
-    #[inline(always)]
-    fn walk(&self, q: &[[f64; LANES]], mut visit: impl FnMut(usize, &LaneFrame, &Group) -> bool) {
-        let mut next = 0;
-        let mut visit_body = |body: usize, frame: &LaneFrame, next: &mut usize| -> bool {
-            while let Some(g) = self.groups.get(*next).filter(|g| g.body <= body) {
-                *next += 1;
-                if g.body == body && visit(*next - 1, frame, g) {
-                    return true;
-                }
-            }
-            false
-        };
-        let mut frame = LaneFrame::IDENTITY;
-        if visit_body(0, &frame, &mut next) {
-            return;
-        }
-        for (i, (j, qi)) in self.joints.iter().zip(q).enumerate() {
-            if next >= self.groups.len() {
-                return;
-            }
-            frame = frame.mul_const(&j.pre);
-            let x: Lane = qi.map(|v| v as f32);
-            if j.revolute {
-                let (s, c) = sin_cos(&x);
-                frame.rot_z(&c, &s);
-            } else {
-                frame.trans_z(&x);
-            }
-            if visit_body(i + 1, &frame, &mut next) {
-                return;
-            }
-        }
-        if next < self.groups.len() {
-            let tool = frame.mul_const(&self.tool);
-            visit_body(self.joints.len() + 1, &tool, &mut next);
-        }
     }
 
     /// The colliding lanes among the first `active` (inactive lanes repeat lane 0). With
     /// `early`, returns as soon as one is found (then the mask may miss others).
+    ///
+    /// Compiled twice from [`colliding_lanes`](Self::colliding_lanes): for AVX2 (one
+    /// instruction per 8-lane operation) when the CPU has it, else for the default target
+    /// (two SSE2 instructions). The two make the same IEEE operations in the same order, so
+    /// their answers are bit for bit the same (tested); FMA is not used, because Rust does not
+    /// fuse `a * b + c` by itself and `mul_add` would be a libm call on the portable path.
     fn colliding(&self, q: &[[f64; LANES]], active: usize, early: bool) -> u32 {
+        #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
+        if self.avx2 {
+            // SAFETY: `avx2` is set only when the running CPU reports AVX2 (`new`).
+            return unsafe { self.colliding_avx2(q, active, early) };
+        }
+        self.colliding_lanes(q, active, early)
+    }
+
+    /// [`colliding_lanes`](Self::colliding_lanes) compiled for AVX2.
+    ///
+    /// # Safety
+    /// The CPU must support AVX2.
+    #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
+    #[target_feature(enable = "avx2")]
+    unsafe fn colliding_avx2(&self, q: &[[f64; LANES]], active: usize, early: bool) -> u32 {
+        self.colliding_lanes(q, active, early)
+    }
+
+    /// The body of [`colliding`](Self::colliding), inlined into each ISA's copy.
+    #[inline(always)]
+    fn colliding_lanes(&self, q: &[[f64; LANES]], active: usize, early: bool) -> u32 {
         let active = active.min(LANES);
         let full = active_mask(active);
         if active == 0 {
@@ -416,17 +408,23 @@ impl SphereCollision {
         let m = self.margin;
         let mut collide = bad;
         let mut uncertain = 0u32;
-        let mut centres = [[splat(0.0); 3]; MAX_SHAPES];
-        let mut group_centres = [[splat(0.0); 3]; MAX_SHAPES];
+        // World centres per lane of every sphere and group, written as the groups are placed
+        // (all of them, in order, before the self-collision stage reads any), so left
+        // uninitialised: zeroing these 18 KB per query cost 7 % of the planning time.
+        let mut centres = [const { MaybeUninit::<[Lane; 3]>::uninit() }; MAX_SHAPES];
+        let mut group_centres = [const { MaybeUninit::<[Lane; 3]>::uninit() }; MAX_SHAPES];
         let mut dead = dead_lanes(full & !collide);
-        let mut stop = false;
-        self.walk(q, |gi, frame, g| {
-            group_centres[gi] = frame.apply(&g.centre);
+        let mut walk = ChainWalk::new(&self.joints, &self.tool, q);
+        for (gi, g) in self.groups.iter().enumerate() {
+            let frame = walk.advance_to(g.body);
+            let group_centre = *group_centres[gi].write(frame.apply(&g.centre));
             for s in g.start..g.end {
-                centres[s] = frame.apply(&self.centres[s]);
+                centres[s].write(frame.apply(&self.centres[s]));
             }
+            // SAFETY: spheres `g.start..g.end` were written just above.
+            let placed = |s: usize| unsafe { centres[s].assume_init_ref() };
             for o in &self.obstacles {
-                let d2 = o.distance_squared(&group_centres[gi]);
+                let d2 = o.distance_squared(&group_centre);
                 let reach = g.radius + o.inflate + m;
                 if !any_below(&d2, &dead, reach * reach) {
                     continue;
@@ -435,7 +433,7 @@ impl SphereCollision {
                 let mut hits = Hits::default();
                 for s in g.start..g.end {
                     let (lo, hi) = band(self.radii[s] + o.inflate, m);
-                    hits.add(&o.distance_squared(&centres[s]), lo, hi);
+                    hits.add(&o.distance_squared(placed(s)), lo, hi);
                 }
                 let (certain, maybe) = hits.masks(live);
                 if certain != 0 {
@@ -444,15 +442,14 @@ impl SphereCollision {
                 }
                 uncertain |= maybe;
                 if early && collide & full != 0 {
-                    stop = true;
-                    return true;
+                    return collide & full;
                 }
             }
-            false
-        });
-        if stop {
-            return collide & full;
         }
+        // SAFETY: every group and sphere was placed by the loop above (it returns early, or
+        // visits all groups).
+        let group_centre = |g: usize| unsafe { group_centres[g].assume_init_ref() };
+        let centre = |s: usize| unsafe { centres[s].assume_init_ref() };
         for sg in &self.self_groups {
             let live = full & !collide;
             if live == 0 {
@@ -460,7 +457,7 @@ impl SphereCollision {
             }
             let (ga, gb) = (&self.groups[sg.a], &self.groups[sg.b]);
             let reach = ga.radius + gb.radius + m;
-            let d2 = distance_squared(&group_centres[sg.a], &group_centres[sg.b]);
+            let d2 = distance_squared(group_centre(sg.a), group_centre(sg.b));
             if !any_below(&d2, &dead, reach * reach) {
                 continue;
             }
@@ -469,13 +466,13 @@ impl SphereCollision {
             for i in ga.start..ga.end {
                 let ri = self.radii[i];
                 let reach = ri + gb.radius + m;
-                let d2 = distance_squared(&centres[i], &group_centres[sg.b]);
+                let d2 = distance_squared(centre(i), group_centre(sg.b));
                 if !any_below(&d2, &dead, reach * reach) {
                     continue;
                 }
                 for j in gb.start..gb.end {
                     let (lo, hi) = band(ri + self.radii[j], m);
-                    hits.add(&distance_squared(&centres[i], &centres[j]), lo, hi);
+                    hits.add(&distance_squared(centre(i), centre(j)), lo, hi);
                 }
             }
             let (certain, maybe) = hits.masks(live);
@@ -508,6 +505,18 @@ impl SphereCollision {
     }
 }
 
+/// Whether the running CPU has AVX2 (detected once per checker).
+fn avx2_available() -> bool {
+    #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
+    {
+        std::is_x86_feature_detected!("avx2")
+    }
+    #[cfg(not(any(target_arch = "x86", target_arch = "x86_64")))]
+    {
+        false
+    }
+}
+
 /// The first `active` lanes.
 #[inline]
 fn active_mask(active: usize) -> u32 {
@@ -531,16 +540,16 @@ fn dead_lanes(live: u32) -> Lane {
     })
 }
 
-/// Whether some live lane has `d2 < t` (a min reduction, which vectorises, instead of a bit
-/// mask, which does not at the baseline target).
+/// Whether some live lane has `d2 < t`: an OR of 0/1 lanes, which LLVM reduces with a packed
+/// compare and a mask test (a floating-point `min` reduction it does not reassociate, and a
+/// shifted bit mask it does not vectorise at the baseline target).
 #[inline(always)]
 fn any_below(d2: &Lane, dead: &Lane, t: f32) -> bool {
-    let mut low = f32::INFINITY;
+    let mut below = [0u32; LANES];
     for l in 0..LANES {
-        let x = d2[l] + dead[l];
-        low = if x < low { x } else { low };
+        below[l] = u32::from(d2[l] + dead[l] < t);
     }
-    low < t
+    below.iter().fold(0, |a, &b| a | b) != 0
 }
 
 /// `|a − b|²` per lane.

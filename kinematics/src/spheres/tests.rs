@@ -98,6 +98,43 @@ fn agrees_with_the_scalar_checker_lane_by_lane() {
     );
 }
 
+/// The AVX2 copy of the kernel (used when the CPU has AVX2) and the portable one give the same
+/// masks, early exit or not, and both the scalar checker's answers. On a CPU without AVX2 both
+/// runs take the portable path, and the test checks it alone.
+#[test]
+fn the_avx2_and_portable_kernels_agree() {
+    let robot = Robot::panda_spherized();
+    let mut rng = ChaCha8Rng::seed_from_u64(23);
+    for scene in 0..6 {
+        let obstacles = clutter(100 + scene, 6 + 3 * scene as usize);
+        let scalar = ArmCollision::new(&robot, &obstacles, &[]).unwrap();
+        let native = SphereCollision::new(&robot, &obstacles).unwrap();
+        assert_eq!(native.avx2, avx2_available());
+        let mut portable = native.clone();
+        portable.avx2 = false;
+        for _ in 0..80 {
+            let states: Vec<Vec<f64>> = (0..LANES).map(|_| random_q(&robot, &mut rng)).collect();
+            let want: u32 = states
+                .iter()
+                .enumerate()
+                .map(|(l, q)| u32::from(scalar.is_free(q)) << l)
+                .sum();
+            let q = lanes_of(&states, 7);
+            for active in [1, 4, LANES] {
+                for early in [false, true] {
+                    assert_eq!(
+                        native.colliding(&q, active, early),
+                        portable.colliding(&q, active, early),
+                        "scene {scene}, active {active}, early {early}"
+                    );
+                }
+            }
+            assert_eq!(portable.free_mask(&q, LANES), want);
+            assert_eq!(native.free_mask(&q, LANES), want);
+        }
+    }
+}
+
 #[test]
 fn self_collision_alone_agrees_with_the_scalar_checker() {
     let robot = Robot::panda_spherized();
