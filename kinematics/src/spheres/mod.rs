@@ -9,13 +9,18 @@
 //!
 //! - **Structure of arrays.** Every quantity is an array of [`LANES`] `f32`, one entry per
 //!   configuration ([`lanes`]); the FK ([`frame`]) and the distance tests ([`obstacle`]) are
-//!   branch-free loops over the lanes that LLVM vectorises at the default target.
-//! - **Link by link, early exit.** The chain is walked once; after each joint, the spheres of
-//!   that body are placed and tested against every obstacle before the next joint is computed,
-//!   so a collision near the base costs one joint of FK. Each body's spheres come in runs of at
-//!   most six ([`crate::collision`]'s groups) with an enclosing sphere, tested first: a run far
-//!   from an obstacle costs one test for all its spheres. Self-collision pairs (the robot's
-//!   rule, [`crate::collision`]) are tested last, also run against run first.
+//!   branch-free loops over the lanes that LLVM vectorises. The kernel is compiled twice, for
+//!   the default target (SSE2: two instructions per 8-lane operation) and for AVX2 (one),
+//!   and the AVX2 copy is chosen at run time when the CPU has it.
+//! - **Culling, early exit.** Each body's spheres come in runs of at most six
+//!   ([`crate::collision`]'s groups) with an enclosing sphere, tested first: a run far from an
+//!   obstacle costs one test for all its spheres. Obstacles that a run cannot reach at any
+//!   configuration (a ball fixed in the world holds it, [`reach`]) are dropped for that run
+//!   when the checker is built. The chain is walked once, placing every sphere; then the runs
+//!   are tested from the last body to the base (the distal links sweep the most space, so a
+//!   collision is found sooner), and a check asked whether all lanes are free stops at the
+//!   first collision. Self-collision pairs (the robot's rule, [`crate::collision`]) are tested
+//!   last, also run against run first.
 //! - **Exact answers.** `f32` is not trusted within [`SPHERE_F32_MARGIN`] of contact: a pair
 //!   that close is "uncertain", and a lane with an uncertain pair and no certain collision is
 //!   decided by the scalar `f64` checker of the same robot and obstacles. So every answer is the
@@ -32,6 +37,7 @@
 mod frame;
 pub mod lanes;
 mod obstacle;
+mod reach;
 
 use std::mem::MaybeUninit;
 
@@ -48,6 +54,11 @@ use crate::shape::Primitive;
 use frame::{ChainWalk, ConstFrame, LaneJoint};
 use lanes::{Lane, splat};
 use obstacle::LaneObstacle;
+use reach::reach;
+
+/// Metres added to the static culling distance of [`reach`] (far above `f32` rounding at
+/// robot scale, far below any obstacle spacing).
+const CULL_SLACK: f32 = 1e-4;
 
 /// A run of at most [`GROUP_SIZE`] spheres of one body, with an enclosing sphere.
 #[derive(Debug, Clone, Copy)]
@@ -59,6 +70,9 @@ struct Group {
     /// Its spheres: `start..end` of [`SphereCollision::centres`].
     start: usize,
     end: usize,
+    /// The obstacles it can reach at all: `near_start..near_end` of [`SphereCollision::near`].
+    near_start: usize,
+    near_end: usize,
 }
 
 /// Two groups whose spheres are tested pairwise for self-collision.
@@ -150,7 +164,8 @@ pub struct SphereCollision {
     /// Sorted by body.
     groups: Vec<Group>,
     self_groups: Vec<SelfGroup>,
-    obstacles: Vec<LaneObstacle>,
+    /// For each group in turn, the obstacles it can reach at all ([`reach`]).
+    near: Vec<LaneObstacle>,
     margin: f32,
     scalar: ArmCollision,
     /// Whether the running CPU has AVX2, so the AVX2 copy of the kernel is used.
@@ -210,8 +225,8 @@ impl SphereCollision {
             }
         }
         runs.sort_by_key(|(b, _)| *b);
-        let (mut centres, mut radii, mut original, mut groups) =
-            (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        let (mut centres, mut radii, mut original, mut groups, mut reaches) =
+            (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
         for (body, run) in &runs {
             let mean: Vector3<f64> =
                 run.iter().map(|&i| local[i].1).sum::<Vector3<f64>>() / run.len() as f64;
@@ -232,7 +247,10 @@ impl SphereCollision {
                 radius: radius as f32,
                 start,
                 end: centres.len(),
+                near_start: 0,
+                near_end: 0,
             });
+            reaches.push(reach(&robot.chain, *body, &mean));
         }
         let mut self_groups: Vec<SelfGroup> = Vec::new();
         for (ga, a) in groups.iter().enumerate() {
@@ -248,6 +266,22 @@ impl SphereCollision {
             .enumerate()
             .map(|(i, o)| LaneObstacle::new(o, i))
             .collect::<Result<Vec<_>>>()?;
+        let margin = SPHERE_F32_MARGIN as f32;
+        let mut near = Vec::new();
+        for (g, (centre, bound)) in groups.iter_mut().zip(&reaches) {
+            g.near_start = near.len();
+            let at: [Lane; 3] = [centre.x, centre.y, centre.z].map(|x| splat(x as f32));
+            for o in &obstacles {
+                // The kernel's f32 group centre is within a tenth of the margin of the exact
+                // one, which is within `bound` of `centre`: beyond this, its culling test can
+                // never pass (the slack covers the rounding of this test itself).
+                let keep = *bound as f32 + g.radius + o.inflate + 2.0 * margin + CULL_SLACK;
+                if o.distance_squared(&at)[0] < keep * keep || !keep.is_finite() {
+                    near.push(*o);
+                }
+            }
+            g.near_end = near.len();
+        }
         let joints = robot
             .chain
             .joints
@@ -266,8 +300,8 @@ impl SphereCollision {
             original,
             groups,
             self_groups,
-            obstacles,
-            margin: SPHERE_F32_MARGIN as f32,
+            near,
+            margin,
             scalar,
             avx2: avx2_available(),
         })
@@ -417,14 +451,18 @@ impl SphereCollision {
         let mut walk = ChainWalk::new(&self.joints, &self.tool, q);
         for (gi, g) in self.groups.iter().enumerate() {
             let frame = walk.advance_to(g.body);
-            let group_centre = *group_centres[gi].write(frame.apply(&g.centre));
+            group_centres[gi].write(frame.apply(&g.centre));
             for s in g.start..g.end {
                 centres[s].write(frame.apply(&self.centres[s]));
             }
-            // SAFETY: spheres `g.start..g.end` were written just above.
-            let placed = |s: usize| unsafe { centres[s].assume_init_ref() };
-            for o in &self.obstacles {
-                let d2 = o.distance_squared(&group_centre);
+        }
+        // SAFETY: every group and sphere was placed by the loop above.
+        let group_centre = |g: usize| unsafe { group_centres[g].assume_init_ref() };
+        let centre = |s: usize| unsafe { centres[s].assume_init_ref() };
+        for (gi, g) in self.groups.iter().enumerate().rev() {
+            let gc = group_centre(gi);
+            for o in &self.near[g.near_start..g.near_end] {
+                let d2 = o.distance_squared(gc);
                 let reach = g.radius + o.inflate + m;
                 if !any_below(&d2, &dead, reach * reach) {
                     continue;
@@ -433,7 +471,7 @@ impl SphereCollision {
                 let mut hits = Hits::default();
                 for s in g.start..g.end {
                     let (lo, hi) = band(self.radii[s] + o.inflate, m);
-                    hits.add(&o.distance_squared(placed(s)), lo, hi);
+                    hits.add(&o.distance_squared(centre(s)), lo, hi);
                 }
                 let (certain, maybe) = hits.masks(live);
                 if certain != 0 {
@@ -446,10 +484,6 @@ impl SphereCollision {
                 }
             }
         }
-        // SAFETY: every group and sphere was placed by the loop above (it returns early, or
-        // visits all groups).
-        let group_centre = |g: usize| unsafe { group_centres[g].assume_init_ref() };
-        let centre = |s: usize| unsafe { centres[s].assume_init_ref() };
         for sg in &self.self_groups {
             let live = full & !collide;
             if live == 0 {

@@ -223,3 +223,34 @@ fn a_tenth_of_a_millimetre_decides_against_a_box_face() {
         assert_eq!(fast.is_free(&ready), free, "gap {gap}");
     }
 }
+
+#[test]
+fn obstacles_out_of_reach_are_culled_once_and_the_rest_kept() {
+    let robot = Robot::panda_spherized();
+    let far = Obstacle::new(
+        "far",
+        Primitive::Box {
+            half_extents: [0.1, 0.1, 0.1],
+        },
+        Isometry3::translation(3.0, 0.0, 0.3),
+    );
+    let shoulder = Obstacle::new(
+        "shoulder",
+        Primitive::Sphere { radius: 0.01 },
+        Isometry3::translation(0.0, 0.0, 0.333),
+    );
+    let cc = SphereCollision::new(&robot, std::slice::from_ref(&far)).unwrap();
+    assert!(cc.near.is_empty(), "nothing reaches 3 m");
+    assert!(cc.is_free(&[0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]));
+    let cc = SphereCollision::new(&robot, &[far, shoulder]).unwrap();
+    // Every moving body's reach ball is centred at the shoulder (the first two joint origins),
+    // so each of their groups keeps the shoulder obstacle, and only it.
+    for g in &cc.groups {
+        let kept = g.near_end - g.near_start;
+        assert!(if g.body == 0 { kept <= 1 } else { kept == 1 }, "{g:?}");
+    }
+    assert!(
+        cc.near.iter().all(|o| o.inflate > 0.0),
+        "only the sphere is kept"
+    );
+}
