@@ -109,6 +109,7 @@ fn soa_kernel<const D: usize>(blocks: &[[f64; LANES]], q: &[f64]) -> (usize, f64
     reduce_lanes(&best, &best_block)
 }
 
+#[inline(always)]
 fn soa_kernel_dyn(blocks: &[[f64; LANES]], q: &[f64]) -> (usize, f64) {
     let d = q.len();
     let mut best = [f64::INFINITY; LANES];
@@ -177,18 +178,46 @@ impl SoaScan {
             }
             &self.query[..]
         };
-        let blocks = &self.blocks[..];
-        match q.len() {
-            1 => soa_kernel::<1>(blocks, q),
-            2 => soa_kernel::<2>(blocks, q),
-            3 => soa_kernel::<3>(blocks, q),
-            4 => soa_kernel::<4>(blocks, q),
-            5 => soa_kernel::<5>(blocks, q),
-            6 => soa_kernel::<6>(blocks, q),
-            7 => soa_kernel::<7>(blocks, q),
-            8 => soa_kernel::<8>(blocks, q),
-            _ => soa_kernel_dyn(blocks, q),
-        }
+        soa_scan(&self.blocks, q)
+    }
+}
+
+/// The scan of [`SoaScan`]: compiled for AVX2 (one instruction per 4 × f64 block) when the
+/// CPU has it, else for the default target (two SSE2 instructions). The same IEEE operations
+/// in the same order, so the same answer bit for bit (tested).
+#[inline]
+fn soa_scan(blocks: &[[f64; LANES]], q: &[f64]) -> (usize, f64) {
+    #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
+    if std::is_x86_feature_detected!("avx2") {
+        // SAFETY: the running CPU has AVX2 (checked just above; the check is a cached load).
+        return unsafe { soa_scan_avx2(blocks, q) };
+    }
+    soa_scan_portable(blocks, q)
+}
+
+/// [`soa_scan_portable`] compiled for AVX2.
+///
+/// # Safety
+/// The CPU must support AVX2.
+#[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
+#[target_feature(enable = "avx2")]
+unsafe fn soa_scan_avx2(blocks: &[[f64; LANES]], q: &[f64]) -> (usize, f64) {
+    soa_scan_portable(blocks, q)
+}
+
+/// The nearest block lane, by dimension (the kernels unroll up to 8).
+#[inline(always)]
+fn soa_scan_portable(blocks: &[[f64; LANES]], q: &[f64]) -> (usize, f64) {
+    match q.len() {
+        1 => soa_kernel::<1>(blocks, q),
+        2 => soa_kernel::<2>(blocks, q),
+        3 => soa_kernel::<3>(blocks, q),
+        4 => soa_kernel::<4>(blocks, q),
+        5 => soa_kernel::<5>(blocks, q),
+        6 => soa_kernel::<6>(blocks, q),
+        7 => soa_kernel::<7>(blocks, q),
+        8 => soa_kernel::<8>(blocks, q),
+        _ => soa_kernel_dyn(blocks, q),
     }
 }
 
@@ -338,6 +367,30 @@ mod tests {
     use super::*;
     use crate::space::RealVectorSpace;
     use rand::{Rng, SeedableRng};
+
+    /// The AVX2 copy of the scan (when the CPU has it; else the test checks the dispatch
+    /// alone) finds the same state and distance, bit for bit, as the portable one.
+    #[test]
+    fn the_avx2_and_portable_scans_agree() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
+        for d in 1..=10 {
+            for blocks_of_four in [1, 3, 17] {
+                let blocks: Vec<[f64; LANES]> = (0..blocks_of_four * d)
+                    .map(|_| std::array::from_fn(|_| rng.random_range(-1.0..1.0)))
+                    .collect();
+                let q: Vec<f64> = (0..d).map(|_| rng.random_range(-1.0..1.0)).collect();
+                let (i, d2) = soa_scan_portable(&blocks, &q);
+                let (j, e2) = soa_scan(&blocks, &q);
+                assert_eq!((i, d2.to_bits()), (j, e2.to_bits()), "d = {d}");
+                #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
+                if std::is_x86_feature_detected!("avx2") {
+                    // SAFETY: checked just above.
+                    let (k, f2) = unsafe { soa_scan_avx2(&blocks, &q) };
+                    assert_eq!((i, d2.to_bits()), (k, f2.to_bits()), "d = {d}");
+                }
+            }
+        }
+    }
 
     #[test]
     fn kd_tree_agrees_with_scan() {
