@@ -1,7 +1,7 @@
-//! Lanes: one `f32` per configuration of a batch, in fixed-size arrays that LLVM vectorises at
-//! the default x86-64 target (SSE2: 4 lanes per instruction; AVX2 8, with
-//! `-C target-cpu=native`). Every helper is a plain loop over [`LANES`] with no branches, so
-//! each compiles to a few packed instructions.
+//! Lanes: one `f32` per configuration of a batch, in fixed-size arrays that LLVM vectorises:
+//! at the default x86-64 target (SSE2) 4 lanes per instruction, in the checker's AVX2 copy
+//! (chosen at run time, [`super::SphereCollision`]) all 8. Every helper is a plain loop over
+//! [`LANES`] with no branches, so each compiles to a few packed instructions.
 
 #![allow(
     clippy::excessive_precision,
