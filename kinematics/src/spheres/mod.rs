@@ -9,13 +9,18 @@
 //!
 //! - **Structure of arrays.** Every quantity is an array of [`LANES`] `f32`, one entry per
 //!   configuration ([`lanes`]); the FK ([`frame`]) and the distance tests ([`obstacle`]) are
-//!   branch-free loops over the lanes that LLVM vectorises at the default target.
-//! - **Link by link, early exit.** The chain is walked once; after each joint, the spheres of
-//!   that body are placed and tested against every obstacle before the next joint is computed,
-//!   so a collision near the base costs one joint of FK. Each body's spheres come in runs of at
-//!   most six ([`crate::collision`]'s groups) with an enclosing sphere, tested first: a run far
-//!   from an obstacle costs one test for all its spheres. Self-collision pairs (the robot's
-//!   rule, [`crate::collision`]) are tested last, also run against run first.
+//!   branch-free loops over the lanes that LLVM vectorises. The kernel is compiled twice, for
+//!   the default target (SSE2: two instructions per 8-lane operation) and for AVX2 (one),
+//!   and the AVX2 copy is chosen at run time when the CPU has it.
+//! - **Culling, early exit.** Each body's spheres come in runs of at most six
+//!   ([`crate::collision`]'s groups) with an enclosing sphere, tested first: a run far from an
+//!   obstacle costs one test for all its spheres. Obstacles that a run cannot reach at any
+//!   configuration (a ball fixed in the world holds it, [`reach`]) are dropped for that run
+//!   when the checker is built. The chain is walked once, placing every sphere; then the runs
+//!   are tested from the last body to the base (the distal links sweep the most space, so a
+//!   collision is found sooner), and a check asked whether all lanes are free stops at the
+//!   first collision. Self-collision pairs (the robot's rule, [`crate::collision`]) are tested
+//!   last, also run against run first.
 //! - **Exact answers.** `f32` is not trusted within [`SPHERE_F32_MARGIN`] of contact: a pair
 //!   that close is "uncertain", and a lane with an uncertain pair and no certain collision is
 //!   decided by the scalar `f64` checker of the same robot and obstacles. So every answer is the
@@ -40,6 +45,9 @@ mod cover;
 mod frame;
 pub mod lanes;
 mod obstacle;
+mod reach;
+
+use std::mem::MaybeUninit;
 
 use nalgebra::Vector3;
 
@@ -53,9 +61,14 @@ use crate::kinematics::Kinematics;
 use crate::robot::Robot;
 use crate::shape::Primitive;
 use cover::{LocalSphere, body_spheres};
-use frame::{ConstFrame, LaneFrame};
-use lanes::{Lane, sin_cos, splat};
+use frame::{ChainWalk, ConstFrame, LaneJoint};
+use lanes::{Lane, splat};
 use obstacle::LaneObstacle;
+use reach::reach;
+
+/// Metres added to the static culling distance of [`reach`] (far above `f32` rounding at
+/// robot scale, far below any obstacle spacing).
+const CULL_SLACK: f32 = 1e-4;
 
 /// A run of at most [`GROUP_SIZE`] spheres of one body, with an enclosing sphere.
 #[derive(Debug, Clone, Copy)]
@@ -69,6 +82,9 @@ struct Group {
     /// Its spheres: `start..end` of [`SphereCollision::centres`].
     start: usize,
     end: usize,
+    /// The obstacles it can reach at all: `near_start..near_end` of [`SphereCollision::near`].
+    near_start: usize,
+    near_end: usize,
 }
 
 /// Two groups whose spheres are tested pairwise for self-collision.
@@ -114,13 +130,6 @@ impl Hits {
         }
         (c & live, m & !c & live)
     }
-}
-
-/// One actuated joint: the constant frame before it and its motion about/along local z.
-#[derive(Debug, Clone, Copy)]
-struct LaneJoint {
-    pre: ConstFrame,
-    revolute: bool,
 }
 
 /// Whether every collision shape of `robot` is a sphere (and it has at least one): then every
@@ -186,11 +195,15 @@ pub struct SphereCollision {
     /// Sorted by body.
     groups: Vec<Group>,
     self_groups: Vec<SelfGroup>,
-    obstacles: Vec<LaneObstacle>,
+    /// For each group in turn, the obstacles it can reach at all ([`reach`]; none for the
+    /// base, whose contacts are decided once: `base_blocked`).
+    near: Vec<LaneObstacle>,
     /// Whether the base touches an obstacle (then nothing is free).
     base_blocked: bool,
     margin: f32,
     scalar: ArmCollision,
+    /// Whether the running CPU has AVX2, so the AVX2 copy of the kernel is used.
+    avx2: bool,
 }
 
 impl SphereCollision {
@@ -246,8 +259,14 @@ impl SphereCollision {
             }
         }
         runs.sort_by_key(|((b, _), _)| *b);
-        let (mut centres, mut radii, mut inner, mut original, mut groups) =
-            (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        let (mut centres, mut radii, mut inner, mut original, mut groups, mut reaches) = (
+            Vec::new(),
+            Vec::new(),
+            Vec::new(),
+            Vec::new(),
+            Vec::new(),
+            Vec::new(),
+        );
         for ((body, attached), run) in &runs {
             let mean: Vector3<f64> =
                 run.iter().map(|&i| local[i].centre).sum::<Vector3<f64>>() / run.len() as f64;
@@ -270,7 +289,10 @@ impl SphereCollision {
                 radius: radius as f32,
                 start,
                 end: centres.len(),
+                near_start: 0,
+                near_end: 0,
             });
+            reaches.push(reach(&robot.chain, *body, &mean));
         }
         let mut self_groups: Vec<SelfGroup> = Vec::new();
         for (ga, a) in groups.iter().enumerate() {
@@ -286,6 +308,22 @@ impl SphereCollision {
             .enumerate()
             .map(|(i, o)| LaneObstacle::new(o, i))
             .collect::<Result<Vec<_>>>()?;
+        let margin = SPHERE_F32_MARGIN as f32;
+        let mut near = Vec::new();
+        for (g, (centre, bound)) in groups.iter_mut().zip(&reaches) {
+            g.near_start = near.len();
+            let at: [Lane; 3] = [centre.x, centre.y, centre.z].map(|x| splat(x as f32));
+            for o in lane_obstacles.iter().filter(|_| g.body != 0) {
+                // The kernel's f32 group centre is within a tenth of the margin of the exact
+                // one, which is within `bound` of `centre`: beyond this, its culling test can
+                // never pass (the slack covers the rounding of this test itself).
+                let keep = *bound as f32 + g.radius + o.inflate + 2.0 * margin + CULL_SLACK;
+                if o.distance_squared(&at)[0] < keep * keep || !keep.is_finite() {
+                    near.push(*o);
+                }
+            }
+            g.near_end = near.len();
+        }
         let joints = robot
             .chain
             .joints
@@ -305,10 +343,11 @@ impl SphereCollision {
             original,
             groups,
             self_groups,
-            obstacles: lane_obstacles,
+            near,
             base_blocked: base_blocked(robot, obstacles)?,
-            margin: SPHERE_F32_MARGIN as f32,
+            margin,
             scalar,
+            avx2: avx2_available(),
         })
     }
 
@@ -372,8 +411,10 @@ impl SphereCollision {
         self.scalar.robot().chain.validate(q)?;
         let lanes: Vec<[f64; LANES]> = q.iter().map(|&x| [x; LANES]).collect();
         let mut out = vec![[0.0; 4]; self.centres.len()];
-        self.walk(&lanes, |_, frame, group| {
-            for s in group.start..group.end {
+        let mut walk = ChainWalk::new(&self.joints, &self.tool, &lanes);
+        for g in &self.groups {
+            let frame = walk.advance_to(g.body);
+            for s in g.start..g.end {
                 let c = frame.apply(&self.centres[s]);
                 out[self.original[s]] = [
                     f64::from(c[0][0]),
@@ -382,55 +423,40 @@ impl SphereCollision {
                     f64::from(self.radii[s]),
                 ];
             }
-            false
-        });
+        }
         Ok(out)
-    }
-
-    /// Walks the chain over the lanes of `q` (already finite and of the right length), calling
-    /// `visit(index, frame, group)` for each group once its body's frame is known; stops when
-    /// `visit` returns `true`.
-    #[inline(always)]
-    fn walk(&self, q: &[[f64; LANES]], mut visit: impl FnMut(usize, &LaneFrame, &Group) -> bool) {
-        let mut next = 0;
-        let mut visit_body = |body: usize, frame: &LaneFrame, next: &mut usize| -> bool {
-            while let Some(g) = self.groups.get(*next).filter(|g| g.body <= body) {
-                *next += 1;
-                if g.body == body && visit(*next - 1, frame, g) {
-                    return true;
-                }
-            }
-            false
-        };
-        let mut frame = LaneFrame::IDENTITY;
-        if visit_body(0, &frame, &mut next) {
-            return;
-        }
-        for (i, (j, qi)) in self.joints.iter().zip(q).enumerate() {
-            if next >= self.groups.len() {
-                return;
-            }
-            frame = frame.mul_const(&j.pre);
-            let x: Lane = qi.map(|v| v as f32);
-            if j.revolute {
-                let (s, c) = sin_cos(&x);
-                frame.rot_z(&c, &s);
-            } else {
-                frame.trans_z(&x);
-            }
-            if visit_body(i + 1, &frame, &mut next) {
-                return;
-            }
-        }
-        if next < self.groups.len() {
-            let tool = frame.mul_const(&self.tool);
-            visit_body(self.joints.len() + 1, &tool, &mut next);
-        }
     }
 
     /// The colliding lanes among the first `active` (inactive lanes repeat lane 0). With
     /// `early`, returns as soon as one is found (then the mask may miss others).
+    ///
+    /// Compiled twice from [`colliding_lanes`](Self::colliding_lanes): for AVX2 (one
+    /// instruction per 8-lane operation) when the CPU has it, else for the default target
+    /// (two SSE2 instructions). The two make the same IEEE operations in the same order, so
+    /// their answers are bit for bit the same (tested); FMA is not used, because Rust does not
+    /// fuse `a * b + c` by itself and `mul_add` would be a libm call on the portable path.
     fn colliding(&self, q: &[[f64; LANES]], active: usize, early: bool) -> u32 {
+        #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
+        if self.avx2 {
+            // SAFETY: `avx2` is set only when the running CPU reports AVX2 (`new`).
+            return unsafe { self.colliding_avx2(q, active, early) };
+        }
+        self.colliding_lanes(q, active, early)
+    }
+
+    /// [`colliding_lanes`](Self::colliding_lanes) compiled for AVX2.
+    ///
+    /// # Safety
+    /// The CPU must support AVX2.
+    #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
+    #[target_feature(enable = "avx2")]
+    unsafe fn colliding_avx2(&self, q: &[[f64; LANES]], active: usize, early: bool) -> u32 {
+        self.colliding_lanes(q, active, early)
+    }
+
+    /// The body of [`colliding`](Self::colliding), inlined into each ISA's copy.
+    #[inline(always)]
+    fn colliding_lanes(&self, q: &[[f64; LANES]], active: usize, early: bool) -> u32 {
         let active = active.min(LANES);
         let full = active_mask(active);
         if active == 0 {
@@ -466,23 +492,27 @@ impl SphereCollision {
         let m = self.margin;
         let mut collide = bad;
         let mut uncertain = 0u32;
-        let mut centres = [[splat(0.0); 3]; MAX_SHAPES];
-        let mut group_centres = [[splat(0.0); 3]; MAX_SHAPES];
+        // World centres per lane of every sphere and group, written as the groups are placed
+        // (all of them, in order, before the self-collision stage reads any), so left
+        // uninitialised: zeroing these 18 KB per query cost 7 % of the planning time.
+        let mut centres = [const { MaybeUninit::<[Lane; 3]>::uninit() }; MAX_SHAPES];
+        let mut group_centres = [const { MaybeUninit::<[Lane; 3]>::uninit() }; MAX_SHAPES];
         let mut dead = dead_lanes(full & !collide);
-        let mut stop = false;
-        self.walk(q, |gi, frame, g| {
-            group_centres[gi] = frame.apply(&g.centre);
+        let mut walk = ChainWalk::new(&self.joints, &self.tool, q);
+        for (gi, g) in self.groups.iter().enumerate() {
+            let frame = walk.advance_to(g.body);
+            group_centres[gi].write(frame.apply(&g.centre));
             for s in g.start..g.end {
-                centres[s] = frame.apply(&self.centres[s]);
+                centres[s].write(frame.apply(&self.centres[s]));
             }
-            // The base's contacts with obstacles were decided when the checker was built.
-            let obstacles = if g.body == 0 {
-                &[][..]
-            } else {
-                &self.obstacles[..]
-            };
-            for o in obstacles {
-                let d2 = o.distance_squared(&group_centres[gi]);
+        }
+        // SAFETY: every group and sphere was placed by the loop above.
+        let group_centre = |g: usize| unsafe { group_centres[g].assume_init_ref() };
+        let centre = |s: usize| unsafe { centres[s].assume_init_ref() };
+        for (gi, g) in self.groups.iter().enumerate().rev() {
+            let gc = group_centre(gi);
+            for o in &self.near[g.near_start..g.near_end] {
+                let d2 = o.distance_squared(gc);
                 let reach = g.radius + o.inflate + m;
                 if !any_below(&d2, &dead, reach * reach) {
                     continue;
@@ -491,7 +521,7 @@ impl SphereCollision {
                 let mut hits = Hits::default();
                 for s in g.start..g.end {
                     let (lo, hi) = band(self.inner[s] + o.inflate, self.radii[s] + o.inflate, m);
-                    hits.add(&o.distance_squared(&centres[s]), lo, hi);
+                    hits.add(&o.distance_squared(centre(s)), lo, hi);
                 }
                 let (certain, maybe) = hits.masks(live);
                 if certain != 0 {
@@ -500,14 +530,9 @@ impl SphereCollision {
                 }
                 uncertain |= maybe;
                 if early && collide & full != 0 {
-                    stop = true;
-                    return true;
+                    return collide & full;
                 }
             }
-            false
-        });
-        if stop {
-            return collide & full;
         }
         for sg in &self.self_groups {
             let live = full & !collide;
@@ -516,7 +541,7 @@ impl SphereCollision {
             }
             let (ga, gb) = (&self.groups[sg.a], &self.groups[sg.b]);
             let reach = ga.radius + gb.radius + m;
-            let d2 = distance_squared(&group_centres[sg.a], &group_centres[sg.b]);
+            let d2 = distance_squared(group_centre(sg.a), group_centre(sg.b));
             if !any_below(&d2, &dead, reach * reach) {
                 continue;
             }
@@ -525,13 +550,13 @@ impl SphereCollision {
             for i in ga.start..ga.end {
                 let (ri, ii) = (self.radii[i], self.inner[i]);
                 let reach = ri + gb.radius + m;
-                let d2 = distance_squared(&centres[i], &group_centres[sg.b]);
+                let d2 = distance_squared(centre(i), group_centre(sg.b));
                 if !any_below(&d2, &dead, reach * reach) {
                     continue;
                 }
                 for j in gb.start..gb.end {
                     let (lo, hi) = band(ii + self.inner[j], ri + self.radii[j], m);
-                    hits.add(&distance_squared(&centres[i], &centres[j]), lo, hi);
+                    hits.add(&distance_squared(centre(i), centre(j)), lo, hi);
                 }
             }
             let (certain, maybe) = hits.masks(live);
@@ -579,6 +604,18 @@ fn base_blocked(robot: &Robot, obstacles: &[Obstacle]) -> Result<bool> {
     Ok(!ArmCollision::new(&base, obstacles, &[])?.is_free(&q))
 }
 
+/// Whether the running CPU has AVX2 (detected once per checker).
+fn avx2_available() -> bool {
+    #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
+    {
+        std::is_x86_feature_detected!("avx2")
+    }
+    #[cfg(not(any(target_arch = "x86", target_arch = "x86_64")))]
+    {
+        false
+    }
+}
+
 /// The first `active` lanes.
 #[inline]
 fn active_mask(active: usize) -> u32 {
@@ -602,16 +639,16 @@ fn dead_lanes(live: u32) -> Lane {
     })
 }
 
-/// Whether some live lane has `d2 < t` (a min reduction, which vectorises, instead of a bit
-/// mask, which does not at the baseline target).
+/// Whether some live lane has `d2 < t`: an OR of 0/1 lanes, which LLVM reduces with a packed
+/// compare and a mask test (a floating-point `min` reduction it does not reassociate, and a
+/// shifted bit mask it does not vectorise at the baseline target).
 #[inline(always)]
 fn any_below(d2: &Lane, dead: &Lane, t: f32) -> bool {
-    let mut low = f32::INFINITY;
+    let mut below = [0u32; LANES];
     for l in 0..LANES {
-        let x = d2[l] + dead[l];
-        low = if x < low { x } else { low };
+        below[l] = u32::from(d2[l] + dead[l] < t);
     }
-    low < t
+    below.iter().fold(0, |a, &b| a | b) != 0
 }
 
 /// `|a − b|²` per lane.
