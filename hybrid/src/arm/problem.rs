@@ -4,18 +4,20 @@
 //! For the shared Panda files that is VAMP's 59-sphere Panda with VAMP's limits, so "solved"
 //! means valid under the file's own rule. The state space is the file's bounds intersected with
 //! those joint limits. The obstacles are the file's spheres and its `scene`
-//! ([`problem_obstacles`]). A body of spheres is checked by the vectorised
-//! [`SphereCollision`] with the rake ([`Checking::Auto`]), any other by the scalar checker.
+//! ([`problem_obstacles`]). Every body is checked by the vectorised
+//! [`SphereCollision`] with the rake ([`Checking::Auto`]; a body of spheres exactly in the
+//! lanes, any other through its shapes' sphere covers with the scalar checker deciding near
+//! contact), unless its covers need more than `MAX_SHAPES` spheres: then by the scalar checker.
+//!
+//! [`SphereCollision`]: splice_kinematics::spheres::SphereCollision
 
 use std::path::Path;
 
 use nalgebra::Isometry3;
 use splice_kinematics::collision::{ArmCollision, Obstacle};
-use splice_kinematics::spheres::{SphereCollision, is_sphere_body};
 use splice_kinematics::{KinError, Kinematics, Primitive, Scene};
 use splice_rrt::{
-    DiscreteMotionValidator, Problem, ProblemFile, RakeMotionValidator, RealVectorSpace,
-    StateSpace, Unconstrained,
+    DiscreteMotionValidator, Problem, ProblemFile, RealVectorSpace, StateSpace, Unconstrained,
 };
 
 use super::body::robot_body;
@@ -30,8 +32,8 @@ pub type RobotProblem = Problem<RealVectorSpace, ArmChecker, Unconstrained, Robo
 /// Which checker a robot problem is built with.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Checking {
-    /// The vectorised sphere checker and the rake when every shape of the body is a sphere,
-    /// else the scalar checker state by state.
+    /// The vectorised sphere checker and the rake ([`ArmChecker::auto`]: exact for any body,
+    /// through sphere covers where a shape is not a sphere), else the scalar checker.
     #[default]
     Auto,
     /// The scalar checker state by state (the baseline the vectorised one is measured
@@ -124,11 +126,9 @@ pub fn robot_problem_checked(
         }
     }
     let obstacles = problem_obstacles(file)?;
-    let vectorised = checking == Checking::Auto && is_sphere_body(&robot);
-    let checker = if vectorised {
-        ArmChecker::vectorised(SphereCollision::new(&robot, &obstacles)?)
-    } else {
-        ArmChecker::new(ArmCollision::new(&robot, &obstacles, &[])?)
+    let checker = match checking {
+        Checking::Auto => ArmChecker::auto(&robot, &obstacles, &[])?,
+        Checking::Scalar => ArmChecker::new(ArmCollision::new(&robot, &obstacles, &[])?),
     };
     for (endpoint, q) in [("start", &file.start), ("goal", &file.goal)] {
         match robot.chain.check_limits(q) {
@@ -178,11 +178,7 @@ pub fn robot_problem_checked(
     // The file's motion rule: max step = resolution × the extent of *its* bounds.
     let discrete =
         DiscreteMotionValidator::with_max_step(file.resolution * file.space()?.maximum_extent())?;
-    let motion = if vectorised {
-        RobotMotion::Rake(RakeMotionValidator::new(discrete))
-    } else {
-        RobotMotion::Discrete(discrete)
-    };
+    let motion = checker.motion_rule(discrete);
     Ok(
         Problem::new(space, checker, file.start.clone(), file.goal.clone())?
             .with_motion_validator(motion),
