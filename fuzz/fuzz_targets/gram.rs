@@ -85,8 +85,8 @@ fn check<K: Kernel>(k: &K, x: &Mat<f64>, r2: &[f64], has_white: bool) {
     assert_eq!(grads.len(), k.n_free());
     for i in 0..n {
         for j in 0..n {
-            // `gram_with_grad` scales the inputs by 1/ℓ before subtracting, `gram` divides the
-            // difference: r² agrees to a few ulps (≤ 4(d + 2) ε ≤ 20 ε relative), and
+            // `gram_with_grad` multiplies the difference by 1/ℓ, `gram` divides it: r² agrees
+            // to a few ulps (≤ 4(d + 2) ε ≤ 20 ε relative), and
             // |d ln k / d r²| ≤ 3/2 for these kernels (Matérn-3/2 at r = 0), so k agrees to
             // 30 ε r² relative, plus the rounding of σ_f² · and + white: 64 ε (1 + r²) allowed.
             let r2 = r2[i * n + j];

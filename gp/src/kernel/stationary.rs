@@ -160,29 +160,15 @@ impl LengthScales {
         };
         let mut grads = vec![Mat::zeros(n, n); n_grad];
         let d = x.dim();
+        // s_k = (a_k − b_k)·(1/ℓ_k): the difference first, as `eval` does (pre-scaled inputs
+        // a_k/ℓ_k − b_k/ℓ_k lose digits to cancellation when the points are far from the
+        // origin and close to each other: 2e-10 relative at r² = 2.6, found by `fuzz/gram`).
+        // A reciprocal that overflows (a subnormal ℓ) would make a zero difference 0 · ∞:
+        // then every pair divides.
         let inv: Vec<f64> = (0..d).map(|kk| 1.0 / self.ell(kk)).collect();
-        // inputs pre-scaled by 1/ℓ, so that s_k = (a_k - b_k)/ℓ_k is one subtraction
-        let z: Vec<f64> = (0..n)
-            .flat_map(|i| {
-                x.row(i)
-                    .iter()
-                    .zip(&inv)
-                    .map(|(v, w)| v * w)
-                    .collect::<Vec<_>>()
-            })
-            .collect();
-        // Finite inputs whose scaled value overflows (a huge input, a tiny ℓ, or an ℓ whose
-        // reciprocal is infinite): ∞ − ∞ would make the Gram matrix NaN where `eval`, which
-        // divides the difference, gives the right limit. Such inputs take the slow path.
-        let prescaled = (0..n).all(|i| {
-            x.row(i)
-                .iter()
-                .zip(&z[i * d..(i + 1) * d])
-                .all(|(v, w)| w.is_finite() || !v.is_finite())
-        });
+        let multiply = inv.iter().all(|w| w.is_finite());
         let mut scaled = vec![0.0; d];
         for j in 0..n {
-            let b = &z[j * d..(j + 1) * d];
             let kcol = &mut k.col_as_slice_mut(j)[j..];
             let mut gcols: Vec<&mut [f64]> = grads
                 .iter_mut()
@@ -190,30 +176,16 @@ impl LengthScales {
                 .collect();
             for (off, kv) in kcol.iter_mut().enumerate() {
                 let i = j + off;
-                let r2 = if !prescaled {
-                    let mut r2 = 0.0;
-                    for (kk, ((s, p), q)) in
-                        scaled.iter_mut().zip(x.row(i)).zip(x.row(j)).enumerate()
-                    {
-                        let t = (p - q) / self.ell(kk);
-                        *s = t * t;
-                        r2 += *s;
-                    }
-                    r2
-                } else if d == 1 {
-                    let a = &z[i * d..(i + 1) * d];
-                    let s = a[0] - b[0];
-                    scaled[0] = s * s;
-                    scaled[0]
-                } else {
-                    let a = &z[i * d..(i + 1) * d];
-                    let mut r2 = 0.0;
-                    for ((s, p), q) in scaled.iter_mut().zip(a).zip(b) {
-                        *s = (p - q) * (p - q);
-                        r2 += *s;
-                    }
-                    r2
-                };
+                let mut r2 = 0.0;
+                for (kk, ((s, p), q)) in scaled.iter_mut().zip(x.row(i)).zip(x.row(j)).enumerate() {
+                    let t = if multiply {
+                        (p - q) * inv[kk]
+                    } else {
+                        (p - q) / self.ell(kk)
+                    };
+                    *s = t * t;
+                    r2 += *s;
+                }
                 let (value, g) = profile(r2);
                 *kv = value;
                 // Points infinitely far apart (in units of ℓ) have k = 0 and g = 0: the

@@ -75,3 +75,27 @@ fn matern52_where_the_polynomial_overflows_is_zero() {
     assert_eq!(k.gram(x.as_ref())[(0, 1)].to_bits(), 0.0f64.to_bits());
     assert_same_gram(&k, &x);
 }
+
+/// Two close points far from the origin, ℓ = 0.7 (found by `fuzz/gram` in the CI smoke):
+/// `gram_with_grad` pre-scaled the inputs, x/ℓ, before subtracting them, and lost ~10 digits
+/// of r² to cancellation (2e-10 relative in k at r² = 2.6), where `gram` subtracts first.
+#[test]
+fn gram_with_grad_of_close_points_far_from_the_origin_matches_gram() {
+    let x = column(&[123_456.789, 123_457.9, 123_456.1]);
+    let m52 = Constant::new(1.3).unwrap() * Matern52::new(0.7).unwrap();
+    let se = SquaredExponential::new(0.7).unwrap();
+    for (g, g2) in [
+        (m52.gram(x.as_ref()), m52.gram_with_grad(x.as_ref()).0),
+        (se.gram(x.as_ref()), se.gram_with_grad(x.as_ref()).0),
+    ] {
+        for i in 0..3 {
+            for j in 0..3 {
+                let (a, b) = (g[(i, j)], g2[(i, j)]);
+                assert!(
+                    (a - b).abs() <= 16.0 * f64::EPSILON * a.abs().max(b.abs()),
+                    "({i}, {j}): gram_with_grad {b} vs gram {a}"
+                );
+            }
+        }
+    }
+}
