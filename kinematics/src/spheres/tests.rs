@@ -73,11 +73,7 @@ fn agrees_with_the_scalar_checker_lane_by_lane() {
         let fast = SphereCollision::new(&robot, &obstacles).unwrap();
         for _ in 0..60 {
             let states: Vec<Vec<f64>> = (0..LANES).map(|_| random_q(&robot, &mut rng)).collect();
-            let want: u32 = states
-                .iter()
-                .enumerate()
-                .map(|(l, q)| u32::from(scalar.is_free(q)) << l)
-                .sum();
+            let want = scalar_mask(&scalar, &states);
             let q = lanes_of(&states, 7);
             assert_eq!(fast.free_mask(&q, LANES), want, "scene {scene}");
             assert_eq!(fast.all_free(&q, LANES), want == 0xff);
@@ -98,6 +94,15 @@ fn agrees_with_the_scalar_checker_lane_by_lane() {
     );
 }
 
+/// The scalar checker's free mask of `states` (bit l: state l is free).
+fn scalar_mask(scalar: &ArmCollision, states: &[Vec<f64>]) -> u32 {
+    states
+        .iter()
+        .enumerate()
+        .map(|(l, q)| u32::from(scalar.is_free(q)) << l)
+        .sum()
+}
+
 /// The AVX2 copy of the kernel (used when the CPU has AVX2) and the portable one give the same
 /// masks, early exit or not, and both the scalar checker's answers. On a CPU without AVX2 both
 /// runs take the portable path, and the test checks it alone.
@@ -114,11 +119,7 @@ fn the_avx2_and_portable_kernels_agree() {
         portable.avx2 = false;
         for _ in 0..80 {
             let states: Vec<Vec<f64>> = (0..LANES).map(|_| random_q(&robot, &mut rng)).collect();
-            let want: u32 = states
-                .iter()
-                .enumerate()
-                .map(|(l, q)| u32::from(scalar.is_free(q)) << l)
-                .sum();
+            let want = scalar_mask(&scalar, &states);
             let q = lanes_of(&states, 7);
             for active in [1, 4, LANES] {
                 for early in [false, true] {
