@@ -2,7 +2,7 @@
 //! vectorised checker answers as the scalar one, lane by lane, on the Katana's and the Panda's
 //! capsules among boxes, cylinders, spheres and capsules, with and without a held cup.
 
-use super::tests::{clutter, lanes_of, random_q};
+use super::tests::{clutter, lanes_of, random_q, scalar_mask};
 use super::*;
 use crate::spherize;
 use nalgebra::Isometry3;
@@ -19,15 +19,6 @@ fn cup() -> Attachment {
         // Beside the hand, where it meets obstacles the links do not.
         pose: Isometry3::translation(0.1, 0.0, 0.1),
     }
-}
-
-/// The free mask the scalar checker gives the states.
-fn scalar_mask(scalar: &ArmCollision, states: &[Vec<f64>]) -> u32 {
-    states
-        .iter()
-        .enumerate()
-        .map(|(l, q)| u32::from(scalar.is_free(q)) << l)
-        .sum()
 }
 
 #[test]

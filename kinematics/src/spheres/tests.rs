@@ -95,7 +95,7 @@ fn agrees_with_the_scalar_checker_lane_by_lane() {
 }
 
 /// The scalar checker's free mask of `states` (bit l: state l is free).
-fn scalar_mask(scalar: &ArmCollision, states: &[Vec<f64>]) -> u32 {
+pub(super) fn scalar_mask(scalar: &ArmCollision, states: &[Vec<f64>]) -> u32 {
     states
         .iter()
         .enumerate()
