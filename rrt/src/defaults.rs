@@ -29,6 +29,12 @@ pub const PARALLEL_SOLO_ITERATIONS: u64 = 1000;
 /// [`Race::FirstToConnect`]: crate::Race::FirstToConnect
 pub const PARALLEL_SOLO_TIME: std::time::Duration = std::time::Duration::from_micros(100);
 
+/// Longest first half of a solo stretch after which [`ParallelRrtConnect`](crate::ParallelRrtConnect)
+/// still wakes its helpers ahead of the race (they spin until it starts): for longer stretches
+/// a helper's wake-up (tens of microseconds) is small beside the stretch, and a core spinning
+/// that long is not worth it.
+pub const PARALLEL_WARM_LIMIT: std::time::Duration = std::time::Duration::from_millis(1);
+
 /// Parallel RRT-Connect: the most workers a planner starts (more are capped to this; `splice
 /// plan` refuses more). Each worker is a thread with its own trees; far more workers than cores
 /// only share the cores, and starting 100 000 of them took seconds, longer than a time limit.

@@ -17,16 +17,20 @@
 //!   whatever the schedule: one worker (exactly [`RrtConnect`]), and every solve that worker 0
 //!   finishes within its solo stretch (exactly [`RrtConnect`]'s path; whether it finishes
 //!   within the stretch is a matter of time).
-//! - [`Race::FewestIterations`] (the default): the winner is the worker that connected after the fewest
-//!   iterations (ties: the lower index), and every worker searches until it connects or has done
-//!   as many iterations as the best connection so far. The same seed and thread count give the
-//!   same path for any thread schedule; the price is that a race waits for the slowest worker to
-//!   reach the winning count (on a loaded machine, a worker that lost its core). The solo
-//!   stretch is counted in iterations, so that it is deterministic too.
+//! - [`Race::FewestIterations`] (the default): the winner is the worker that connected earliest
+//!   on the race's clock (ties: the lower index), and every worker searches until it connects or
+//!   its clock reaches the best connection so far. The clock counts iterations, worker 0's from
+//!   the start and a helper's from the end of worker 0's solo stretch (a helper's k-th iteration
+//!   runs beside worker 0's (solo + k)-th), so no helper redoes the head start. The same seed
+//!   and thread count give the same path for any thread schedule; the price is that a race
+//!   waits for the slowest worker to reach the winning count (on a loaded machine, a worker that
+//!   lost its core). The solo stretch is counted in iterations, so that it is deterministic too.
 //!
 //! The helper threads are started at the first race and parked between solves (a futex wake, a
 //! few microseconds, instead of a thread start and join per race); dropping the planner joins
-//! them.
+//! them. Half-way through worker 0's solo stretch they are woken to spin until the race
+//! starts, and the caller spins while it waits for them at the end: a wake-up from sleep took
+//! 7–150 µs on the project's 2-core VM, and the race by iteration count waits for every worker.
 
 use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
@@ -262,28 +266,54 @@ impl<N: NearestNeighbors + Send> ParallelRrtConnect<N> {
             first.advance(problem, &mut lead, &stop);
             return Ok(first.finish(problem, &lead));
         }
-        let solved_alone = match self.params.race {
-            Race::FirstToConnect { solo, .. } => {
-                let until = started.checked_add(solo);
-                first.advance(problem, &mut lead, &Either(stop.clone(), Until(until)))
-            }
-            Race::FewestIterations { solo_iterations } => first.advance(
-                problem,
-                &mut lead,
-                &Either(stop.clone(), IterationLimit(solo_iterations)),
-            ),
+        let race = self.params.race;
+        // Worker 0 searches alone up to `share` of its solo stretch (in time or in iterations,
+        // as the rule says; each rule's own termination type, so the loop stays monomorphic).
+        let alone = |first: &mut RrtConnect<N>, lead: &mut Search, share: f64| {
+            let done = match race {
+                Race::FirstToConnect { solo, .. } => first.advance(
+                    problem,
+                    lead,
+                    &Either(
+                        stop.clone(),
+                        Until(started.checked_add(part_of(solo, share))),
+                    ),
+                ),
+                Race::FewestIterations { solo_iterations } => first.advance(
+                    problem,
+                    lead,
+                    &Either(
+                        stop.clone(),
+                        IterationLimit(part_of_count(solo_iterations, share)),
+                    ),
+                ),
+            };
+            done || lead.was_interrupted() || stop.should_stop(started, lead.iterations())
         };
-        if solved_alone || lead.was_interrupted() || stop.should_stop(started, lead.iterations()) {
+        if alone(first, &mut lead, WARM_AT) {
             return Ok(first.finish(problem, &lead));
         }
-
-        if let Race::FirstToConnect {
-            skip_when_busy: true,
-            ..
-        } = self.params.race
-            && self.pressure.is_busy(defaults::PARALLEL_BUSY_PRESSURE)
-        {
+        let skip = matches!(
+            race,
+            Race::FirstToConnect {
+                skip_when_busy: true,
+                ..
+            }
+        ) && self.pressure.is_busy(defaults::PARALLEL_BUSY_PRESSURE);
+        if skip {
             first.advance(problem, &mut lead, &stop);
+            return Ok(first.finish(problem, &lead));
+        }
+        // Near the end of the stretch the helpers wake and spin until the race starts, so that
+        // it does not wait for their wake-up (7–40 µs on the project's 2-core VM, with an idle
+        // core). The spin lasts twice the expected rest of the stretch; stretches so long that
+        // a wake-up is small beside them are not worth a spinning core.
+        let so_far = started.elapsed();
+        if so_far <= defaults::PARALLEL_WARM_LIMIT {
+            let rest = so_far.mul_f64((1.0 - WARM_AT) / WARM_AT);
+            self.pool.warm(others.len(), rest * 2 + WARM_MARGIN);
+        }
+        if alone(first, &mut lead, 1.0) {
             return Ok(first.finish(problem, &lead));
         }
         // Helpers without a thread (the system refused to start one) sit this race out.
@@ -291,7 +321,10 @@ impl<N: NearestNeighbors + Send> ParallelRrtConnect<N> {
         let others = &mut others[..helpers];
         let mut searches: Vec<Slot<Option<Search>>> = (0..helpers).map(|_| Slot(None)).collect();
         let deterministic = matches!(self.params.race, Race::FewestIterations { .. });
-        let board = Board::new();
+        // The race's clock: the helpers start when worker 0 has made `head_start` iterations,
+        // so a helper's k-th iteration runs beside worker 0's (head_start + k)-th.
+        let head_start = lead.iterations();
+        let board = Board::new(head_start);
         let board = &board;
         let jobs: Vec<ScopedJob<'_>> = others
             .iter_mut()
@@ -336,11 +369,12 @@ impl<N: NearestNeighbors + Send> ParallelRrtConnect<N> {
                 .filter_map(|(i, (w, s))| s.0.as_ref().map(|s| (i + 1, &w.0, s))),
         );
         let winner = if deterministic {
-            // Fewest iterations to connect (ties: the lower index, the order of `results`).
+            // Fewest iterations on the race's clock to connect (ties: the lower index, the
+            // order of `results`).
             results
                 .iter()
                 .filter(|(_, _, s)| s.is_solved())
-                .min_by_key(|(_, _, s)| s.iterations())
+                .min_by_key(|(i, _, s)| board.clock(*i, s.iterations()))
         } else {
             let w = board.winner.load(Ordering::Acquire);
             results.iter().find(|(i, _, _)| *i == w)
@@ -389,8 +423,11 @@ struct Slot<T>(T);
 /// What the racing workers share, each atomic alone on its cache lines: read by every worker
 /// on every iteration, written once or twice a race.
 struct Board {
-    /// [`Race::FewestIterations`]: the fewest iterations a worker connected in so far.
+    /// [`Race::FewestIterations`]: the earliest connection so far on the race's clock
+    /// ([`Board::clock`]).
     best: Line<AtomicU64>,
+    /// Worker 0's iterations when the helpers started (its solo stretch).
+    head_start: u64,
     /// [`Race::FirstToConnect`]: the index of the first worker to connect ([`NONE`] until then).
     winner: Line<AtomicUsize>,
 }
@@ -415,11 +452,53 @@ impl std::ops::Deref for Line<AtomicUsize> {
 /// No worker has connected yet.
 const NONE: usize = usize::MAX;
 
+/// The share of worker 0's solo stretch after which the helpers are woken ahead of the race.
+/// Half-way: a wake-up (7–40 µs measured on the project's VM) fits in the rest even of a
+/// C-space stretch (1000 iterations: about 60 µs in 5-D); waking later (3/4) left the race
+/// waiting for the helper on the 5-D problems, and the solves that end alone after this point
+/// pay only the wake call (about a microsecond).
+const WARM_AT: f64 = 0.5;
+
+/// `share` (in [0, 1]) of a solo stretch in time; all of it (even `Duration::MAX`) for 1.
+fn part_of(solo: Duration, share: f64) -> Duration {
+    if share >= 1.0 {
+        solo
+    } else {
+        Duration::try_from_secs_f64(solo.as_secs_f64() * share).unwrap_or(solo)
+    }
+}
+
+/// `share` (in [0, 1]) of a solo stretch in iterations; all of it for 1.
+fn part_of_count(solo: u64, share: f64) -> u64 {
+    if share >= 1.0 {
+        solo
+    } else {
+        (solo as f64 * share) as u64
+    }
+}
+
+/// Added to a warm helper's spin beyond twice the expected rest of the stretch.
+const WARM_MARGIN: Duration = Duration::from_micros(20);
+
 impl Board {
-    fn new() -> Self {
+    fn new(head_start: u64) -> Self {
         Self {
             best: Line(AtomicU64::new(u64::MAX)),
+            head_start,
             winner: Line(AtomicUsize::new(NONE)),
+        }
+    }
+
+    /// Worker `index`'s iteration count on the race's clock: a helper's iterations run beside
+    /// worker 0's after its solo stretch, so they count from there. Comparing raw counts
+    /// instead made every helper redo worker 0's head start before it could win or stop: on
+    /// problems solved soon after the stretch, the race waited for the helper most of the time
+    /// (1.2–1.4× one worker on the 4–5-D narrow problems).
+    fn clock(&self, index: usize, iterations: u64) -> u64 {
+        if index == 0 {
+            iterations
+        } else {
+            iterations.saturating_add(self.head_start)
         }
     }
 
@@ -441,8 +520,10 @@ impl Board {
         T: Termination,
     {
         if deterministic {
-            if rrt.advance(problem, search, &Either(Passed(&self.best), stop)) {
-                self.best.fetch_min(search.iterations(), Ordering::Relaxed);
+            let offset = self.clock(index, 0);
+            if rrt.advance(problem, search, &Either(Passed(&self.best, offset), stop)) {
+                self.best
+                    .fetch_min(self.clock(index, search.iterations()), Ordering::Relaxed);
             }
         } else if rrt.advance(problem, search, &Either(Decided(&self.winner), stop)) {
             // Two workers connecting at once: the first to get here wins, the other is ignored.
@@ -469,18 +550,19 @@ impl Drop for StopAllOnPanic<'_> {
     }
 }
 
-/// [`Race::FewestIterations`]: stops a worker once it has made as many iterations as the best
-/// connection so far: it can no longer win.
+/// [`Race::FewestIterations`]: stops a worker once its count on the race's clock (its own
+/// iterations plus the offset, [`Board::clock`]) has reached the best connection so far: it
+/// can no longer win.
 /// Asked inside iterations too (a [`Watch`](crate::termination::Watch) passes the completed
-/// count): a worker interrupted in iteration k + 1 with k ≥ best would have needed more
-/// iterations than the best, so interrupting it changes no winner.
+/// count): a worker interrupted in iteration k + 1 with k + offset ≥ best would have needed
+/// more than the best, so interrupting it changes no winner.
 #[derive(Debug, Clone, Copy)]
-struct Passed<'a>(&'a AtomicU64);
+struct Passed<'a>(&'a AtomicU64, u64);
 
 impl Termination for Passed<'_> {
     #[inline]
     fn should_stop(&self, _started: Instant, iterations: u64) -> bool {
-        iterations >= self.0.load(Ordering::Relaxed)
+        iterations.saturating_add(self.1) >= self.0.load(Ordering::Relaxed)
     }
 }
 
@@ -577,6 +659,56 @@ mod tests {
         }
         // The helpers do race (on a busy core too: the OS shares it out).
         assert!(won_by_helper >= 1, "{won_by_helper}/12");
+    }
+
+    #[test]
+    fn the_race_by_iteration_count_is_decided_on_the_race_clock() {
+        // Helpers start after worker 0's solo stretch of k iterations, so helper i's n-th
+        // iteration is the race's (k + n)-th: the winner is the smallest of n_0 and k + n_i
+        // (ties: the lower index), whatever the schedule.
+        let text = include_str!("../../tests/problems/cspace_6d_narrow.json");
+        let p = ProblemFile::from_json_str(text)
+            .unwrap()
+            .cspace_problem_exact()
+            .unwrap();
+        // About a third of a typical solve here (10^4–10^5 iterations), so that the rule
+        // matters: comparing raw counts gives some of these seeds to another worker.
+        let k = 40_000;
+        let race = Race::FewestIterations { solo_iterations: k };
+        let mut planner = ParallelRrtConnect::new(params(0, 3, race));
+        let (mut raced, mut won_by_helper) = (0, 0);
+        for seed in 0..10 {
+            planner.set_seed(seed);
+            let sol = planner.solve(&p, IterationLimit(10_000_000)).unwrap();
+            let own: Vec<Solution> = (0..3)
+                .map(|i| {
+                    RrtConnect::<SoaScan>::with_stream(params(seed, 3, race).rrt, i)
+                        .solve(&p, IterationLimit(10_000_000))
+                        .unwrap()
+                })
+                .collect();
+            let n0 = own[0].stats.iterations;
+            let clock = |i: usize| {
+                let n = own[i].stats.iterations;
+                if i == 0 { n } else { k + n }
+            };
+            let winner = if n0 <= k {
+                0
+            } else {
+                raced += 1;
+                (0..3).min_by_key(|&i| clock(i)).unwrap()
+            };
+            assert_eq!(
+                sol.path, own[winner].path,
+                "seed {seed}: worker {winner} should win"
+            );
+            won_by_helper += usize::from(winner > 0);
+        }
+        // The test means something: races happened, and helpers won some of them.
+        assert!(
+            raced >= 5 && won_by_helper >= 1,
+            "{raced} races, {won_by_helper} won by helpers"
+        );
     }
 
     #[test]

@@ -16,6 +16,7 @@ use std::panic::{AssertUnwindSafe, catch_unwind, resume_unwind};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Condvar, Mutex, MutexGuard};
 use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
 
 /// A job as the helper threads store it.
 type Job = Box<dyn FnOnce() + Send + 'static>;
@@ -41,6 +42,8 @@ struct State {
     job: Option<Job>,
     busy: bool,
     quit: bool,
+    /// [`Pool::warm`]: spin this long for a job before sleeping again.
+    warm: Option<Duration>,
     panic: Option<Box<dyn Any + Send>>,
 }
 
@@ -49,10 +52,31 @@ fn lock(m: &Mutex<State>) -> MutexGuard<'_, State> {
     m.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
 }
 
-/// Spins of the caller on a helper's `busy` flag before it sleeps on the condition variable:
-/// a losing worker usually stops within an iteration (well under a microsecond of C-space
-/// work), much less than a sleep and wake-up.
-const SPINS: u32 = 200;
+/// How long the caller spins on a helper's `busy` flag before it sleeps on the condition
+/// variable. A losing worker stops within an iteration, or (the race by iteration count) once
+/// it has caught up with the winner's count, which takes about as long as its start lagged:
+/// tens of microseconds. A sleep costs more than that: on the 2-core VM of the project's
+/// machines, a caller woken from the condition variable returned 40–150 µs after the helper
+/// had finished, and the race by iteration count lost 1.2–1.4× to one worker on 4–5-D
+/// problems solved soon after the solo stretch.
+const DONE_SPIN: Duration = Duration::from_micros(300);
+
+/// Spins until `ready()` or `budget` has passed (the clock read every 64 spins); whether it
+/// became ready.
+fn spin_until(ready: impl Fn() -> bool, budget: Duration) -> bool {
+    let start = Instant::now();
+    loop {
+        for _ in 0..64 {
+            if ready() {
+                return true;
+            }
+            std::hint::spin_loop();
+        }
+        if start.elapsed() >= budget {
+            return ready();
+        }
+    }
+}
 
 struct Helper {
     shared: Arc<Shared>,
@@ -84,6 +108,14 @@ fn helper_loop(shared: &Shared) {
                 if st.quit {
                     return;
                 }
+                if let Some(budget) = st.warm.take() {
+                    // Awake before the job comes: the hand-over is then a flag seen within
+                    // nanoseconds, not a wake-up of tens of microseconds.
+                    drop(st);
+                    spin_until(|| shared.busy.load(Ordering::Acquire), budget);
+                    st = lock(&shared.state);
+                    continue;
+                }
                 st = shared
                     .wake
                     .wait(st)
@@ -106,6 +138,21 @@ impl Pool {
     #[cfg(test)]
     pub(crate) fn started(&self) -> usize {
         self.helpers.len()
+    }
+
+    /// Starts up to `n` helpers (as [`reserve`](Self::reserve)) and wakes them into a spin of
+    /// at most `budget`, waiting for a job: a caller that expects to hand jobs over soon calls
+    /// this ahead, so that the helpers are running (and their cores awake) when the jobs come.
+    /// A hint only: a job handed over after the spin ended wakes its helper as usual.
+    pub(crate) fn warm(&mut self, n: usize, budget: Duration) {
+        let n = self.reserve(n).min(n);
+        for helper in &self.helpers[..n] {
+            let mut st = lock(&helper.shared.state);
+            if !st.busy {
+                st.warm = Some(budget);
+                helper.shared.wake.notify_one();
+            }
+        }
     }
 
     /// Starts threads until there are `n` (or the system refuses one); returns how many there
@@ -180,12 +227,7 @@ impl Pool {
                     continue;
                 }
             }
-            for _ in 0..SPINS {
-                if !shared.busy.load(Ordering::Acquire) {
-                    break;
-                }
-                std::hint::spin_loop();
-            }
+            spin_until(|| !shared.busy.load(Ordering::Acquire), DONE_SPIN);
             let mut st = lock(&shared.state);
             while st.busy {
                 st = shared
