@@ -6,12 +6,13 @@
 //! exit status [`EXIT_UNSOLVED`].
 
 use std::path::PathBuf;
+use std::time::Duration;
 
 use anyhow::{Context, bail};
 use splice_rrt::{
-    MotionValidator, ParallelParams, ParallelRrtConnect, PlanStats, Problem, ProblemFile,
+    MotionValidator, ParallelParams, ParallelRrtConnect, Path, PlanStats, Problem, ProblemFile,
     ProblemKind, Race, RealVectorSpace, RrtConnectParams, Simplifier, SimplifyParams,
-    SimplifyReport, TimeLimit, Unconstrained, ValidityChecker, defaults,
+    SimplifyReport, Solution, TimeLimit, Unconstrained, ValidityChecker, defaults,
 };
 
 /// How motions between states are checked.
@@ -38,10 +39,22 @@ pub(crate) const EXIT_UNSOLVED: u8 = 3;
 pub(crate) struct Unsolved {
     limit_s: f64,
     goal_distance: f64,
+    /// A robot path was found, but the time ran out during its re-check at this many times
+    /// the file's resolution.
+    uncertified: Option<u32>,
 }
 
 impl std::fmt::Display for Unsolved {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if let Some(factor) = self.uncertified {
+            return write!(
+                f,
+                "a path was found, but the time limit of {} s ran out while it was re-checked \
+                 at {factor}x the file's resolution, so it is not certified; a longer \
+                 --time-limit gives the re-check time",
+                self.limit_s
+            );
+        }
         write!(
             f,
             "no solution within the time limit of {} s (the closest state reached is {:.6} from \
@@ -92,6 +105,18 @@ pub(crate) struct PlanArgs {
     first_to_connect: bool,
 }
 
+/// A robot path's certificate: valid state by state at `factor`× the file's resolution.
+#[derive(Debug, Clone, Copy, serde::Serialize)]
+struct Certification {
+    factor: u32,
+    /// The first path failed the finer re-check, and the problem was solved again at that
+    /// resolution.
+    refined: bool,
+    /// The path passed the finer re-check (false: the time limit ran out during it, and the
+    /// plan counts as unsolved).
+    valid: bool,
+}
+
 #[derive(Debug, serde::Serialize)]
 struct Output<'a> {
     problem: &'a str,
@@ -110,6 +135,9 @@ struct Output<'a> {
     threads: usize,
     /// Whether the race was by iteration count (`--deterministic`).
     deterministic: bool,
+    /// Robot problems: the resolution the path is certified at.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    certified: Option<Certification>,
     stats: PlanStats,
     #[serde(skip_serializing_if = "Option::is_none")]
     simplify: Option<SimplifyReport>,
@@ -154,7 +182,7 @@ pub(crate) fn run(args: &PlanArgs) -> anyhow::Result<()> {
             let dir = args.file.parent();
             let problem =
                 splice_hybrid::arm::robot_problem_in_dir(&file, dir).with_context(in_file)?;
-            solve_and_report(args, &file.name, Motion::Discrete, ROBOT_SOLO, &problem)
+            certify_and_report(args, &file.name, &problem)
         }
     }
 }
@@ -167,7 +195,37 @@ const CSPACE_SOLO: u64 = defaults::PARALLEL_SOLO_ITERATIONS;
 /// race pays from the first iteration (Panda sphere cage: median 2.01 ms alone, 1.56 ms racing).
 const ROBOT_SOLO: u64 = 0;
 
-/// Solves, optionally simplifies, and prints; the same for C-space and robot problems.
+/// Robot paths are certified at this many times the file's resolution (the issue's
+/// acceptance: valid when re-checked state by state 10× finer).
+const CERTIFY_FACTOR: u32 = 10;
+
+/// The planner of `args`, with `solo_iterations` alone before a race by iteration count.
+fn planner(args: &PlanArgs, solo_iterations: u64) -> ParallelRrtConnect {
+    ParallelRrtConnect::new(ParallelParams {
+        rrt: RrtConnectParams {
+            seed: args.seed,
+            ..Default::default()
+        },
+        threads: args.threads,
+        race: if args.first_to_connect {
+            Race::first_to_connect()
+        } else {
+            Race::FewestIterations { solo_iterations }
+        },
+    })
+}
+
+/// What a solve produced, ready to print.
+struct Planned {
+    solution: Solution,
+    path: Path,
+    time: Duration,
+    threads: usize,
+    certified: Option<Certification>,
+}
+
+/// C-space: solves, optionally simplifies (against the problem's own rule, which the exact
+/// segment test makes exact), and prints.
 fn solve_and_report<V, M>(
     args: &PlanArgs,
     name: &str,
@@ -179,25 +237,70 @@ where
     V: ValidityChecker + Sync,
     M: MotionValidator<RealVectorSpace> + Sync,
 {
-    let mut planner = ParallelRrtConnect::new(ParallelParams {
-        rrt: RrtConnectParams {
-            seed: args.seed,
-            ..Default::default()
-        },
-        threads: args.threads,
-        race: if args.first_to_connect {
-            Race::first_to_connect()
-        } else {
-            Race::FewestIterations { solo_iterations }
-        },
-    });
+    let mut planner = planner(args, solo_iterations);
+    let solution = planner.solve(problem, TimeLimit::seconds(args.time_limit))?;
+    let planned = Planned {
+        path: solution.path.clone(),
+        time: solution.stats.time,
+        threads: planner.threads(),
+        certified: None,
+        solution,
+    };
+    simplify_and_report(args, name, motion, problem, planned)
+}
+
+/// Robot problems: the discrete rule may accept an edge that clips an obstacle between two of
+/// its states, so the path is certified at [`CERTIFY_FACTOR`]× the file's resolution (re-planned
+/// at that resolution when the first path fails there), and `--simplify` shortens it against
+/// that finer rule, so the printed path is valid state by state at the finer resolution.
+fn certify_and_report(
+    args: &PlanArgs,
+    name: &str,
+    problem: &splice_hybrid::arm::RobotProblem,
+) -> anyhow::Result<()> {
+    let mut planner = planner(args, ROBOT_SOLO);
+    let limit = TimeLimit::seconds(args.time_limit).limit();
+    let c = splice_hybrid::arm::solve_certified(&mut planner, problem, limit, CERTIFY_FACTOR)?;
+    let planned = Planned {
+        path: c.solution.path.clone(),
+        time: c.time,
+        threads: planner.threads(),
+        certified: c.solution.is_exact().then_some(Certification {
+            factor: CERTIFY_FACTOR,
+            refined: c.refined,
+            valid: c.certified,
+        }),
+        solution: c.solution,
+    };
+    let finer = splice_hybrid::arm::finer_problem(problem, CERTIFY_FACTOR)?;
+    simplify_and_report(args, name, Motion::Discrete, &finer, planned)
+}
+
+/// Simplifies within what the solve left of the time limit (if asked and solved), prints, and
+/// returns [`Unsolved`] for an unsolved plan.
+fn simplify_and_report<V, M>(
+    args: &PlanArgs,
+    name: &str,
+    motion: Motion,
+    problem: &Problem<RealVectorSpace, V, Unconstrained, M>,
+    planned: Planned,
+) -> anyhow::Result<()>
+where
+    V: ValidityChecker,
+    M: MotionValidator<RealVectorSpace>,
+{
+    let Planned {
+        solution,
+        mut path,
+        time,
+        threads,
+        certified,
+    } = planned;
     let limit = TimeLimit::seconds(args.time_limit);
-    let solution = planner.solve(problem, limit.clone())?;
-    let mut path = solution.path.clone();
-    let mut time_s = solution.stats.time.as_secs_f64();
-    let simplify = (args.simplify && solution.is_exact()).then(|| {
-        // What the solve left of the budget.
-        let left = limit.limit().saturating_sub(solution.stats.time);
+    let mut time_s = time.as_secs_f64();
+    let certified_ok = certified.is_none_or(|c| c.valid);
+    let simplify = (args.simplify && solution.is_exact() && certified_ok).then(|| {
+        let left = limit.limit().saturating_sub(time);
         let rep = Simplifier::new(SimplifyParams {
             seed: args.seed,
             ..Default::default()
@@ -206,7 +309,8 @@ where
         time_s += rep.time.as_secs_f64();
         rep
     });
-    let solved = solution.is_exact();
+    // A robot path that could not be certified within the time limit is not a solution.
+    let solved = solution.is_exact() && certified.is_none_or(|c| c.valid);
     let out = Output {
         problem: name,
         solved,
@@ -215,8 +319,9 @@ where
         path: solved.then(|| path.to_vecs()),
         approximate_path: (!solved).then(|| path.to_vecs()),
         motion,
-        threads: planner.threads(),
+        threads,
         deterministic: !args.first_to_connect || args.threads == 1,
+        certified,
         stats: solution.stats,
         simplify,
     };
@@ -229,6 +334,7 @@ where
         return Err(Unsolved {
             limit_s: args.time_limit,
             goal_distance: solution.stats.goal_distance,
+            uncertified: certified.filter(|c| !c.valid).map(|c| c.factor),
         }
         .into());
     }
@@ -271,6 +377,24 @@ fn print_table(o: &Output<'_>) {
     );
     if !o.solved {
         println!("goal distance  {:.6}", s.goal_distance);
+    }
+    if let Some(c) = o.certified.filter(|c| !c.valid) {
+        println!(
+            "certified      no: the time limit ran out while the path was re-checked at {}x \
+             the file's resolution",
+            c.factor
+        );
+    }
+    if let (Some(c), true) = (o.certified, o.solved) {
+        println!(
+            "certified      valid at {}x the file's resolution{}",
+            c.factor,
+            if c.refined {
+                " (the first path was not: re-planned at that resolution)"
+            } else {
+                ""
+            }
+        );
     }
     if let Some(r) = &o.simplify {
         println!(

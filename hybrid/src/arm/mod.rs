@@ -18,7 +18,7 @@ pub mod subspace;
 pub mod upright;
 
 pub use body::{BodySource, body_source, robot_body};
-pub use certify::{Certified, solve_certified};
+pub use certify::{Certified, finer_problem, solve_certified};
 pub use checker::ArmChecker;
 pub use motion::RobotMotion;
 pub use problem::{

@@ -162,7 +162,8 @@ fn a_scene_that_is_not_a_scene_is_refused_with_the_problem_name() {
 #[test]
 fn seventy_problems_times_ten_seeds_solved_and_valid_at_ten_times_finer_resolution() {
     use splice_hybrid::arm::solve_certified;
-    use splice_rrt::{RrtConnect, RrtConnectParams, StateSpace, TimeLimit};
+    use splice_rrt::{RrtConnect, RrtConnectParams, StateSpace};
+    use std::time::Duration;
     let (mut solved, mut refined, mut runs) = (0, 0, 0);
     let mut invalid = Vec::new();
     for f in &mbm_files() {
@@ -174,7 +175,7 @@ fn seventy_problems_times_ten_seeds_solved_and_valid_at_ten_times_finer_resoluti
                 seed,
                 ..Default::default()
             });
-            let c = solve_certified(&mut rrt, &fast, TimeLimit::seconds(1.0), 10).unwrap();
+            let c = solve_certified(&mut rrt, &fast, Duration::from_secs(1), 10).unwrap();
             runs += 1;
             refined += usize::from(c.refined);
             if c.solution.is_exact() {
