@@ -18,6 +18,7 @@ pub mod path;
 pub mod planner;
 pub mod problem;
 pub mod rake;
+mod rng;
 pub mod simplify;
 pub mod space;
 pub mod termination;

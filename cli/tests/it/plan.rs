@@ -435,11 +435,9 @@ fn a_urdf_named_beside_the_problem_is_found_from_any_working_directory() {
 
 /// The acceptance for `splice plan` itself: a robot path, simplified or not, is valid
 /// under the file's body (the scalar checker) re-checked state by state at 10× the file's
-/// resolution. `bookshelf_thin_0075` with seed 3 is a case whose first path fails that
-/// re-check (the default race of 2 workers found it), so it is planned again at the finer
-/// resolution. If a change to the planner moves that case, find another with
-/// `splice plan FILE --seed S --json` over the MBM problems and a few seeds (about 1 run in 200
-/// is refined).
+/// resolution. About 1 run in 200 of the MBM files needs a second plan at the finer resolution;
+/// at a coarse resolution (0.05 of the extent) nearly every first path clips an obstacle
+/// between its checked states, so that branch is taken on every seed here.
 #[test]
 fn robot_paths_are_certified_at_ten_times_the_resolution() {
     use splice_hybrid::arm::{Checking, robot_problem_checked};
@@ -448,18 +446,27 @@ fn robot_paths_are_certified_at_ten_times_the_resolution() {
         "{}/../hybrid/tests/problems/mbm",
         env!("CARGO_MANIFEST_DIR")
     );
+    let scratch = crate::common::scratch("plan-certified");
+    let coarse = |name: &str| {
+        let text = std::fs::read_to_string(format!("{dir}/{name}.json")).unwrap();
+        let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        v["resolution"] = serde_json::json!(0.05);
+        let file = scratch.join(format!("{name}_coarse.json"));
+        std::fs::write(&file, v.to_string()).unwrap();
+        file.to_str().unwrap().to_owned()
+    };
     let cases = [
-        ("mbm_bookshelf_thin_panda_0075", "3", Some(true)),
-        ("mbm_cage_panda_0019", "1", None),
-        ("mbm_table_pick_panda_0011", "2", None),
+        (coarse("mbm_bookshelf_thin_panda_0075"), "1", Some(true)),
+        (coarse("mbm_bookshelf_thin_panda_0075"), "2", Some(true)),
+        (format!("{dir}/mbm_cage_panda_0019.json"), "1", None),
+        (format!("{dir}/mbm_table_pick_panda_0011.json"), "2", None),
     ];
-    for (name, seed, refined) in cases {
-        let file = format!("{dir}/{name}.json");
-        let f = ProblemFile::from_json_str(&std::fs::read_to_string(&file).unwrap()).unwrap();
+    for (file, seed, refined) in &cases {
+        let f = ProblemFile::from_json_str(&std::fs::read_to_string(file).unwrap()).unwrap();
         let reference = robot_problem_checked(&f, None, Checking::Scalar).unwrap();
         let fine = f.resolution * f.space().unwrap().maximum_extent() / 10.0;
         for simplify in [false, true] {
-            let mut args = vec!["plan", &file, "--seed", seed, "--json", "--time-limit", "5"];
+            let mut args = vec!["plan", file, "--seed", seed, "--json", "--time-limit", "5"];
             if simplify {
                 args.push("--simplify");
             }
@@ -470,15 +477,17 @@ fn robot_paths_are_certified_at_ten_times_the_resolution() {
                 String::from_utf8_lossy(&out.stderr)
             );
             let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-            assert_eq!(v["certified"]["factor"], 10, "{name}");
+            assert_eq!(v["certified"]["factor"], 10, "{file}");
+            assert_eq!(v["certified"]["valid"], true, "{file}");
             if let Some(r) = refined {
-                assert_eq!(v["certified"]["refined"], r, "{name} seed {seed}");
+                assert_eq!(v["certified"]["refined"], *r, "{file} seed {seed}");
             }
             let states: Vec<Vec<f64>> = serde_json::from_value(v["path"].clone()).unwrap();
             let path = Path::from_states(7, states.iter().map(Vec::as_slice));
             if let Err(e) = path.check_at_resolution(&reference, fine) {
-                panic!("{name} seed {seed} simplify {simplify}: {e:?}");
+                panic!("{file} seed {seed} simplify {simplify}: {e:?}");
             }
         }
     }
+    std::fs::remove_dir_all(&scratch).unwrap();
 }

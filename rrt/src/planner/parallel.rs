@@ -95,7 +95,7 @@ impl Race {
 /// Settings of [`ParallelRrtConnect`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ParallelParams {
-    /// Range and seed, shared by every worker (worker i draws from ChaCha stream i of the seed,
+    /// Range and seed, shared by every worker (worker i draws from sampler stream i of the seed,
     /// so worker 0 is exactly the single-threaded [`RrtConnect`] with these settings).
     pub rrt: RrtConnectParams,
     /// Workers (threads); 0: one per available core (then the path depends on the machine).
@@ -229,7 +229,7 @@ impl<N: NearestNeighbors + Send> ParallelRrtConnect<N> {
     /// Like [`RrtConnect`], a solve continues the random streams, so a sequence of solves after
     /// one seed repeats (the splicer's many segments). A solve decided by worker 0 alone leaves
     /// the streams as the single-threaded planner would; a race leaves each worker wherever the
-    /// schedule stopped it, so after a race every worker moves to a fresh ChaCha stream
+    /// schedule stopped it, so after a race every worker moves to a fresh sampler stream
     /// numbered by the race count (disjoint from the workers' first streams). With
     /// [`Race::FewestIterations`] the sequence therefore repeats exactly; with
     /// [`Race::FirstToConnect`] it repeats given which solves raced and which worker won each.

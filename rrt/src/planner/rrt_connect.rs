@@ -2,8 +2,7 @@
 
 use std::time::Instant;
 
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
+use crate::rng::SampleRng;
 
 use super::{PlanStats, Planner, Replanner, Solution, Status};
 use crate::constraint::Constraint;
@@ -67,10 +66,10 @@ pub struct RrtConnectParams {
 #[derive(Debug, Clone)]
 pub struct RrtConnect<N = SoaScan> {
     params: RrtConnectParams,
-    /// ChaCha stream of the sampler: 0 for a planner of its own, the worker's index in a
+    /// Stream of the sampler: 0 for a planner of its own, the worker's index in a
     /// [`ParallelRrtConnect`](super::ParallelRrtConnect), so workers draw independent samples.
     stream: u64,
-    rng: ChaCha8Rng,
+    rng: SampleRng,
     trees: [Tree<N>; 2],
 }
 
@@ -140,34 +139,31 @@ impl<N: NearestNeighbors> RrtConnect<N> {
         Self::with_stream(params, 0)
     }
 
-    /// A planner drawing from ChaCha stream `stream` of its seed.
+    /// A planner drawing from stream `stream` of its seed.
     pub(crate) fn with_stream(params: RrtConnectParams, stream: u64) -> Self {
         let mut rrt = Self {
             params,
             stream,
-            rng: ChaCha8Rng::seed_from_u64(params.seed),
+            rng: SampleRng::new(params.seed, stream),
             trees: Default::default(),
         };
         rrt.rng = rrt.fresh_rng();
         rrt
     }
 
-    /// Moves the random stream to ChaCha stream `stream + epoch · MAX_PARALLEL_WORKERS` of the
+    /// Moves the random stream to stream `stream + epoch · MAX_PARALLEL_WORKERS` of the
     /// seed, a place that depends on nothing but the seed, the stream and `epoch`: after a race,
     /// how far each worker got depends on the thread schedule, and the next solve must not.
     pub(crate) fn reposition(&mut self, epoch: u64) {
-        let mut rng = ChaCha8Rng::seed_from_u64(self.params.seed);
-        rng.set_stream(
+        self.rng = SampleRng::new(
+            self.params.seed,
             self.stream
                 .wrapping_add(epoch.wrapping_mul(defaults::MAX_PARALLEL_WORKERS as u64)),
         );
-        self.rng = rng;
     }
 
-    fn fresh_rng(&self) -> ChaCha8Rng {
-        let mut rng = ChaCha8Rng::seed_from_u64(self.params.seed);
-        rng.set_stream(self.stream);
-        rng
+    fn fresh_rng(&self) -> SampleRng {
+        SampleRng::new(self.params.seed, self.stream)
     }
 
     /// The settings.
