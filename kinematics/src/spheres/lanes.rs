@@ -36,18 +36,23 @@ const C2: f32 = -1.388_731_625_493_765e-3;
 const C3: f32 = 4.166_664_568_298_827e-2;
 
 /// `(sin x, cos x)` lane by lane, for joint angles (|x| up to about 1e5; within a few `f32`
-/// ulp). Branch-free: quadrant selection by masks.
+/// ulp). Branch-free: quadrant selection by masks, from integer bits rather than a float to
+/// integer conversion, so the whole loop vectorises.
 #[inline(always)]
 pub(crate) fn sin_cos(x: &Lane) -> (Lane, Lane) {
     let mut s = [0.0; LANES];
     let mut c = [0.0; LANES];
     for l in 0..LANES {
-        let k = (x[l] * FRAC_2_PI + ROUND_MAGIC) - ROUND_MAGIC;
+        let shifted = x[l] * FRAC_2_PI + ROUND_MAGIC;
+        let k = shifted - ROUND_MAGIC;
         let r = (x[l] - k * PIO2_HI) - k * PIO2_LO;
         let z = r * r;
         let ps = ((S1 * z + S2) * z + S3) * z * r + r;
         let pc = ((C1 * z + C2) * z + C3) * z * z - 0.5 * z + 1.0;
-        let q = k as i32;
+        // The quadrant k mod 4, from the low mantissa bits of `shifted` (2²² + k there, and 2²²
+        // is a multiple of 4): `k as i32` would be a saturating conversion that LLVM does
+        // not vectorise.
+        let q = shifted.to_bits();
         let swap = q & 1 != 0;
         let (a, b) = if swap { (pc, ps) } else { (ps, pc) };
         let sin_neg = q & 2 != 0;

@@ -61,7 +61,7 @@ use crate::kinematics::Kinematics;
 use crate::robot::Robot;
 use crate::shape::Primitive;
 use cover::{LocalSphere, body_spheres};
-use frame::{ChainWalk, ConstFrame, LaneJoint};
+use frame::{ChainWalk, ConstFrame, LaneFrame, LaneJoint};
 use lanes::{Lane, splat};
 use obstacle::LaneObstacle;
 use reach::reach;
@@ -82,9 +82,29 @@ struct Group {
     /// Its spheres: `start..end` of [`SphereCollision::centres`].
     start: usize,
     end: usize,
+}
+
+/// The groups of one body (robot shapes or attached objects apart), with a sphere enclosing
+/// them all: one test against an obstacle or another body clears all its groups at once (the
+/// spherized Panda's hand has 5 groups, its link 5 two). A cluster of one group is that group,
+/// and is tested once.
+#[derive(Debug, Clone, Copy)]
+struct Cluster {
+    /// Centre in the body's internal frame (the group's for a single group).
+    centre: [f32; 3],
+    radius: f32,
+    /// Its groups: `first..end` of [`SphereCollision::groups`].
+    first: usize,
+    end: usize,
     /// The obstacles it can reach at all: `near_start..near_end` of [`SphereCollision::near`].
     near_start: usize,
     near_end: usize,
+}
+
+impl Cluster {
+    fn is_single(&self) -> bool {
+        self.end - self.first == 1
+    }
 }
 
 /// Two groups whose spheres are tested pairwise for self-collision.
@@ -92,6 +112,18 @@ struct Group {
 struct SelfGroup {
     a: usize,
     b: usize,
+}
+
+/// Two clusters tested for self-collision: their enclosing spheres first, then the group pairs
+/// `start..end` of [`SphereCollision::self_groups`] between them.
+#[derive(Debug, Clone, Copy)]
+struct SelfCluster {
+    a: usize,
+    b: usize,
+    start: usize,
+    end: usize,
+    /// Both clusters are single groups: the cluster test was the group test.
+    singles: bool,
 }
 
 /// Squared distances below `lo` are contacts for certain, below `hi` possibly, for spheres
@@ -194,8 +226,12 @@ pub struct SphereCollision {
     original: Vec<usize>,
     /// Sorted by body.
     groups: Vec<Group>,
+    /// The groups by body, in order.
+    clusters: Vec<Cluster>,
+    /// Grouped by [`SelfCluster`].
     self_groups: Vec<SelfGroup>,
-    /// For each group in turn, the obstacles it can reach at all ([`reach`]; none for the
+    self_clusters: Vec<SelfCluster>,
+    /// For each cluster in turn, the obstacles it can reach at all ([`reach`]; none for the
     /// base, whose contacts are decided once: `base_blocked`).
     near: Vec<LaneObstacle>,
     /// Whether the base touches an obstacle (then nothing is free).
@@ -259,21 +295,10 @@ impl SphereCollision {
             }
         }
         runs.sort_by_key(|((b, _), _)| *b);
-        let (mut centres, mut radii, mut inner, mut original, mut groups, mut reaches) = (
-            Vec::new(),
-            Vec::new(),
-            Vec::new(),
-            Vec::new(),
-            Vec::new(),
-            Vec::new(),
-        );
+        let (mut centres, mut radii, mut inner, mut original, mut groups) =
+            (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
         for ((body, attached), run) in &runs {
-            let mean: Vector3<f64> =
-                run.iter().map(|&i| local[i].centre).sum::<Vector3<f64>>() / run.len() as f64;
-            let radius = run
-                .iter()
-                .map(|&i| (local[i].centre - mean).norm() + local[i].radius)
-                .fold(0.0, f64::max);
+            let (mean, radius) = enclosing(&local, run);
             let start = centres.len();
             for &i in run {
                 let c = local[i].centre;
@@ -289,18 +314,62 @@ impl SphereCollision {
                 radius: radius as f32,
                 start,
                 end: centres.len(),
+            });
+        }
+        // Clusters: the runs of consecutive groups of one body and kind.
+        let mut clusters: Vec<Cluster> = Vec::new();
+        let mut reaches = Vec::new();
+        let mut first = 0;
+        while first < groups.len() {
+            let key = |g: &Group| (g.body, g.attached);
+            let end = first
+                + groups[first..]
+                    .iter()
+                    .take_while(|g| key(g) == key(&groups[first]))
+                    .count();
+            let members: Vec<usize> = groups[first..end]
+                .iter()
+                .flat_map(|g| g.start..g.end)
+                .map(|s| original[s])
+                .collect();
+            let (mean, radius) = enclosing(&local, &members);
+            let (centre, radius) = if end - first == 1 {
+                (groups[first].centre, groups[first].radius)
+            } else {
+                ([mean.x as f32, mean.y as f32, mean.z as f32], radius as f32)
+            };
+            clusters.push(Cluster {
+                centre,
+                radius,
+                first,
+                end,
                 near_start: 0,
                 near_end: 0,
             });
-            reaches.push(reach(&robot.chain, *body, &mean));
+            let c = Vector3::new(centre[0], centre[1], centre[2]).cast::<f64>();
+            reaches.push(reach(&robot.chain, groups[first].body, &c));
+            first = end;
         }
-        let mut self_groups: Vec<SelfGroup> = Vec::new();
-        for (ga, a) in groups.iter().enumerate() {
-            for (gb, b) in groups.iter().enumerate().skip(ga + 1) {
-                if a.attached || b.attached || !checks_body_pair(robot, a.body, b.body) {
+        let (mut self_groups, mut self_clusters) = (Vec::new(), Vec::new());
+        for (ca, a) in clusters.iter().enumerate() {
+            for (cb, b) in clusters.iter().enumerate().skip(ca + 1) {
+                let (ga, gb) = (&groups[a.first], &groups[b.first]);
+                if ga.attached || gb.attached || !checks_body_pair(robot, ga.body, gb.body) {
                     continue;
                 }
-                self_groups.push(SelfGroup { a: ga, b: gb });
+                let start = self_groups.len();
+                for i in a.first..a.end {
+                    for j in b.first..b.end {
+                        self_groups.push(SelfGroup { a: i, b: j });
+                    }
+                }
+                self_clusters.push(SelfCluster {
+                    a: ca,
+                    b: cb,
+                    start,
+                    end: self_groups.len(),
+                    singles: a.is_single() && b.is_single(),
+                });
             }
         }
         let lane_obstacles = obstacles
@@ -310,19 +379,19 @@ impl SphereCollision {
             .collect::<Result<Vec<_>>>()?;
         let margin = SPHERE_F32_MARGIN as f32;
         let mut near = Vec::new();
-        for (g, (centre, bound)) in groups.iter_mut().zip(&reaches) {
-            g.near_start = near.len();
+        for (c, (centre, bound)) in clusters.iter_mut().zip(&reaches) {
+            c.near_start = near.len();
             let at: [Lane; 3] = [centre.x, centre.y, centre.z].map(|x| splat(x as f32));
-            for o in lane_obstacles.iter().filter(|_| g.body != 0) {
-                // The kernel's f32 group centre is within a tenth of the margin of the exact
+            for o in lane_obstacles.iter().filter(|_| groups[c.first].body != 0) {
+                // The kernel's f32 cluster centre is within a tenth of the margin of the exact
                 // one, which is within `bound` of `centre`: beyond this, its culling test can
                 // never pass (the slack covers the rounding of this test itself).
-                let keep = *bound as f32 + g.radius + o.inflate + 2.0 * margin + CULL_SLACK;
+                let keep = *bound as f32 + c.radius + o.inflate + 2.0 * margin + CULL_SLACK;
                 if o.distance_squared(&at)[0] < keep * keep || !keep.is_finite() {
                     near.push(*o);
                 }
             }
-            g.near_end = near.len();
+            c.near_end = near.len();
         }
         let joints = robot
             .chain
@@ -342,7 +411,9 @@ impl SphereCollision {
             inner,
             original,
             groups,
+            clusters,
             self_groups,
+            self_clusters,
             near,
             base_blocked: base_blocked(robot, obstacles)?,
             margin,
@@ -492,36 +563,117 @@ impl SphereCollision {
         let m = self.margin;
         let mut collide = bad;
         let mut uncertain = 0u32;
-        // World centres per lane of every sphere and group, written as the groups are placed
-        // (all of them, in order, before the self-collision stage reads any), so left
-        // uninitialised: zeroing these 18 KB per query cost 7 % of the planning time.
-        let mut centres = [const { MaybeUninit::<[Lane; 3]>::uninit() }; MAX_SHAPES];
+        // World centres per lane of every group and cluster, written as the chain is walked
+        // (all of them, before any test reads one), so left uninitialised: zeroing these
+        // arrays per query cost 7 % of the planning time. The spheres are placed later, group
+        // by group, when a test first needs them.
         let mut group_centres = [const { MaybeUninit::<[Lane; 3]>::uninit() }; MAX_SHAPES];
+        let mut cluster_centres = [const { MaybeUninit::<[Lane; 3]>::uninit() }; MAX_SHAPES];
+        let mut spheres = Placement::new();
         let mut dead = dead_lanes(full & !collide);
         let mut walk = ChainWalk::new(&self.joints, &self.tool, q);
-        for (gi, g) in self.groups.iter().enumerate() {
-            let frame = walk.advance_to(g.body);
-            group_centres[gi].write(frame.apply(&g.centre));
-            for s in g.start..g.end {
-                centres[s].write(frame.apply(&self.centres[s]));
+        for (ci, c) in self.clusters.iter().enumerate() {
+            let body = self.groups[c.first].body;
+            let frame = walk.advance_to(body);
+            spheres.frames[body].write(*frame);
+            if !c.is_single() {
+                cluster_centres[ci].write(frame.apply(&c.centre));
+            }
+            for gi in c.first..c.end {
+                group_centres[gi].write(frame.apply(&self.groups[gi].centre));
             }
         }
-        // SAFETY: every group and sphere was placed by the loop above.
+        // SAFETY: every group, and every cluster of several groups, was placed by the loop
+        // above (a single group's cluster is the group).
         let group_centre = |g: usize| unsafe { group_centres[g].assume_init_ref() };
-        let centre = |s: usize| unsafe { centres[s].assume_init_ref() };
-        for (gi, g) in self.groups.iter().enumerate().rev() {
-            let gc = group_centre(gi);
-            for o in &self.near[g.near_start..g.near_end] {
-                let d2 = o.distance_squared(gc);
-                let reach = g.radius + o.inflate + m;
-                if !any_below(&d2, &dead, reach * reach) {
+        let cluster_centre = |ci: usize| {
+            let c = &self.clusters[ci];
+            if c.is_single() {
+                group_centre(c.first)
+            } else {
+                unsafe { cluster_centres[ci].assume_init_ref() }
+            }
+        };
+        for (ci, c) in self.clusters.iter().enumerate().rev() {
+            let cc = cluster_centre(ci);
+            for o in &self.near[c.near_start..c.near_end] {
+                let reach = c.radius + o.inflate + m;
+                if !any_below(&o.distance_squared(cc), &dead, reach * reach) {
                     continue;
                 }
+                for gi in (c.first..c.end).rev() {
+                    let g = &self.groups[gi];
+                    let reach = g.radius + o.inflate + m;
+                    if !c.is_single()
+                        && !any_below(&o.distance_squared(group_centre(gi)), &dead, reach * reach)
+                    {
+                        continue;
+                    }
+                    let live = full & !collide;
+                    let mut hits = Hits::default();
+                    spheres.place(self, gi);
+                    for s in g.start..g.end {
+                        let (lo, hi) =
+                            band(self.inner[s] + o.inflate, self.radii[s] + o.inflate, m);
+                        hits.add(&o.distance_squared(spheres.centre(s)), lo, hi);
+                    }
+                    let (certain, maybe) = hits.masks(live);
+                    if certain != 0 {
+                        collide |= certain;
+                        dead = dead_lanes(full & !collide);
+                    }
+                    uncertain |= maybe;
+                    if early && collide & full != 0 {
+                        return collide & full;
+                    }
+                }
+            }
+        }
+        for sc in &self.self_clusters {
+            if full & !collide == 0 {
+                break;
+            }
+            let (ca, cb) = (&self.clusters[sc.a], &self.clusters[sc.b]);
+            let reach = ca.radius + cb.radius + m;
+            let d2 = distance_squared(cluster_centre(sc.a), cluster_centre(sc.b));
+            if !any_below(&d2, &dead, reach * reach) {
+                continue;
+            }
+            for sg in &self.self_groups[sc.start..sc.end] {
                 let live = full & !collide;
+                if live == 0 {
+                    break;
+                }
+                let (ga, gb) = (&self.groups[sg.a], &self.groups[sg.b]);
+                let reach = ga.radius + gb.radius + m;
+                if !sc.singles
+                    && !any_below(
+                        &distance_squared(group_centre(sg.a), group_centre(sg.b)),
+                        &dead,
+                        reach * reach,
+                    )
+                {
+                    continue;
+                }
                 let mut hits = Hits::default();
-                for s in g.start..g.end {
-                    let (lo, hi) = band(self.inner[s] + o.inflate, self.radii[s] + o.inflate, m);
-                    hits.add(&o.distance_squared(centre(s)), lo, hi);
+                spheres.place(self, sg.a);
+                // Each sphere of one run against the other run's enclosing sphere first.
+                for i in ga.start..ga.end {
+                    let (ri, ii) = (self.radii[i], self.inner[i]);
+                    let reach = ri + gb.radius + m;
+                    let d2 = distance_squared(spheres.centre(i), group_centre(sg.b));
+                    if !any_below(&d2, &dead, reach * reach) {
+                        continue;
+                    }
+                    spheres.place(self, sg.b);
+                    for j in gb.start..gb.end {
+                        let (lo, hi) = band(ii + self.inner[j], ri + self.radii[j], m);
+                        hits.add(
+                            &distance_squared(spheres.centre(i), spheres.centre(j)),
+                            lo,
+                            hi,
+                        );
+                    }
                 }
                 let (certain, maybe) = hits.masks(live);
                 if certain != 0 {
@@ -532,41 +684,6 @@ impl SphereCollision {
                 if early && collide & full != 0 {
                     return collide & full;
                 }
-            }
-        }
-        for sg in &self.self_groups {
-            let live = full & !collide;
-            if live == 0 {
-                break;
-            }
-            let (ga, gb) = (&self.groups[sg.a], &self.groups[sg.b]);
-            let reach = ga.radius + gb.radius + m;
-            let d2 = distance_squared(group_centre(sg.a), group_centre(sg.b));
-            if !any_below(&d2, &dead, reach * reach) {
-                continue;
-            }
-            let mut hits = Hits::default();
-            // Each sphere of one run against the other run's enclosing sphere first.
-            for i in ga.start..ga.end {
-                let (ri, ii) = (self.radii[i], self.inner[i]);
-                let reach = ri + gb.radius + m;
-                let d2 = distance_squared(centre(i), group_centre(sg.b));
-                if !any_below(&d2, &dead, reach * reach) {
-                    continue;
-                }
-                for j in gb.start..gb.end {
-                    let (lo, hi) = band(ii + self.inner[j], ri + self.radii[j], m);
-                    hits.add(&distance_squared(centre(i), centre(j)), lo, hi);
-                }
-            }
-            let (certain, maybe) = hits.masks(live);
-            if certain != 0 {
-                collide |= certain;
-                dead = dead_lanes(full & !collide);
-            }
-            uncertain |= maybe;
-            if early && collide & full != 0 {
-                return collide & full;
             }
         }
         // The f64 checker decides the lanes whose only contacts are uncertain.
@@ -587,6 +704,72 @@ impl SphereCollision {
         }
         collide & full
     }
+}
+
+/// The world sphere centres of one query, placed a group at a time when a test first needs
+/// them: most groups are cleared by their enclosing sphere, and their spheres never are.
+struct Placement {
+    /// The lane frame of each body that has a group (written by the chain walk, before any
+    /// sphere is placed).
+    frames: [MaybeUninit<LaneFrame>; MAX_DOF + 2],
+    /// Written for the groups whose bit is set in `placed`.
+    centres: [MaybeUninit<[Lane; 3]>; MAX_SHAPES],
+    placed: u128,
+}
+
+// Every group has a bit of `placed`.
+const _: () = assert!(MAX_SHAPES <= 128);
+
+impl Placement {
+    #[inline(always)]
+    fn new() -> Self {
+        Self {
+            frames: [const { MaybeUninit::uninit() }; MAX_DOF + 2],
+            centres: [const { MaybeUninit::uninit() }; MAX_SHAPES],
+            placed: 0,
+        }
+    }
+
+    /// Places the spheres of group `gi` of `cc` unless they are placed; the frame of its body
+    /// must have been written.
+    #[inline(always)]
+    fn place(&mut self, cc: &SphereCollision, gi: usize) {
+        let bit = 1u128 << gi;
+        if self.placed & bit != 0 {
+            return;
+        }
+        self.placed |= bit;
+        let g = &cc.groups[gi];
+        // SAFETY: the chain walk writes the frame of every body with a group before any
+        // test, and so before any call of `place`.
+        let frame = unsafe { self.frames[g.body].assume_init_ref() };
+        for s in g.start..g.end {
+            self.centres[s].write(frame.apply(&cc.centres[s]));
+        }
+    }
+
+    /// The centre of sphere `s`, whose group has been placed.
+    #[inline(always)]
+    fn centre(&self, s: usize) -> &[Lane; 3] {
+        // SAFETY: callers place a sphere's group before reading it (debug-checked).
+        debug_assert!(self.placed != 0);
+        unsafe { self.centres[s].assume_init_ref() }
+    }
+}
+
+/// The sphere enclosing the cover spheres `members` of `local` (all of one body): centred at
+/// the mean of their centres, reaching each one's far side.
+fn enclosing(local: &[LocalSphere], members: &[usize]) -> (Vector3<f64>, f64) {
+    let mean: Vector3<f64> = members
+        .iter()
+        .map(|&i| local[i].centre)
+        .sum::<Vector3<f64>>()
+        / members.len() as f64;
+    let radius = members
+        .iter()
+        .map(|&i| (local[i].centre - mean).norm() + local[i].radius)
+        .fold(0.0, f64::max);
+    (mean, radius)
 }
 
 /// Whether the robot's base (body 0, which no joint moves) touches an obstacle, as the scalar

@@ -7,11 +7,20 @@
 //! `inflate` = its radius). Touching (`d = r + inflate`) is free, as in VAMP and the
 //! MotionBenchMaker rule. Each is exact: the closest point of a box or a cylinder to `c` is `c`
 //! clamped to it in the obstacle's frame.
+//!
+//! Most scenes stand their furniture upright (MotionBenchMaker's shelves, tables and cans are
+//! turned about the vertical only): for such an obstacle the frame change skips the terms that
+//! are zero, 4 products instead of 9 per point.
 
 use super::lanes::{LANES, Lane, splat};
 use crate::collision::Obstacle;
 use crate::error::{KinError, Result};
 use crate::shape::Primitive;
+
+/// Rotation entries within this of 0 (or 1) count as exactly that for [`LaneObstacle::upright`]:
+/// dropping them moves a local coordinate by at most 3e-12 of the point's distance, far below
+/// the `f32` margin of the checker (2e-5 m), whose rounding of the other entries is larger.
+const UPRIGHT_TOLERANCE: f64 = 1e-12;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Kind {
@@ -28,6 +37,9 @@ pub(crate) struct LaneObstacle {
     /// Rows of Rᵀ: `local = rt (c − t)`.
     rt: [[f32; 3]; 3],
     t: [f32; 3],
+    /// The obstacle's z axis is the world's (it is only turned about the vertical): the local
+    /// z is the world one, and x and y need 2 × 2 products.
+    upright: bool,
     /// Added to the robot sphere's radius (see the module docs).
     pub(crate) inflate: f32,
 }
@@ -54,6 +66,12 @@ impl LaneObstacle {
                 reason: "pose is not finite",
             });
         }
+        let zero = |i, k| f64::abs(r[(i, k)]) <= UPRIGHT_TOLERANCE;
+        let upright = zero(0, 2)
+            && zero(1, 2)
+            && zero(2, 0)
+            && zero(2, 1)
+            && (r[(2, 2)] - 1.0).abs() <= UPRIGHT_TOLERANCE;
         // Row i of Rᵀ is column i of R.
         let rt = std::array::from_fn(|i| std::array::from_fn(|k| r[(k, i)] as f32));
         let (kind, inflate) = match o.shape {
@@ -88,8 +106,15 @@ impl LaneObstacle {
             kind,
             rt,
             t: [t.x as f32, t.y as f32, t.z as f32],
+            upright,
             inflate,
         })
+    }
+
+    /// Whether the frame change takes the upright shortcut (see the module docs).
+    #[cfg(test)]
+    pub(crate) fn is_upright(&self) -> bool {
+        self.upright
     }
 
     /// The points in the obstacle's frame.
@@ -100,6 +125,16 @@ impl LaneObstacle {
             for l in 0..LANES {
                 dk[l] = c[k][l] - self.t[k];
             }
+        }
+        if self.upright {
+            let mut out = [splat(0.0), splat(0.0), d[2]];
+            for (i, o) in out.iter_mut().take(2).enumerate() {
+                let row = &self.rt[i];
+                for l in 0..LANES {
+                    o[l] = row[0] * d[0][l] + row[1] * d[1][l];
+                }
+            }
+            return out;
         }
         let mut out = [splat(0.0); 3];
         for (i, o) in out.iter_mut().enumerate() {

@@ -241,13 +241,84 @@ fn obstacles_out_of_reach_are_culled_once_and_the_rest_kept() {
     assert!(cc.is_free(&[0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]));
     let cc = SphereCollision::new(&robot, &[far, shoulder]).unwrap();
     // Every moving body's reach ball is centred at the shoulder (the first two joint origins),
-    // so each of their groups keeps the shoulder obstacle, and only it.
-    for g in &cc.groups {
-        let kept = g.near_end - g.near_start;
-        assert!(if g.body == 0 { kept <= 1 } else { kept == 1 }, "{g:?}");
+    // so each of their clusters keeps the shoulder obstacle, and only it.
+    for c in &cc.clusters {
+        let kept = c.near_end - c.near_start;
+        let body = cc.groups[c.first].body;
+        assert!(if body == 0 { kept <= 1 } else { kept == 1 }, "{c:?}");
     }
     assert!(
         cc.near.iter().all(|o| o.inflate > 0.0),
         "only the sphere is kept"
     );
+}
+
+/// `clutter` turned about the vertical only (the upright shortcut of the frame change), with
+/// a tilt of 1e-13 rad on every other obstacle, under the tolerance.
+fn upright_clutter(seed: u64, n: usize) -> Vec<Obstacle> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    clutter(seed, n)
+        .into_iter()
+        .enumerate()
+        .map(|(i, mut o)| {
+            let tilt = if i % 2 == 0 { 1e-13 } else { 0.0 };
+            o.pose.rotation =
+                nalgebra::UnitQuaternion::from_euler_angles(tilt, 0.0, rng.random_range(-3.0..3.0));
+            o
+        })
+        .collect()
+}
+
+#[test]
+fn upright_obstacles_agree_with_the_scalar_checker() {
+    let robot = Robot::panda_spherized();
+    let mut rng = ChaCha8Rng::seed_from_u64(31);
+    let (mut hits, mut total) = (0, 0);
+    for scene in 0..6 {
+        let obstacles = upright_clutter(200 + scene, 6 + 2 * scene as usize);
+        let lane: Vec<LaneObstacle> = obstacles
+            .iter()
+            .map(|o| LaneObstacle::new(o, 0).unwrap())
+            .collect();
+        assert!(lane.iter().all(LaneObstacle::is_upright), "scene {scene}");
+        let scalar = ArmCollision::new(&robot, &obstacles, &[]).unwrap();
+        let fast = SphereCollision::new(&robot, &obstacles).unwrap();
+        for _ in 0..60 {
+            let states: Vec<Vec<f64>> = (0..LANES).map(|_| random_q(&robot, &mut rng)).collect();
+            let want = scalar_mask(&scalar, &states);
+            assert_eq!(fast.free_mask(&lanes_of(&states, 7), LANES), want);
+            hits += LANES - want.count_ones() as usize;
+            total += LANES;
+        }
+    }
+    assert!(
+        hits > total / 5 && hits < 4 * total / 5,
+        "{hits} of {total}"
+    );
+    // A real tilt is not upright.
+    let mut tilted = upright_clutter(7, 1).remove(0);
+    tilted.pose.rotation = nalgebra::UnitQuaternion::from_euler_angles(1e-6, 0.0, 0.3);
+    assert!(!LaneObstacle::new(&tilted, 0).unwrap().is_upright());
+}
+
+#[test]
+fn clusters_enclose_their_groups_and_keep_every_self_pair() {
+    let robot = Robot::panda_spherized();
+    let fast = SphereCollision::new(&robot, &[]).unwrap();
+    // The hand (body 7 with its fingers) is one cluster of 5 groups, link 5 one of 2.
+    let sizes: Vec<usize> = fast.clusters.iter().map(|c| c.end - c.first).collect();
+    assert_eq!(sizes, [1, 1, 1, 1, 1, 2, 1, 5]);
+    for c in &fast.clusters {
+        for g in &fast.groups[c.first..c.end] {
+            for s in g.start..g.end {
+                let d: f32 = (0..3)
+                    .map(|k| (fast.centres[s][k] - c.centre[k]).powi(2))
+                    .sum::<f32>()
+                    .sqrt();
+                assert!(d + fast.radii[s] <= c.radius * (1.0 + 1e-6), "{c:?}");
+            }
+        }
+    }
+    let listed: usize = fast.self_clusters.iter().map(|sc| sc.end - sc.start).sum();
+    assert_eq!(listed, fast.self_groups.len());
 }
