@@ -135,20 +135,37 @@ fn band(inner: f32, reach: f32, m: f32) -> (f32, f32) {
     (lo * lo, (reach + m) * (reach + m))
 }
 
-/// Lane by lane: whether some pair was certainly, or possibly, in contact (0 or 1 per lane:
-/// branch-free accumulation, reduced to bit masks once per run of pairs).
-#[derive(Debug, Clone, Copy, Default)]
+/// Lane by lane: whether some pair was certainly, or possibly, in contact, kept as the least
+/// `d² − lo` and `d² − hi` seen (a contact iff negative: for finite `f32`, `a − b < 0` iff
+/// `a < b`). A packed subtract and min per test, where 0/1 flags ORed per lane were compiled
+/// lane by lane; reduced to bit masks once per run of pairs.
+#[derive(Debug, Clone, Copy)]
 struct Hits {
-    certain: [u32; LANES],
-    maybe: [u32; LANES],
+    certain: Lane,
+    maybe: Lane,
+}
+
+impl Default for Hits {
+    fn default() -> Self {
+        Self {
+            certain: splat(f32::INFINITY),
+            maybe: splat(f32::INFINITY),
+        }
+    }
 }
 
 impl Hits {
     #[inline(always)]
     fn add(&mut self, d2: &Lane, lo: f32, hi: f32) {
         for l in 0..LANES {
-            self.certain[l] |= u32::from(d2[l] < lo);
-            self.maybe[l] |= u32::from(d2[l] < hi);
+            let (c, m) = (d2[l] - lo, d2[l] - hi);
+            // `if`, not `f32::min`: the packed min, without NaN handling (none reach here).
+            self.certain[l] = if c < self.certain[l] {
+                c
+            } else {
+                self.certain[l]
+            };
+            self.maybe[l] = if m < self.maybe[l] { m } else { self.maybe[l] };
         }
     }
 
@@ -157,8 +174,8 @@ impl Hits {
     fn masks(&self, live: u32) -> (u32, u32) {
         let (mut c, mut m) = (0u32, 0u32);
         for l in 0..LANES {
-            c |= self.certain[l] << l;
-            m |= self.maybe[l] << l;
+            c |= u32::from(self.certain[l] < 0.0) << l;
+            m |= u32::from(self.maybe[l] < 0.0) << l;
         }
         (c & live, m & !c & live)
     }
@@ -538,28 +555,40 @@ impl SphereCollision {
         }
         // Non-finite lanes collide; the lanes computed are all finite (inactive and
         // non-finite ones replaced by a finite active lane, or zeros).
-        let mut bad = 0u32;
+        let mut nonfinite = [0u32; LANES];
         for row in q {
-            for (l, x) in row.iter().enumerate().take(active) {
-                bad |= u32::from(!x.is_finite()) << l;
+            for l in 0..LANES {
+                nonfinite[l] |= u32::from(!row[l].is_finite());
             }
         }
+        let bad = (0..LANES).fold(0, |m, l| m | nonfinite[l] << l) & full;
         if early && bad != 0 {
             return bad;
         }
-        let donor = (0..active).find(|l| bad & (1 << l) == 0);
-        let mut lanes = [[0.0f64; LANES]; MAX_DOF];
-        for (row, src) in lanes.iter_mut().zip(q) {
-            for l in 0..LANES {
-                let take = if l < active && bad & (1 << l) == 0 {
-                    Some(l)
-                } else {
-                    donor
-                };
-                row[l] = take.map_or(0.0, |t| src[t]);
+        // A full batch of finite lanes (the rake's usual one) is used as it is; otherwise the
+        // copy's rows are all written, so the buffer is left uninitialised (zeroing it cost a
+        // memset per query).
+        let mut lanes = [const { MaybeUninit::<[f64; LANES]>::uninit() }; MAX_DOF];
+        let q = if bad == 0 && active == LANES {
+            q
+        } else {
+            let donor = (0..active).find(|l| bad & (1 << l) == 0);
+            for (row, src) in lanes.iter_mut().zip(q) {
+                let mut copy = [0.0; LANES];
+                for l in 0..LANES {
+                    let take = if l < active && bad & (1 << l) == 0 {
+                        Some(l)
+                    } else {
+                        donor
+                    };
+                    copy[l] = take.map_or(0.0, |t| src[t]);
+                }
+                row.write(copy);
             }
-        }
-        let q = &lanes[..self.dof()];
+            // SAFETY: the loop wrote the first `q.len()` rows (`q.len() == dof <= MAX_DOF`),
+            // and `MaybeUninit<T>` has the layout of `T`.
+            unsafe { &*(std::ptr::from_ref(&lanes[..q.len()]) as *const [[f64; LANES]]) }
+        };
         let m = self.margin;
         let mut collide = bad;
         let mut uncertain = 0u32;
