@@ -45,6 +45,7 @@ mod cover;
 mod frame;
 pub mod lanes;
 mod obstacle;
+mod prune;
 mod reach;
 
 use std::mem::MaybeUninit;
@@ -64,6 +65,7 @@ use cover::{LocalSphere, body_spheres};
 use frame::{ChainWalk, ConstFrame, LaneFrame, LaneJoint};
 use lanes::{Lane, splat};
 use obstacle::LaneObstacle;
+use prune::can_touch;
 use reach::reach;
 
 /// Metres added to the static culling distance of [`reach`] (far above `f32` rounding at
@@ -112,7 +114,13 @@ impl Cluster {
 struct SelfGroup {
     a: usize,
     b: usize,
+    /// For sphere `a.start + i`, bit `k` of `keep[i]`: its pair with sphere `b.start + k`
+    /// can touch within the joint limits ([`prune`]), so it is tested.
+    keep: [u8; GROUP_SIZE],
 }
+
+// A group's spheres fit the bits of `SelfGroup::keep`.
+const _: () = assert!(GROUP_SIZE <= 8);
 
 /// Two clusters tested for self-collision: their enclosing spheres first, then the group pairs
 /// `start..end` of [`SphereCollision::self_groups`] between them.
@@ -248,6 +256,13 @@ pub struct SphereCollision {
     /// Grouped by [`SelfCluster`].
     self_groups: Vec<SelfGroup>,
     self_clusters: Vec<SelfCluster>,
+    /// Sphere pairs of the self-collision rule, and how many of them are tested (the others
+    /// cannot touch within the joint limits).
+    rule_pairs: usize,
+    tested_pairs: usize,
+    /// The joint limits, when some pair was pruned: a lane outside them is decided by the
+    /// scalar checker.
+    limits: Option<Vec<(f64, f64)>>,
     /// For each cluster in turn, the obstacles it can reach at all ([`reach`]; none for the
     /// base, whose contacts are decided once: `base_blocked`).
     near: Vec<LaneObstacle>,
@@ -367,7 +382,9 @@ impl SphereCollision {
             reaches.push(reach(&robot.chain, groups[first].body, &c));
             first = end;
         }
+        let margin = SPHERE_F32_MARGIN as f32;
         let (mut self_groups, mut self_clusters) = (Vec::new(), Vec::new());
+        let (mut rule_pairs, mut tested_pairs) = (0, 0);
         for (ca, a) in clusters.iter().enumerate() {
             for (cb, b) in clusters.iter().enumerate().skip(ca + 1) {
                 let (ga, gb) = (&groups[a.first], &groups[b.first]);
@@ -377,8 +394,37 @@ impl SphereCollision {
                 let start = self_groups.len();
                 for i in a.first..a.end {
                     for j in b.first..b.end {
-                        self_groups.push(SelfGroup { a: i, b: j });
+                        let (gi, gj) = (&groups[i], &groups[j]);
+                        let mut keep = [0u8; GROUP_SIZE];
+                        for (si, k) in (gi.start..gi.end).zip(&mut keep) {
+                            for (bit, sj) in (gj.start..gj.end).enumerate() {
+                                let (x, y) = (&local[original[si]], &local[original[sj]]);
+                                // Beyond this the kernel's f32 test never flags the pair (its
+                                // centres are within a tenth of the margin of the exact ones).
+                                let reach = x.radius
+                                    + y.radius
+                                    + 2.0 * f64::from(margin)
+                                    + f64::from(CULL_SLACK);
+                                let touch = can_touch(
+                                    &robot.chain,
+                                    gi.body,
+                                    &x.centre,
+                                    gj.body,
+                                    &y.centre,
+                                    reach,
+                                );
+                                *k |= u8::from(touch) << bit;
+                                rule_pairs += 1;
+                                tested_pairs += usize::from(touch);
+                            }
+                        }
+                        if keep.iter().any(|&k| k != 0) {
+                            self_groups.push(SelfGroup { a: i, b: j, keep });
+                        }
                     }
+                }
+                if self_groups.len() == start {
+                    continue;
                 }
                 self_clusters.push(SelfCluster {
                     a: ca,
@@ -394,7 +440,6 @@ impl SphereCollision {
             .enumerate()
             .map(|(i, o)| LaneObstacle::new(o, i))
             .collect::<Result<Vec<_>>>()?;
-        let margin = SPHERE_F32_MARGIN as f32;
         let mut near = Vec::new();
         for (c, (centre, bound)) in clusters.iter_mut().zip(&reaches) {
             c.near_start = near.len();
@@ -431,6 +476,10 @@ impl SphereCollision {
             clusters,
             self_groups,
             self_clusters,
+            rule_pairs,
+            tested_pairs,
+            limits: (tested_pairs < rule_pairs)
+                .then(|| robot.chain.limits().iter().map(|l| (l.lo, l.hi)).collect()),
             near,
             base_blocked: base_blocked(robot, obstacles)?,
             margin,
@@ -457,8 +506,13 @@ impl SphereCollision {
 
     /// Number of self-collision sphere pairs (the robot's rule, between cover spheres).
     pub fn self_pair_count(&self) -> usize {
-        let size = |g: usize| self.groups[g].end - self.groups[g].start;
-        self.self_groups.iter().map(|g| size(g.a) * size(g.b)).sum()
+        self.rule_pairs
+    }
+
+    /// Number of those pairs tested: the others are proved never to touch within the joint
+    /// limits ([`prune`]).
+    pub fn tested_self_pair_count(&self) -> usize {
+        self.tested_pairs
     }
 
     /// Bit `l` set for each of the first `active` configurations that is collision-free
@@ -591,7 +645,9 @@ impl SphereCollision {
         };
         let m = self.margin;
         let mut collide = bad;
-        let mut uncertain = 0u32;
+        // Pruned self pairs are proved apart only within the limits: the scalar checker
+        // decides a lane outside them.
+        let mut uncertain = self.outside_limits(q) & full;
         // World centres per lane of every group and cluster, written as the chain is walked
         // (all of them, before any test reads one), so left uninitialised: zeroing these
         // arrays per query cost 7 % of the planning time. The spheres are placed later, group
@@ -687,7 +743,10 @@ impl SphereCollision {
                 let mut hits = Hits::default();
                 spheres.place(self, sg.a);
                 // Each sphere of one run against the other run's enclosing sphere first.
-                for i in ga.start..ga.end {
+                for (i, &keep) in (ga.start..ga.end).zip(&sg.keep) {
+                    if keep == 0 {
+                        continue;
+                    }
                     let (ri, ii) = (self.radii[i], self.inner[i]);
                     let reach = ri + gb.radius + m;
                     let d2 = distance_squared(spheres.centre(i), group_centre(sg.b));
@@ -695,7 +754,10 @@ impl SphereCollision {
                         continue;
                     }
                     spheres.place(self, sg.b);
-                    for j in gb.start..gb.end {
+                    for (bit, j) in (gb.start..gb.end).enumerate() {
+                        if keep & (1 << bit) == 0 {
+                            continue;
+                        }
                         let (lo, hi) = band(ii + self.inner[j], ri + self.radii[j], m);
                         hits.add(
                             &distance_squared(spheres.centre(i), spheres.centre(j)),
@@ -732,6 +794,23 @@ impl SphereCollision {
             }
         }
         collide & full
+    }
+}
+
+impl SphereCollision {
+    /// The lanes outside the joint limits, when pairs were pruned (else none).
+    #[inline(always)]
+    fn outside_limits(&self, q: &[[f64; LANES]]) -> u32 {
+        let Some(limits) = &self.limits else {
+            return 0;
+        };
+        let mut out = [0u32; LANES];
+        for (row, &(lo, hi)) in q.iter().zip(limits) {
+            for l in 0..LANES {
+                out[l] |= u32::from(!(row[l] >= lo && row[l] <= hi));
+            }
+        }
+        (0..LANES).fold(0, |m, l| m | out[l] << l)
     }
 }
 

@@ -322,3 +322,33 @@ fn clusters_enclose_their_groups_and_keep_every_self_pair() {
     let listed: usize = fast.self_clusters.iter().map(|sc| sc.end - sc.start).sum();
     assert_eq!(listed, fast.self_groups.len());
 }
+
+/// Pairs proved apart within the limits are not tested; configurations outside the limits
+/// (where they may touch) are decided by the scalar checker, so the answers stay its own.
+#[test]
+fn pruned_self_pairs_keep_the_answers_outside_the_limits_too() {
+    let robot = Robot::panda_spherized();
+    let scalar = ArmCollision::new(&robot, &[], &[]).unwrap();
+    let fast = SphereCollision::new(&robot, &[]).unwrap();
+    assert!(fast.tested_self_pair_count() < fast.self_pair_count());
+    assert!(fast.limits.is_some());
+    let mut rng = ChaCha8Rng::seed_from_u64(41);
+    let mut colliding = 0;
+    for _ in 0..300 {
+        // Each joint up to 1.5 rad beyond its limits.
+        let states: Vec<Vec<f64>> = (0..LANES)
+            .map(|_| {
+                robot
+                    .chain
+                    .limits()
+                    .iter()
+                    .map(|l| rng.random_range(l.lo - 1.5..l.hi + 1.5))
+                    .collect()
+            })
+            .collect();
+        let want = scalar_mask(&scalar, &states);
+        assert_eq!(fast.free_mask(&lanes_of(&states, 7), LANES), want);
+        colliding += LANES - want.count_ones() as usize;
+    }
+    assert!(colliding > 20, "{colliding} self-colliding");
+}

@@ -1,0 +1,221 @@
+//! Static pruning of self-collision sphere pairs: a pair of spheres on two bodies that no
+//! configuration within the joint limits brings within reach of each other is never tested.
+//!
+//! Why: self-collision was about 40 % of the vectorised checker's time on MotionBenchMaker,
+//! and most of its sphere pairs (link 5 against the far side of the hand, say) cannot touch
+//! at all. The proof is a branch and bound over the joints between the two bodies: the
+//! distance at the centre of a box of joint values, minus how far the point can move within
+//! the box, bounds the distance below on the whole box. Joint `j` moves a point at most
+//! `L_j` per unit (a revolute joint: the point's largest distance from the joint's origin,
+//! bounded by the offsets and prismatic strokes after it, as in [`super::reach`]; a prismatic
+//! one: 1), so over a box of half-widths `h` the point stays within `Σ L_j h_j` of where it
+//! is at the centre. A box whose bound clears the reach is pruned; a box whose centre is
+//! within reach proves the pair can touch; otherwise the box is split. Only bodies at most
+//! [`MAX_JOINTS`] joints apart are tried, with at most [`MAX_BOXES`] boxes per pair: a pair
+//! that is not proved apart is kept.
+
+use nalgebra::Vector3;
+
+use crate::chain::{Motion, SerialChain};
+use crate::frame::Frame;
+use crate::kinematics::Kinematics;
+
+/// Most joints between two bodies for which a proof is tried (the box search grows with the
+/// dimension; the Panda's link 5 and hand are 2 apart).
+pub(crate) const MAX_JOINTS: usize = 3;
+
+/// Most boxes examined per sphere pair before giving up (and keeping the pair).
+const MAX_BOXES: usize = 400;
+
+/// Whether the point `pa` of body `a` and the point `pb` of body `b` (`a < b`; body `j + 1`
+/// moves with joint `j`, `dof + 1` is the tool) can come closer than `reach` at some
+/// configuration within the chain's limits. `true` unless proved otherwise.
+pub(crate) fn can_touch(
+    chain: &SerialChain,
+    a: usize,
+    pa: &Vector3<f64>,
+    b: usize,
+    pb: &Vector3<f64>,
+    reach: f64,
+) -> bool {
+    let dof = chain.dof();
+    let (a, b) = (a.min(dof + 1), b.min(dof + 1));
+    let joints = a.min(dof)..b.min(dof);
+    if a >= b || joints.len() > MAX_JOINTS {
+        return true;
+    }
+    let tool = if b > dof { Some(chain.tool) } else { None };
+    // Each joint's range, and how fast it can move `pb` (see the module docs).
+    let mut range = Vec::with_capacity(joints.len());
+    let mut speed = Vec::with_capacity(joints.len());
+    for j in joints.clone() {
+        let joint = &chain.joints[j];
+        let l = chain.limits()[j];
+        let (lo, hi) = match joint.motion {
+            Motion::Revolute if !(l.lo.is_finite() && l.hi.is_finite()) => {
+                (-std::f64::consts::PI, std::f64::consts::PI)
+            }
+            _ => (l.lo, l.hi),
+        };
+        if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
+            return true;
+        }
+        range.push((lo, hi));
+        speed.push(match joint.motion {
+            Motion::Prismatic => 1.0,
+            Motion::Revolute => {
+                let later: f64 = (j + 1..joints.end)
+                    .map(|k| {
+                        let stroke = if chain.joints[k].motion == Motion::Prismatic {
+                            let l = chain.limits()[k];
+                            l.lo.abs().max(l.hi.abs())
+                        } else {
+                            0.0
+                        };
+                        chain.joints[k].pre.p.norm() + stroke
+                    })
+                    .sum();
+                later + tool.map_or(0.0, |t| t.p.norm()) + pb.norm()
+            }
+        });
+    }
+    if !speed.iter().all(|s| s.is_finite()) {
+        return true;
+    }
+    // `pb` in body a's frame at joint values `q` (one per joint of `joints`).
+    let place = |q: &[f64]| {
+        let mut f = Frame::IDENTITY;
+        for (j, &x) in joints.clone().zip(q) {
+            let joint = &chain.joints[j];
+            f = f.mul(&joint.pre);
+            f = match joint.motion {
+                Motion::Revolute => f.rot_z(x.cos(), x.sin()),
+                Motion::Prismatic => f.trans_z(x),
+            };
+        }
+        if let Some(t) = &tool {
+            f = f.mul(t);
+        }
+        f.apply(pb)
+    };
+    let mut boxes = vec![range];
+    let mut centre = vec![0.0; speed.len()];
+    for _ in 0..MAX_BOXES {
+        let Some(b) = boxes.pop() else {
+            return false;
+        };
+        for (c, &(lo, hi)) in centre.iter_mut().zip(&b) {
+            *c = 0.5 * (lo + hi);
+        }
+        let d = (place(&centre) - pa).norm();
+        if d < reach {
+            return true;
+        }
+        let moves: Vec<f64> = b
+            .iter()
+            .zip(&speed)
+            .map(|(&(lo, hi), s)| s * 0.5 * (hi - lo))
+            .collect();
+        if d - moves.iter().sum::<f64>() >= reach {
+            continue;
+        }
+        // Split the joint that moves the point most.
+        let k = (0..moves.len())
+            .max_by(|&i, &j| moves[i].total_cmp(&moves[j]))
+            .unwrap_or(0);
+        let (lo, hi) = b[k];
+        let mid = 0.5 * (lo + hi);
+        let (mut left, mut right) = (b.clone(), b);
+        left[k].1 = mid;
+        right[k].0 = mid;
+        boxes.push(left);
+        boxes.push(right);
+    }
+    !boxes.is_empty()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Robot;
+    use crate::collision::checks_body_pair;
+    use crate::spheres::cover::body_spheres;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    /// World position of `point` of `body` at `q`.
+    fn place(chain: &SerialChain, body: usize, point: &Vector3<f64>, q: &[f64]) -> Vector3<f64> {
+        let mut f = Frame::IDENTITY;
+        for (j, &x) in chain.joints.iter().zip(q).take(body) {
+            f = f.mul(&j.pre);
+            f = match j.motion {
+                Motion::Revolute => f.rot_z(x.cos(), x.sin()),
+                Motion::Prismatic => f.trans_z(x),
+            };
+        }
+        if body > chain.joints.len() {
+            f = f.mul(&chain.tool);
+        }
+        f.apply(point)
+    }
+
+    /// Every pair proved apart stays apart on random configurations within the limits, and
+    /// near the limits' corners; the proof prunes some pairs of the Panda and keeps others.
+    #[test]
+    fn pruned_pairs_never_touch_within_the_limits() {
+        let mut rng = ChaCha8Rng::seed_from_u64(17);
+        for robot in [Robot::panda_spherized(), Robot::katana()] {
+            let chain = &robot.chain;
+            let spheres = body_spheres(&robot, &[]).unwrap();
+            let (mut pruned, mut kept) = (Vec::new(), 0);
+            for (i, x) in spheres.iter().enumerate() {
+                for y in &spheres[i + 1..] {
+                    let (a, b) = if x.body < y.body { (x, y) } else { (y, x) };
+                    if a.body == b.body || !checks_body_pair(&robot, a.body, b.body) {
+                        continue;
+                    }
+                    let reach = a.radius + b.radius;
+                    if can_touch(chain, a.body, &a.centre, b.body, &b.centre, reach) {
+                        kept += 1;
+                    } else {
+                        pruned.push((a, b, reach));
+                    }
+                }
+            }
+            if robot.chain.dof() == 7 {
+                assert!(pruned.len() > 50 && kept > 50, "{} / {kept}", pruned.len());
+            }
+            let limits = chain.limits();
+            let mut closest = f64::INFINITY;
+            for n in 0..20_000 {
+                let q: Vec<f64> = limits
+                    .iter()
+                    .map(|l| match n % 4 {
+                        0 => l.lo,
+                        1 => l.hi,
+                        _ => rng.random_range(l.lo..=l.hi),
+                    })
+                    .collect();
+                for (a, b, reach) in &pruned {
+                    let d = (place(chain, a.body, &a.centre, &q)
+                        - place(chain, b.body, &b.centre, &q))
+                    .norm();
+                    assert!(d >= *reach, "a pruned pair touches at {q:?}");
+                    closest = closest.min(d - reach);
+                }
+            }
+            assert!(closest.is_finite() || pruned.is_empty());
+        }
+    }
+
+    #[test]
+    fn unbounded_or_distant_bodies_are_kept() {
+        let robot = Robot::panda_spherized();
+        let p = Vector3::zeros();
+        // Bodies 0 and 7 are 7 joints apart: no proof is tried.
+        assert!(can_touch(&robot.chain, 0, &p, 7, &p, 0.01));
+        // Two points 1 km apart can never touch.
+        let far = Vector3::new(1000.0, 0.0, 0.0);
+        assert!(!can_touch(&robot.chain, 5, &p, 7, &far, 0.1));
+    }
+}
