@@ -8,7 +8,9 @@
 //!
 //! Each problem of DIR is built once with the vectorised checker (as `splice plan` does) and
 //! solved with single-threaded RRT-Connect for seeds `0..SEEDS`, REPEAT times over. Prints
-//! the total planning time, the median solve time and the median state checks per solve.
+//! the total planning time, the median solve time and the median state checks per solve, and
+//! the mean time to set a problem up (reading, parsing, building the checker with its static
+//! culling and self-pair pruning).
 
 use std::path::{Path as FsPath, PathBuf};
 use std::time::Instant;
@@ -30,11 +32,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .collect();
     paths.sort();
     let mut problems = Vec::new();
+    let setup = Instant::now();
     for p in &paths {
         let file = ProblemFile::from_json_str(&std::fs::read_to_string(p)?)?;
         let parent = p.parent().or(Some(FsPath::new(".")));
         problems.push(robot_problem_checked(&file, parent, Checking::Auto)?);
     }
+    let setup = setup.elapsed().as_secs_f64() * 1e3 / paths.len().max(1) as f64;
     let (mut times, mut checks, mut unsolved) = (Vec::new(), Vec::new(), 0usize);
     let started = Instant::now();
     for _ in 0..repeat {
@@ -56,7 +60,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     checks.sort_by(f64::total_cmp);
     let mid = |v: &[f64]| v.get(v.len() / 2).copied().unwrap_or(f64::NAN);
     println!(
-        "solves {}, unsolved {unsolved}, total {total:.3} s, median {:.4} ms, median state checks {:.0}",
+        "solves {}, unsolved {unsolved}, total {total:.3} s, median {:.4} ms, median state checks {:.0}, problem setup {setup:.2} ms each",
         times.len(),
         mid(&times),
         mid(&checks)

@@ -117,6 +117,9 @@ struct SelfGroup {
     /// For sphere `a.start + i`, bit `k` of `keep[i]`: its pair with sphere `b.start + k`
     /// can touch within the joint limits ([`prune`]), so it is tested.
     keep: [u8; GROUP_SIZE],
+    /// `(joint, lo, hi)`: the kept pairs can touch only with that joint in `lo..=hi`
+    /// ([`prune::gate`]), so the pair is skipped when no lane has it there.
+    gate: Option<(usize, f64, f64)>,
 }
 
 // A group's spheres fit the bits of `SelfGroup::keep`.
@@ -383,58 +386,7 @@ impl SphereCollision {
             first = end;
         }
         let margin = SPHERE_F32_MARGIN as f32;
-        let (mut self_groups, mut self_clusters) = (Vec::new(), Vec::new());
-        let (mut rule_pairs, mut tested_pairs) = (0, 0);
-        for (ca, a) in clusters.iter().enumerate() {
-            for (cb, b) in clusters.iter().enumerate().skip(ca + 1) {
-                let (ga, gb) = (&groups[a.first], &groups[b.first]);
-                if ga.attached || gb.attached || !checks_body_pair(robot, ga.body, gb.body) {
-                    continue;
-                }
-                let start = self_groups.len();
-                for i in a.first..a.end {
-                    for j in b.first..b.end {
-                        let (gi, gj) = (&groups[i], &groups[j]);
-                        let mut keep = [0u8; GROUP_SIZE];
-                        for (si, k) in (gi.start..gi.end).zip(&mut keep) {
-                            for (bit, sj) in (gj.start..gj.end).enumerate() {
-                                let (x, y) = (&local[original[si]], &local[original[sj]]);
-                                // Beyond this the kernel's f32 test never flags the pair (its
-                                // centres are within a tenth of the margin of the exact ones).
-                                let reach = x.radius
-                                    + y.radius
-                                    + 2.0 * f64::from(margin)
-                                    + f64::from(CULL_SLACK);
-                                let touch = can_touch(
-                                    &robot.chain,
-                                    gi.body,
-                                    &x.centre,
-                                    gj.body,
-                                    &y.centre,
-                                    reach,
-                                );
-                                *k |= u8::from(touch) << bit;
-                                rule_pairs += 1;
-                                tested_pairs += usize::from(touch);
-                            }
-                        }
-                        if keep.iter().any(|&k| k != 0) {
-                            self_groups.push(SelfGroup { a: i, b: j, keep });
-                        }
-                    }
-                }
-                if self_groups.len() == start {
-                    continue;
-                }
-                self_clusters.push(SelfCluster {
-                    a: ca,
-                    b: cb,
-                    start,
-                    end: self_groups.len(),
-                    singles: a.is_single() && b.is_single(),
-                });
-            }
-        }
+        let plan = self_plan(robot, &local, &original, &groups, &clusters);
         let lane_obstacles = obstacles
             .iter()
             .enumerate()
@@ -474,12 +426,12 @@ impl SphereCollision {
             original,
             groups,
             clusters,
-            self_groups,
-            self_clusters,
-            rule_pairs,
-            tested_pairs,
-            limits: (tested_pairs < rule_pairs)
+            limits: (plan.tested_pairs < plan.rule_pairs)
                 .then(|| robot.chain.limits().iter().map(|l| (l.lo, l.hi)).collect()),
+            self_groups: plan.groups.clone(),
+            self_clusters: plan.clusters.clone(),
+            rule_pairs: plan.rule_pairs,
+            tested_pairs: plan.tested_pairs,
             near,
             base_blocked: base_blocked(robot, obstacles)?,
             margin,
@@ -729,6 +681,15 @@ impl SphereCollision {
                 if live == 0 {
                     break;
                 }
+                if let Some((j, lo, hi)) = sg.gate {
+                    let mut inside = [0u32; LANES];
+                    for l in 0..LANES {
+                        inside[l] = u32::from(q[j][l] >= lo && q[j][l] <= hi);
+                    }
+                    if inside.iter().fold(0, |a, &b| a | b) == 0 {
+                        continue;
+                    }
+                }
                 let (ga, gb) = (&self.groups[sg.a], &self.groups[sg.b]);
                 let reach = ga.radius + gb.radius + m;
                 if !sc.singles
@@ -862,6 +823,172 @@ impl Placement {
         // SAFETY: callers place a sphere's group before reading it (debug-checked).
         debug_assert!(self.placed != 0);
         unsafe { self.centres[s].assume_init_ref() }
+    }
+}
+
+/// The self-collision tests of a robot's grouped spheres: which group pairs, which sphere
+/// pairs in each ([`prune::can_touch`]) and their gates ([`prune::gate`]).
+#[derive(Debug)]
+struct SelfPlan {
+    groups: Vec<SelfGroup>,
+    clusters: Vec<SelfCluster>,
+    rule_pairs: usize,
+    tested_pairs: usize,
+}
+
+/// Most robots whose [`SelfPlan`] is remembered.
+const SELF_PLAN_CACHE: usize = 8;
+
+/// The [`SelfPlan`] of a robot, proved once per process and robot: the proofs take about
+/// 10 ms for the Panda and depend on the robot alone (chain, limits, spheres, pair rule), while
+/// a checker is built for every problem. Keyed by the exact bits of everything they read.
+fn self_plan(
+    robot: &Robot,
+    local: &[LocalSphere],
+    original: &[usize],
+    groups: &[Group],
+    clusters: &[Cluster],
+) -> std::sync::Arc<SelfPlan> {
+    use std::sync::{Arc, Mutex};
+    static CACHE: Mutex<Vec<(Vec<u64>, Arc<SelfPlan>)>> = Mutex::new(Vec::new());
+    let key = self_plan_key(robot, local, original, groups, clusters);
+    let cached = |cache: &[(Vec<u64>, Arc<SelfPlan>)]| {
+        cache
+            .iter()
+            .find(|(k, _)| *k == key)
+            .map(|(_, p)| Arc::clone(p))
+    };
+    if let Some(p) = cached(&CACHE.lock().unwrap_or_else(|e| e.into_inner())) {
+        return p;
+    }
+    let plan = Arc::new(prove_self_plan(robot, local, original, groups, clusters));
+    let mut cache = CACHE.lock().unwrap_or_else(|e| e.into_inner());
+    if cache.len() == SELF_PLAN_CACHE {
+        cache.remove(0);
+    }
+    cache.push((key, Arc::clone(&plan)));
+    plan
+}
+
+/// The exact inputs of [`prove_self_plan`], as bits.
+fn self_plan_key(
+    robot: &Robot,
+    local: &[LocalSphere],
+    original: &[usize],
+    groups: &[Group],
+    clusters: &[Cluster],
+) -> Vec<u64> {
+    let mut key: Vec<u64> = Vec::new();
+    let frame = |key: &mut Vec<u64>, f: &crate::frame::Frame| {
+        key.extend(f.r.iter().chain(f.p.iter()).map(|x| x.to_bits()));
+    };
+    let chain = &robot.chain;
+    for (j, l) in chain.joints.iter().zip(chain.limits()) {
+        frame(&mut key, &j.pre);
+        key.extend([
+            u64::from(j.motion == crate::chain::Motion::Revolute),
+            l.lo.to_bits(),
+            l.hi.to_bits(),
+        ]);
+    }
+    frame(&mut key, &chain.tool);
+    for s in local {
+        key.extend([s.body as u64, u64::from(s.attached), s.radius.to_bits()]);
+        key.extend(s.centre.iter().map(|x| x.to_bits()));
+    }
+    key.extend(original.iter().map(|&i| i as u64));
+    for g in groups {
+        key.extend([
+            g.body as u64,
+            u64::from(g.attached),
+            g.start as u64,
+            g.end as u64,
+        ]);
+    }
+    key.extend(clusters.iter().flat_map(|c| [c.first as u64, c.end as u64]));
+    let bodies = chain.dof() + 2;
+    for a in 0..bodies {
+        key.extend((a + 1..bodies).map(|b| u64::from(checks_body_pair(robot, a, b))));
+    }
+    key
+}
+
+/// Proves the [`SelfPlan`] (see [`self_plan`]).
+fn prove_self_plan(
+    robot: &Robot,
+    local: &[LocalSphere],
+    original: &[usize],
+    groups: &[Group],
+    clusters: &[Cluster],
+) -> SelfPlan {
+    let margin = SPHERE_F32_MARGIN as f32;
+    let (mut self_groups, mut self_clusters) = (Vec::new(), Vec::new());
+    let (mut rule_pairs, mut tested_pairs) = (0, 0);
+    for (ca, a) in clusters.iter().enumerate() {
+        for (cb, b) in clusters.iter().enumerate().skip(ca + 1) {
+            let (ga, gb) = (&groups[a.first], &groups[b.first]);
+            if ga.attached || gb.attached || !checks_body_pair(robot, ga.body, gb.body) {
+                continue;
+            }
+            let start = self_groups.len();
+            for i in a.first..a.end {
+                for j in b.first..b.end {
+                    let (gi, gj) = (&groups[i], &groups[j]);
+                    let mut keep = [0u8; GROUP_SIZE];
+                    let mut kept: Vec<prune::PointPair> = Vec::new();
+                    for (si, k) in (gi.start..gi.end).zip(&mut keep) {
+                        for (bit, sj) in (gj.start..gj.end).enumerate() {
+                            let (x, y) = (&local[original[si]], &local[original[sj]]);
+                            // Beyond this the kernel's f32 test never flags the pair (its
+                            // centres are within a tenth of the margin of the exact ones).
+                            let reach = x.radius
+                                + y.radius
+                                + 2.0 * f64::from(margin)
+                                + f64::from(CULL_SLACK);
+                            let touch = can_touch(
+                                &robot.chain,
+                                gi.body,
+                                &x.centre,
+                                gj.body,
+                                &y.centre,
+                                reach,
+                            );
+                            *k |= u8::from(touch) << bit;
+                            if touch {
+                                kept.push((x.centre, y.centre, reach));
+                            }
+                            rule_pairs += 1;
+                            tested_pairs += usize::from(touch);
+                        }
+                    }
+                    if keep.iter().any(|&k| k != 0) {
+                        let gate = prune::gate(&robot.chain, gi.body, gj.body, &kept);
+                        self_groups.push(SelfGroup {
+                            a: i,
+                            b: j,
+                            keep,
+                            gate,
+                        });
+                    }
+                }
+            }
+            if self_groups.len() == start {
+                continue;
+            }
+            self_clusters.push(SelfCluster {
+                a: ca,
+                b: cb,
+                start,
+                end: self_groups.len(),
+                singles: a.is_single() && b.is_single(),
+            });
+        }
+    }
+    SelfPlan {
+        groups: self_groups,
+        clusters: self_clusters,
+        rule_pairs,
+        tested_pairs,
     }
 }
 

@@ -38,17 +38,84 @@ pub(crate) fn can_touch(
     pb: &Vector3<f64>,
     reach: f64,
 ) -> bool {
+    can_touch_within(chain, a, pa, b, pb, reach, None)
+}
+
+/// Bins of the first joint's range for [`gate`].
+const GATE_BINS: usize = 32;
+
+/// A point pair of bodies `a < b`: `(pa, pb, reach)` as in [`can_touch`].
+pub(crate) type PointPair = (Vector3<f64>, Vector3<f64>, f64);
+
+/// The joint values `(joint, lo, hi)` of the first joint between bodies `a < b` outside
+/// which none of `pairs` can touch (at any values of the other joints within the limits), when
+/// that is narrower than the joint's range: a test of these pairs can be skipped when no lane
+/// has the joint in `lo..=hi`. The range is split into [`GATE_BINS`] bins, and each bin
+/// where no pair can touch is dropped from the ends; an empty interval (`lo > hi`) when none
+/// touch anywhere.
+pub(crate) fn gate(
+    chain: &SerialChain,
+    a: usize,
+    b: usize,
+    pairs: &[PointPair],
+) -> Option<(usize, f64, f64)> {
+    let dof = chain.dof();
+    let j = a.min(dof);
+    // Bodies more than MAX_JOINTS apart touch in every bin, and get no gate.
+    if j >= b.min(dof) {
+        return None;
+    }
+    let l = chain.limits()[j];
+    if !(l.lo.is_finite() && l.hi.is_finite() && l.lo < l.hi) {
+        return None;
+    }
+    let edge = |i: usize| {
+        if i == GATE_BINS {
+            l.hi
+        } else {
+            l.lo + (l.hi - l.lo) * i as f64 / GATE_BINS as f64
+        }
+    };
+    let touches = |i: usize| {
+        pairs.iter().any(|(pa, pb, reach)| {
+            can_touch_within(chain, a, pa, b, pb, *reach, Some((edge(i), edge(i + 1))))
+        })
+    };
+    let Some(first) = (0..GATE_BINS).find(|&i| touches(i)) else {
+        return Some((j, f64::INFINITY, f64::NEG_INFINITY));
+    };
+    let last = (first..GATE_BINS)
+        .rev()
+        .find(|&i| touches(i))
+        .unwrap_or(first);
+    (first > 0 || last + 1 < GATE_BINS).then(|| (j, edge(first), edge(last + 1)))
+}
+
+/// A box of joint values, one range per joint between the bodies (the first `n`).
+type JointBox = [(f64, f64); MAX_JOINTS];
+
+/// [`can_touch`] with the first joint's range replaced by `first` (within its limits).
+fn can_touch_within(
+    chain: &SerialChain,
+    a: usize,
+    pa: &Vector3<f64>,
+    b: usize,
+    pb: &Vector3<f64>,
+    reach: f64,
+    first: Option<(f64, f64)>,
+) -> bool {
     let dof = chain.dof();
     let (a, b) = (a.min(dof + 1), b.min(dof + 1));
     let joints = a.min(dof)..b.min(dof);
-    if a >= b || joints.len() > MAX_JOINTS {
+    let n = joints.len();
+    if a >= b || n > MAX_JOINTS {
         return true;
     }
     let tool = if b > dof { Some(chain.tool) } else { None };
     // Each joint's range, and how fast it can move `pb` (see the module docs).
-    let mut range = Vec::with_capacity(joints.len());
-    let mut speed = Vec::with_capacity(joints.len());
-    for j in joints.clone() {
+    let mut range: JointBox = [(0.0, 0.0); MAX_JOINTS];
+    let mut speed = [0.0; MAX_JOINTS];
+    for (i, j) in joints.clone().enumerate() {
         let joint = &chain.joints[j];
         let l = chain.limits()[j];
         let (lo, hi) = match joint.motion {
@@ -57,11 +124,11 @@ pub(crate) fn can_touch(
             }
             _ => (l.lo, l.hi),
         };
-        if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
-            return true;
-        }
-        range.push((lo, hi));
-        speed.push(match joint.motion {
+        range[i] = match first {
+            Some(r) if i == 0 => r,
+            _ => (lo, hi),
+        };
+        speed[i] = match joint.motion {
             Motion::Prismatic => 1.0,
             Motion::Revolute => {
                 let later: f64 = (j + 1..joints.end)
@@ -77,16 +144,18 @@ pub(crate) fn can_touch(
                     .sum();
                 later + tool.map_or(0.0, |t| t.p.norm()) + pb.norm()
             }
-        });
+        };
+        let (lo, hi) = range[i];
+        if !(lo.is_finite() && hi.is_finite() && lo <= hi && speed[i].is_finite()) {
+            return true;
+        }
     }
-    if !speed.iter().all(|s| s.is_finite()) {
-        return true;
-    }
-    // `pb` in body a's frame at joint values `q` (one per joint of `joints`).
-    let place = |q: &[f64]| {
+    // `pb` in body a's frame at the centre of a box.
+    let place_centre = |bx: &JointBox| {
         let mut f = Frame::IDENTITY;
-        for (j, &x) in joints.clone().zip(q) {
+        for (j, &(lo, hi)) in joints.clone().zip(bx) {
             let joint = &chain.joints[j];
+            let x = 0.5 * (lo + hi);
             f = f.mul(&joint.pre);
             f = match joint.motion {
                 Motion::Revolute => f.rot_z(x.cos(), x.sin()),
@@ -98,34 +167,27 @@ pub(crate) fn can_touch(
         }
         f.apply(pb)
     };
-    let mut boxes = vec![range];
-    let mut centre = vec![0.0; speed.len()];
+    let mut boxes = Vec::with_capacity(64);
+    boxes.push(range);
     for _ in 0..MAX_BOXES {
-        let Some(b) = boxes.pop() else {
+        let Some(bx) = boxes.pop() else {
             return false;
         };
-        for (c, &(lo, hi)) in centre.iter_mut().zip(&b) {
-            *c = 0.5 * (lo + hi);
-        }
-        let d = (place(&centre) - pa).norm();
+        let d = (place_centre(&bx) - pa).norm();
         if d < reach {
             return true;
         }
-        let moves: Vec<f64> = b
-            .iter()
-            .zip(&speed)
-            .map(|(&(lo, hi), s)| s * 0.5 * (hi - lo))
-            .collect();
-        if d - moves.iter().sum::<f64>() >= reach {
+        let moves: [f64; MAX_JOINTS] =
+            std::array::from_fn(|i| speed[i] * 0.5 * (bx[i].1 - bx[i].0));
+        if d - moves[..n].iter().sum::<f64>() >= reach {
             continue;
         }
         // Split the joint that moves the point most.
-        let k = (0..moves.len())
+        let k = (0..n)
             .max_by(|&i, &j| moves[i].total_cmp(&moves[j]))
             .unwrap_or(0);
-        let (lo, hi) = b[k];
-        let mid = 0.5 * (lo + hi);
-        let (mut left, mut right) = (b.clone(), b);
+        let mid = 0.5 * (bx[k].0 + bx[k].1);
+        let (mut left, mut right) = (bx, bx);
         left[k].1 = mid;
         right[k].0 = mid;
         boxes.push(left);

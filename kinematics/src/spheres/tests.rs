@@ -352,3 +352,77 @@ fn pruned_self_pairs_keep_the_answers_outside_the_limits_too() {
     }
     assert!(colliding > 20, "{colliding} self-colliding");
 }
+
+/// A gated self pair never touches with its joint outside the gate, on random configurations
+/// within the limits (and the Panda's hand against link 5 is gated).
+#[test]
+fn gated_self_pairs_never_touch_outside_their_gate() {
+    let robot = Robot::panda_spherized();
+    let fast = SphereCollision::new(&robot, &[]).unwrap();
+    let limits = robot.chain.limits();
+    let mut rng = ChaCha8Rng::seed_from_u64(43);
+    let mut gated = 0;
+    for sg in &fast.self_groups {
+        let Some((j, lo, hi)) = sg.gate else {
+            continue;
+        };
+        gated += 1;
+        let (ga, gb) = (&fast.groups[sg.a], &fast.groups[sg.b]);
+        let below = lo - limits[j].lo;
+        let above = limits[j].hi - hi;
+        assert!(below > 0.0 || above > 0.0, "a gate narrows the range");
+        for _ in 0..1500 {
+            let mut q = random_q(&robot, &mut rng);
+            // Joint j outside the gate, on either side in proportion to its room.
+            let u = rng.random_range(0.0..below.max(0.0) + above.max(0.0));
+            q[j] = if u < below.max(0.0) {
+                limits[j].lo + u
+            } else {
+                hi + (u - below.max(0.0)) + 1e-12
+            };
+            let at = fast.scalar().shape_positions(&q).unwrap();
+            for (i, &keep) in (ga.start..ga.end).zip(&sg.keep) {
+                for (bit, k) in (gb.start..gb.end).enumerate() {
+                    if keep & (1 << bit) == 0 {
+                        continue;
+                    }
+                    let (pi, pk) = (at[fast.original[i]], at[fast.original[k]]);
+                    let d = (0..3).map(|c| (pi[c] - pk[c]).powi(2)).sum::<f64>().sqrt();
+                    let reach = f64::from(fast.radii[i]) + f64::from(fast.radii[k]);
+                    assert!(d >= reach, "pair {i}-{k} touches at {q:?} outside its gate");
+                }
+            }
+        }
+    }
+    assert!(gated > 0, "no self pair of the Panda is gated");
+}
+
+/// The remembered self plan is the one a fresh proof gives, and a robot that differs only in
+/// its limits gets its own.
+#[test]
+fn self_plans_are_remembered_per_robot() {
+    let robot = Robot::panda_spherized();
+    let fast = SphereCollision::new(&robot, &[]).unwrap();
+    let local = cover::body_spheres(&robot, &[]).unwrap();
+    let fresh = prove_self_plan(&robot, &local, &fast.original, &fast.groups, &fast.clusters);
+    assert_eq!(
+        format!("{:?}", fresh.groups),
+        format!("{:?}", fast.self_groups)
+    );
+    assert_eq!(
+        format!("{:?}", fresh.clusters),
+        format!("{:?}", fast.self_clusters)
+    );
+    let mut narrow = robot.clone();
+    let limits: Vec<_> = robot
+        .chain
+        .limits()
+        .iter()
+        .map(|l| crate::JointLimit::new(l.lo * 0.5, l.hi * 0.5))
+        .collect();
+    narrow.chain = narrow.chain.with_limits(&limits).unwrap();
+    let key = |r: &Robot| self_plan_key(r, &local, &fast.original, &fast.groups, &fast.clusters);
+    assert_ne!(key(&robot), key(&narrow));
+    let tight = SphereCollision::new(&narrow, &[]).unwrap();
+    assert!(tight.tested_self_pair_count() <= fast.tested_self_pair_count());
+}
