@@ -8,8 +8,8 @@
 //!   of each family, one solve per iteration cycling through seeds 0..10 (a mean over seeds).
 //! - `mbm_plan/panda_sphere_cage/…`: the same on the shared sphere-cage problem.
 //!
-//! machine: Intel Xeon (2 cores, AVX-512), loaded by other builds; compare ratios, not figures
-//! across runs.
+//! machine: AMD EPYC (2 cores, AVX2 + FMA, no AVX-512; the kernel's AVX2 copy runs), shared
+//! with other builds; compare ratios within one run, not figures across runs.
 
 #![allow(missing_docs)]
 
