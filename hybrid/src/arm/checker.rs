@@ -144,13 +144,18 @@ impl ValidityChecker for ArmChecker {
         if batch.dim() != limits.len() {
             return batch.is_empty();
         }
-        let n = batch.len();
-        let within = batch
-            .lanes()
-            .iter()
-            .zip(limits)
-            .all(|(row, l)| row[..n].iter().all(|&x| l.contains(x)));
-        within && spheres.all_free(batch.lanes(), n)
+        if batch.is_empty() {
+            return true;
+        }
+        // All 8 lanes, branch-free (the lanes past `len` repeat state 0 of the batch, so they
+        // change nothing): a packed compare per joint instead of a loop that exits early.
+        let mut outside = [0u8; BATCH_LANES];
+        for (row, l) in batch.lanes().iter().zip(limits) {
+            for (o, &x) in outside.iter_mut().zip(row) {
+                *o |= u8::from(!l.contains(x));
+            }
+        }
+        outside.iter().all(|&o| o == 0) && spheres.all_free(batch.lanes(), batch.len())
     }
 
     fn contact(&self, q: &[f64]) -> Option<splice_rrt::Contact> {
@@ -167,5 +172,35 @@ impl ValidityChecker for ArmChecker {
                 obstacle: None,
             }),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The branch-free limit test of a batch: an empty batch is valid, a state outside the
+    /// limits in any filled lane makes the batch invalid, and padding lanes count for nothing.
+    #[test]
+    fn batch_limits_are_checked_on_the_filled_lanes() {
+        let robot = Robot::panda_spherized();
+        let checker = ArmChecker::auto(&robot, &[], &[]).unwrap();
+        assert!(checker.spheres().is_some());
+        let ready = [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785];
+        let mut beyond = ready;
+        beyond[3] = 0.5; // above joint 4's upper limit
+        let mut batch = StateBatch::new(7).unwrap();
+        batch.push(&beyond);
+        batch.clear();
+        assert!(
+            checker.all_valid(&batch),
+            "an empty batch, whatever its stale lanes"
+        );
+        batch.push(&ready);
+        batch.push(&ready);
+        assert!(checker.all_valid(&batch));
+        batch.push(&beyond);
+        assert!(!checker.all_valid(&batch));
+        assert!(!checker.is_valid(&beyond) && checker.is_valid(&ready));
     }
 }
