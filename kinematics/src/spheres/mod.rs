@@ -45,6 +45,7 @@ mod cover;
 mod frame;
 pub mod lanes;
 mod obstacle;
+mod prune;
 mod reach;
 
 use std::mem::MaybeUninit;
@@ -61,9 +62,10 @@ use crate::kinematics::Kinematics;
 use crate::robot::Robot;
 use crate::shape::Primitive;
 use cover::{LocalSphere, body_spheres};
-use frame::{ChainWalk, ConstFrame, LaneJoint};
+use frame::{ChainWalk, ConstFrame, LaneFrame, LaneJoint};
 use lanes::{Lane, splat};
 use obstacle::LaneObstacle;
+use prune::can_touch;
 use reach::reach;
 
 /// Metres added to the static culling distance of [`reach`] (far above `f32` rounding at
@@ -82,9 +84,29 @@ struct Group {
     /// Its spheres: `start..end` of [`SphereCollision::centres`].
     start: usize,
     end: usize,
+}
+
+/// The groups of one body (robot shapes or attached objects apart), with a sphere enclosing
+/// them all: one test against an obstacle or another body clears all its groups at once (the
+/// spherized Panda's hand has 5 groups, its link 5 two). A cluster of one group is that group,
+/// and is tested once.
+#[derive(Debug, Clone, Copy)]
+struct Cluster {
+    /// Centre in the body's internal frame (the group's for a single group).
+    centre: [f32; 3],
+    radius: f32,
+    /// Its groups: `first..end` of [`SphereCollision::groups`].
+    first: usize,
+    end: usize,
     /// The obstacles it can reach at all: `near_start..near_end` of [`SphereCollision::near`].
     near_start: usize,
     near_end: usize,
+}
+
+impl Cluster {
+    fn is_single(&self) -> bool {
+        self.end - self.first == 1
+    }
 }
 
 /// Two groups whose spheres are tested pairwise for self-collision.
@@ -92,6 +114,27 @@ struct Group {
 struct SelfGroup {
     a: usize,
     b: usize,
+    /// For sphere `a.start + i`, bit `k` of `keep[i]`: its pair with sphere `b.start + k`
+    /// can touch within the joint limits ([`prune`]), so it is tested.
+    keep: [u8; GROUP_SIZE],
+    /// `(joint, lo, hi)`: the kept pairs can touch only with that joint in `lo..=hi`
+    /// ([`prune::gate`]), so the pair is skipped when no lane has it there.
+    gate: Option<(usize, f64, f64)>,
+}
+
+// A group's spheres fit the bits of `SelfGroup::keep`.
+const _: () = assert!(GROUP_SIZE <= 8);
+
+/// Two clusters tested for self-collision: their enclosing spheres first, then the group pairs
+/// `start..end` of [`SphereCollision::self_groups`] between them.
+#[derive(Debug, Clone, Copy)]
+struct SelfCluster {
+    a: usize,
+    b: usize,
+    start: usize,
+    end: usize,
+    /// Both clusters are single groups: the cluster test was the group test.
+    singles: bool,
 }
 
 /// Squared distances below `lo` are contacts for certain, below `hi` possibly, for spheres
@@ -103,20 +146,37 @@ fn band(inner: f32, reach: f32, m: f32) -> (f32, f32) {
     (lo * lo, (reach + m) * (reach + m))
 }
 
-/// Lane by lane: whether some pair was certainly, or possibly, in contact (0 or 1 per lane:
-/// branch-free accumulation, reduced to bit masks once per run of pairs).
-#[derive(Debug, Clone, Copy, Default)]
+/// Lane by lane: whether some pair was certainly, or possibly, in contact, kept as the least
+/// `d² − lo` and `d² − hi` seen (a contact iff negative: for finite `f32`, `a − b < 0` iff
+/// `a < b`). A packed subtract and min per test, where 0/1 flags ORed per lane were compiled
+/// lane by lane; reduced to bit masks once per run of pairs.
+#[derive(Debug, Clone, Copy)]
 struct Hits {
-    certain: [u32; LANES],
-    maybe: [u32; LANES],
+    certain: Lane,
+    maybe: Lane,
+}
+
+impl Default for Hits {
+    fn default() -> Self {
+        Self {
+            certain: splat(f32::INFINITY),
+            maybe: splat(f32::INFINITY),
+        }
+    }
 }
 
 impl Hits {
     #[inline(always)]
     fn add(&mut self, d2: &Lane, lo: f32, hi: f32) {
         for l in 0..LANES {
-            self.certain[l] |= u32::from(d2[l] < lo);
-            self.maybe[l] |= u32::from(d2[l] < hi);
+            let (c, m) = (d2[l] - lo, d2[l] - hi);
+            // `if`, not `f32::min`: the packed min, without NaN handling (none reach here).
+            self.certain[l] = if c < self.certain[l] {
+                c
+            } else {
+                self.certain[l]
+            };
+            self.maybe[l] = if m < self.maybe[l] { m } else { self.maybe[l] };
         }
     }
 
@@ -125,8 +185,8 @@ impl Hits {
     fn masks(&self, live: u32) -> (u32, u32) {
         let (mut c, mut m) = (0u32, 0u32);
         for l in 0..LANES {
-            c |= self.certain[l] << l;
-            m |= self.maybe[l] << l;
+            c |= u32::from(self.certain[l] < 0.0) << l;
+            m |= u32::from(self.maybe[l] < 0.0) << l;
         }
         (c & live, m & !c & live)
     }
@@ -194,8 +254,19 @@ pub struct SphereCollision {
     original: Vec<usize>,
     /// Sorted by body.
     groups: Vec<Group>,
+    /// The groups by body, in order.
+    clusters: Vec<Cluster>,
+    /// Grouped by [`SelfCluster`].
     self_groups: Vec<SelfGroup>,
-    /// For each group in turn, the obstacles it can reach at all ([`reach`]; none for the
+    self_clusters: Vec<SelfCluster>,
+    /// Sphere pairs of the self-collision rule, and how many of them are tested (the others
+    /// cannot touch within the joint limits).
+    rule_pairs: usize,
+    tested_pairs: usize,
+    /// The joint limits, when some pair was pruned: a lane outside them is decided by the
+    /// scalar checker.
+    limits: Option<Vec<(f64, f64)>>,
+    /// For each cluster in turn, the obstacles it can reach at all ([`reach`]; none for the
     /// base, whose contacts are decided once: `base_blocked`).
     near: Vec<LaneObstacle>,
     /// Whether the base touches an obstacle (then nothing is free).
@@ -259,21 +330,10 @@ impl SphereCollision {
             }
         }
         runs.sort_by_key(|((b, _), _)| *b);
-        let (mut centres, mut radii, mut inner, mut original, mut groups, mut reaches) = (
-            Vec::new(),
-            Vec::new(),
-            Vec::new(),
-            Vec::new(),
-            Vec::new(),
-            Vec::new(),
-        );
+        let (mut centres, mut radii, mut inner, mut original, mut groups) =
+            (Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new());
         for ((body, attached), run) in &runs {
-            let mean: Vector3<f64> =
-                run.iter().map(|&i| local[i].centre).sum::<Vector3<f64>>() / run.len() as f64;
-            let radius = run
-                .iter()
-                .map(|&i| (local[i].centre - mean).norm() + local[i].radius)
-                .fold(0.0, f64::max);
+            let (mean, radius) = enclosing(&local, run);
             let start = centres.len();
             for &i in run {
                 let c = local[i].centre;
@@ -289,40 +349,63 @@ impl SphereCollision {
                 radius: radius as f32,
                 start,
                 end: centres.len(),
+            });
+        }
+        // Clusters: the runs of consecutive groups of one body and kind.
+        let mut clusters: Vec<Cluster> = Vec::new();
+        let mut reaches = Vec::new();
+        let mut first = 0;
+        while first < groups.len() {
+            let key = |g: &Group| (g.body, g.attached);
+            let end = first
+                + groups[first..]
+                    .iter()
+                    .take_while(|g| key(g) == key(&groups[first]))
+                    .count();
+            let members: Vec<usize> = groups[first..end]
+                .iter()
+                .flat_map(|g| g.start..g.end)
+                .map(|s| original[s])
+                .collect();
+            let (mean, radius) = enclosing(&local, &members);
+            let (centre, radius) = if end - first == 1 {
+                (groups[first].centre, groups[first].radius)
+            } else {
+                ([mean.x as f32, mean.y as f32, mean.z as f32], radius as f32)
+            };
+            clusters.push(Cluster {
+                centre,
+                radius,
+                first,
+                end,
                 near_start: 0,
                 near_end: 0,
             });
-            reaches.push(reach(&robot.chain, *body, &mean));
+            let c = Vector3::new(centre[0], centre[1], centre[2]).cast::<f64>();
+            reaches.push(reach(&robot.chain, groups[first].body, &c));
+            first = end;
         }
-        let mut self_groups: Vec<SelfGroup> = Vec::new();
-        for (ga, a) in groups.iter().enumerate() {
-            for (gb, b) in groups.iter().enumerate().skip(ga + 1) {
-                if a.attached || b.attached || !checks_body_pair(robot, a.body, b.body) {
-                    continue;
-                }
-                self_groups.push(SelfGroup { a: ga, b: gb });
-            }
-        }
+        let margin = SPHERE_F32_MARGIN as f32;
+        let plan = self_plan(robot, &local, &original, &groups, &clusters);
         let lane_obstacles = obstacles
             .iter()
             .enumerate()
             .map(|(i, o)| LaneObstacle::new(o, i))
             .collect::<Result<Vec<_>>>()?;
-        let margin = SPHERE_F32_MARGIN as f32;
         let mut near = Vec::new();
-        for (g, (centre, bound)) in groups.iter_mut().zip(&reaches) {
-            g.near_start = near.len();
+        for (c, (centre, bound)) in clusters.iter_mut().zip(&reaches) {
+            c.near_start = near.len();
             let at: [Lane; 3] = [centre.x, centre.y, centre.z].map(|x| splat(x as f32));
-            for o in lane_obstacles.iter().filter(|_| g.body != 0) {
-                // The kernel's f32 group centre is within a tenth of the margin of the exact
+            for o in lane_obstacles.iter().filter(|_| groups[c.first].body != 0) {
+                // The kernel's f32 cluster centre is within a tenth of the margin of the exact
                 // one, which is within `bound` of `centre`: beyond this, its culling test can
                 // never pass (the slack covers the rounding of this test itself).
-                let keep = *bound as f32 + g.radius + o.inflate + 2.0 * margin + CULL_SLACK;
+                let keep = *bound as f32 + c.radius + o.inflate + 2.0 * margin + CULL_SLACK;
                 if o.distance_squared(&at)[0] < keep * keep || !keep.is_finite() {
                     near.push(*o);
                 }
             }
-            g.near_end = near.len();
+            c.near_end = near.len();
         }
         let joints = robot
             .chain
@@ -342,7 +425,13 @@ impl SphereCollision {
             inner,
             original,
             groups,
-            self_groups,
+            clusters,
+            limits: (plan.tested_pairs < plan.rule_pairs)
+                .then(|| robot.chain.limits().iter().map(|l| (l.lo, l.hi)).collect()),
+            self_groups: plan.groups.clone(),
+            self_clusters: plan.clusters.clone(),
+            rule_pairs: plan.rule_pairs,
+            tested_pairs: plan.tested_pairs,
             near,
             base_blocked: base_blocked(robot, obstacles)?,
             margin,
@@ -369,8 +458,13 @@ impl SphereCollision {
 
     /// Number of self-collision sphere pairs (the robot's rule, between cover spheres).
     pub fn self_pair_count(&self) -> usize {
-        let size = |g: usize| self.groups[g].end - self.groups[g].start;
-        self.self_groups.iter().map(|g| size(g.a) * size(g.b)).sum()
+        self.rule_pairs
+    }
+
+    /// Number of those pairs tested: the others are proved never to touch within the joint
+    /// limits ([`prune`]).
+    pub fn tested_self_pair_count(&self) -> usize {
+        self.tested_pairs
     }
 
     /// Bit `l` set for each of the first `active` configurations that is collision-free
@@ -467,61 +561,171 @@ impl SphereCollision {
         }
         // Non-finite lanes collide; the lanes computed are all finite (inactive and
         // non-finite ones replaced by a finite active lane, or zeros).
-        let mut bad = 0u32;
+        let mut nonfinite = [0u32; LANES];
         for row in q {
-            for (l, x) in row.iter().enumerate().take(active) {
-                bad |= u32::from(!x.is_finite()) << l;
+            for l in 0..LANES {
+                nonfinite[l] |= u32::from(!row[l].is_finite());
             }
         }
+        let bad = (0..LANES).fold(0, |m, l| m | nonfinite[l] << l) & full;
         if early && bad != 0 {
             return bad;
         }
-        let donor = (0..active).find(|l| bad & (1 << l) == 0);
-        let mut lanes = [[0.0f64; LANES]; MAX_DOF];
-        for (row, src) in lanes.iter_mut().zip(q) {
-            for l in 0..LANES {
-                let take = if l < active && bad & (1 << l) == 0 {
-                    Some(l)
-                } else {
-                    donor
-                };
-                row[l] = take.map_or(0.0, |t| src[t]);
+        // A full batch of finite lanes (the rake's usual one) is used as it is; otherwise the
+        // copy's rows are all written, so the buffer is left uninitialised (zeroing it cost a
+        // memset per query).
+        let mut lanes = [const { MaybeUninit::<[f64; LANES]>::uninit() }; MAX_DOF];
+        let q = if bad == 0 && active == LANES {
+            q
+        } else {
+            let donor = (0..active).find(|l| bad & (1 << l) == 0);
+            for (row, src) in lanes.iter_mut().zip(q) {
+                let mut copy = [0.0; LANES];
+                for l in 0..LANES {
+                    let take = if l < active && bad & (1 << l) == 0 {
+                        Some(l)
+                    } else {
+                        donor
+                    };
+                    copy[l] = take.map_or(0.0, |t| src[t]);
+                }
+                row.write(copy);
             }
-        }
-        let q = &lanes[..self.dof()];
+            // SAFETY: the loop wrote the first `q.len()` rows (`q.len() == dof <= MAX_DOF`),
+            // and `MaybeUninit<T>` has the layout of `T`.
+            unsafe { &*(std::ptr::from_ref(&lanes[..q.len()]) as *const [[f64; LANES]]) }
+        };
         let m = self.margin;
         let mut collide = bad;
-        let mut uncertain = 0u32;
-        // World centres per lane of every sphere and group, written as the groups are placed
-        // (all of them, in order, before the self-collision stage reads any), so left
-        // uninitialised: zeroing these 18 KB per query cost 7 % of the planning time.
-        let mut centres = [const { MaybeUninit::<[Lane; 3]>::uninit() }; MAX_SHAPES];
+        // Pruned self pairs are proved apart only within the limits: the scalar checker
+        // decides a lane outside them.
+        let mut uncertain = self.outside_limits(q) & full;
+        // World centres per lane of every group and cluster, written as the chain is walked
+        // (all of them, before any test reads one), so left uninitialised: zeroing these
+        // arrays per query cost 7 % of the planning time. The spheres are placed later, group
+        // by group, when a test first needs them.
         let mut group_centres = [const { MaybeUninit::<[Lane; 3]>::uninit() }; MAX_SHAPES];
+        let mut cluster_centres = [const { MaybeUninit::<[Lane; 3]>::uninit() }; MAX_SHAPES];
+        let mut spheres = Placement::new();
         let mut dead = dead_lanes(full & !collide);
         let mut walk = ChainWalk::new(&self.joints, &self.tool, q);
-        for (gi, g) in self.groups.iter().enumerate() {
-            let frame = walk.advance_to(g.body);
-            group_centres[gi].write(frame.apply(&g.centre));
-            for s in g.start..g.end {
-                centres[s].write(frame.apply(&self.centres[s]));
+        for (ci, c) in self.clusters.iter().enumerate() {
+            let body = self.groups[c.first].body;
+            let frame = walk.advance_to(body);
+            spheres.frames[body].write(*frame);
+            if !c.is_single() {
+                cluster_centres[ci].write(frame.apply(&c.centre));
+            }
+            for gi in c.first..c.end {
+                group_centres[gi].write(frame.apply(&self.groups[gi].centre));
             }
         }
-        // SAFETY: every group and sphere was placed by the loop above.
+        // SAFETY: every group, and every cluster of several groups, was placed by the loop
+        // above (a single group's cluster is the group).
         let group_centre = |g: usize| unsafe { group_centres[g].assume_init_ref() };
-        let centre = |s: usize| unsafe { centres[s].assume_init_ref() };
-        for (gi, g) in self.groups.iter().enumerate().rev() {
-            let gc = group_centre(gi);
-            for o in &self.near[g.near_start..g.near_end] {
-                let d2 = o.distance_squared(gc);
-                let reach = g.radius + o.inflate + m;
-                if !any_below(&d2, &dead, reach * reach) {
+        let cluster_centre = |ci: usize| {
+            let c = &self.clusters[ci];
+            if c.is_single() {
+                group_centre(c.first)
+            } else {
+                unsafe { cluster_centres[ci].assume_init_ref() }
+            }
+        };
+        for (ci, c) in self.clusters.iter().enumerate().rev() {
+            let cc = cluster_centre(ci);
+            for o in &self.near[c.near_start..c.near_end] {
+                let reach = c.radius + o.inflate + m;
+                if !any_below(&o.distance_squared(cc), &dead, reach * reach) {
                     continue;
                 }
+                for gi in (c.first..c.end).rev() {
+                    let g = &self.groups[gi];
+                    let reach = g.radius + o.inflate + m;
+                    if !c.is_single()
+                        && !any_below(&o.distance_squared(group_centre(gi)), &dead, reach * reach)
+                    {
+                        continue;
+                    }
+                    let live = full & !collide;
+                    let mut hits = Hits::default();
+                    spheres.place(self, gi);
+                    for s in g.start..g.end {
+                        let (lo, hi) =
+                            band(self.inner[s] + o.inflate, self.radii[s] + o.inflate, m);
+                        hits.add(&o.distance_squared(spheres.centre(s)), lo, hi);
+                    }
+                    let (certain, maybe) = hits.masks(live);
+                    if certain != 0 {
+                        collide |= certain;
+                        dead = dead_lanes(full & !collide);
+                    }
+                    uncertain |= maybe;
+                    if early && collide & full != 0 {
+                        return collide & full;
+                    }
+                }
+            }
+        }
+        for sc in &self.self_clusters {
+            if full & !collide == 0 {
+                break;
+            }
+            let (ca, cb) = (&self.clusters[sc.a], &self.clusters[sc.b]);
+            let reach = ca.radius + cb.radius + m;
+            let d2 = distance_squared(cluster_centre(sc.a), cluster_centre(sc.b));
+            if !any_below(&d2, &dead, reach * reach) {
+                continue;
+            }
+            for sg in &self.self_groups[sc.start..sc.end] {
                 let live = full & !collide;
+                if live == 0 {
+                    break;
+                }
+                if let Some((j, lo, hi)) = sg.gate {
+                    let mut inside = [0u32; LANES];
+                    for l in 0..LANES {
+                        inside[l] = u32::from(q[j][l] >= lo && q[j][l] <= hi);
+                    }
+                    if inside.iter().fold(0, |a, &b| a | b) == 0 {
+                        continue;
+                    }
+                }
+                let (ga, gb) = (&self.groups[sg.a], &self.groups[sg.b]);
+                let reach = ga.radius + gb.radius + m;
+                if !sc.singles
+                    && !any_below(
+                        &distance_squared(group_centre(sg.a), group_centre(sg.b)),
+                        &dead,
+                        reach * reach,
+                    )
+                {
+                    continue;
+                }
                 let mut hits = Hits::default();
-                for s in g.start..g.end {
-                    let (lo, hi) = band(self.inner[s] + o.inflate, self.radii[s] + o.inflate, m);
-                    hits.add(&o.distance_squared(centre(s)), lo, hi);
+                spheres.place(self, sg.a);
+                // Each sphere of one run against the other run's enclosing sphere first.
+                for (i, &keep) in (ga.start..ga.end).zip(&sg.keep) {
+                    if keep == 0 {
+                        continue;
+                    }
+                    let (ri, ii) = (self.radii[i], self.inner[i]);
+                    let reach = ri + gb.radius + m;
+                    let d2 = distance_squared(spheres.centre(i), group_centre(sg.b));
+                    if !any_below(&d2, &dead, reach * reach) {
+                        continue;
+                    }
+                    spheres.place(self, sg.b);
+                    for (bit, j) in (gb.start..gb.end).enumerate() {
+                        if keep & (1 << bit) == 0 {
+                            continue;
+                        }
+                        let (lo, hi) = band(ii + self.inner[j], ri + self.radii[j], m);
+                        hits.add(
+                            &distance_squared(spheres.centre(i), spheres.centre(j)),
+                            lo,
+                            hi,
+                        );
+                    }
                 }
                 let (certain, maybe) = hits.masks(live);
                 if certain != 0 {
@@ -532,41 +736,6 @@ impl SphereCollision {
                 if early && collide & full != 0 {
                     return collide & full;
                 }
-            }
-        }
-        for sg in &self.self_groups {
-            let live = full & !collide;
-            if live == 0 {
-                break;
-            }
-            let (ga, gb) = (&self.groups[sg.a], &self.groups[sg.b]);
-            let reach = ga.radius + gb.radius + m;
-            let d2 = distance_squared(group_centre(sg.a), group_centre(sg.b));
-            if !any_below(&d2, &dead, reach * reach) {
-                continue;
-            }
-            let mut hits = Hits::default();
-            // Each sphere of one run against the other run's enclosing sphere first.
-            for i in ga.start..ga.end {
-                let (ri, ii) = (self.radii[i], self.inner[i]);
-                let reach = ri + gb.radius + m;
-                let d2 = distance_squared(centre(i), group_centre(sg.b));
-                if !any_below(&d2, &dead, reach * reach) {
-                    continue;
-                }
-                for j in gb.start..gb.end {
-                    let (lo, hi) = band(ii + self.inner[j], ri + self.radii[j], m);
-                    hits.add(&distance_squared(centre(i), centre(j)), lo, hi);
-                }
-            }
-            let (certain, maybe) = hits.masks(live);
-            if certain != 0 {
-                collide |= certain;
-                dead = dead_lanes(full & !collide);
-            }
-            uncertain |= maybe;
-            if early && collide & full != 0 {
-                return collide & full;
             }
         }
         // The f64 checker decides the lanes whose only contacts are uncertain.
@@ -587,6 +756,255 @@ impl SphereCollision {
         }
         collide & full
     }
+}
+
+impl SphereCollision {
+    /// The lanes outside the joint limits, when pairs were pruned (else none).
+    #[inline(always)]
+    fn outside_limits(&self, q: &[[f64; LANES]]) -> u32 {
+        let Some(limits) = &self.limits else {
+            return 0;
+        };
+        let mut out = [0u32; LANES];
+        for (row, &(lo, hi)) in q.iter().zip(limits) {
+            for l in 0..LANES {
+                out[l] |= u32::from(!(row[l] >= lo && row[l] <= hi));
+            }
+        }
+        (0..LANES).fold(0, |m, l| m | out[l] << l)
+    }
+}
+
+/// The world sphere centres of one query, placed a group at a time when a test first needs
+/// them: most groups are cleared by their enclosing sphere, and their spheres never are.
+struct Placement {
+    /// The lane frame of each body that has a group (written by the chain walk, before any
+    /// sphere is placed).
+    frames: [MaybeUninit<LaneFrame>; MAX_DOF + 2],
+    /// Written for the groups whose bit is set in `placed`.
+    centres: [MaybeUninit<[Lane; 3]>; MAX_SHAPES],
+    placed: u128,
+}
+
+// Every group has a bit of `placed`.
+const _: () = assert!(MAX_SHAPES <= 128);
+
+impl Placement {
+    #[inline(always)]
+    fn new() -> Self {
+        Self {
+            frames: [const { MaybeUninit::uninit() }; MAX_DOF + 2],
+            centres: [const { MaybeUninit::uninit() }; MAX_SHAPES],
+            placed: 0,
+        }
+    }
+
+    /// Places the spheres of group `gi` of `cc` unless they are placed; the frame of its body
+    /// must have been written.
+    #[inline(always)]
+    fn place(&mut self, cc: &SphereCollision, gi: usize) {
+        let bit = 1u128 << gi;
+        if self.placed & bit != 0 {
+            return;
+        }
+        self.placed |= bit;
+        let g = &cc.groups[gi];
+        // SAFETY: the chain walk writes the frame of every body with a group before any
+        // test, and so before any call of `place`.
+        let frame = unsafe { self.frames[g.body].assume_init_ref() };
+        for s in g.start..g.end {
+            self.centres[s].write(frame.apply(&cc.centres[s]));
+        }
+    }
+
+    /// The centre of sphere `s`, whose group has been placed.
+    #[inline(always)]
+    fn centre(&self, s: usize) -> &[Lane; 3] {
+        // SAFETY: callers place a sphere's group before reading it (debug-checked).
+        debug_assert!(self.placed != 0);
+        unsafe { self.centres[s].assume_init_ref() }
+    }
+}
+
+/// The self-collision tests of a robot's grouped spheres: which group pairs, which sphere
+/// pairs in each ([`prune::can_touch`]) and their gates ([`prune::gate`]).
+#[derive(Debug)]
+struct SelfPlan {
+    groups: Vec<SelfGroup>,
+    clusters: Vec<SelfCluster>,
+    rule_pairs: usize,
+    tested_pairs: usize,
+}
+
+/// Most robots whose [`SelfPlan`] is remembered.
+const SELF_PLAN_CACHE: usize = 8;
+
+/// The [`SelfPlan`] of a robot, proved once per process and robot: the proofs take about
+/// 10 ms for the Panda and depend on the robot alone (chain, limits, spheres, pair rule), while
+/// a checker is built for every problem. Keyed by the exact bits of everything they read.
+fn self_plan(
+    robot: &Robot,
+    local: &[LocalSphere],
+    original: &[usize],
+    groups: &[Group],
+    clusters: &[Cluster],
+) -> std::sync::Arc<SelfPlan> {
+    use std::sync::{Arc, Mutex};
+    static CACHE: Mutex<Vec<(Vec<u64>, Arc<SelfPlan>)>> = Mutex::new(Vec::new());
+    let key = self_plan_key(robot, local, original, groups, clusters);
+    let cached = |cache: &[(Vec<u64>, Arc<SelfPlan>)]| {
+        cache
+            .iter()
+            .find(|(k, _)| *k == key)
+            .map(|(_, p)| Arc::clone(p))
+    };
+    if let Some(p) = cached(&CACHE.lock().unwrap_or_else(|e| e.into_inner())) {
+        return p;
+    }
+    let plan = Arc::new(prove_self_plan(robot, local, original, groups, clusters));
+    let mut cache = CACHE.lock().unwrap_or_else(|e| e.into_inner());
+    if cache.len() == SELF_PLAN_CACHE {
+        cache.remove(0);
+    }
+    cache.push((key, Arc::clone(&plan)));
+    plan
+}
+
+/// The exact inputs of [`prove_self_plan`], as bits.
+fn self_plan_key(
+    robot: &Robot,
+    local: &[LocalSphere],
+    original: &[usize],
+    groups: &[Group],
+    clusters: &[Cluster],
+) -> Vec<u64> {
+    let mut key: Vec<u64> = Vec::new();
+    let frame = |key: &mut Vec<u64>, f: &crate::frame::Frame| {
+        key.extend(f.r.iter().chain(f.p.iter()).map(|x| x.to_bits()));
+    };
+    let chain = &robot.chain;
+    for (j, l) in chain.joints.iter().zip(chain.limits()) {
+        frame(&mut key, &j.pre);
+        key.extend([
+            u64::from(j.motion == crate::chain::Motion::Revolute),
+            l.lo.to_bits(),
+            l.hi.to_bits(),
+        ]);
+    }
+    frame(&mut key, &chain.tool);
+    for s in local {
+        key.extend([s.body as u64, u64::from(s.attached), s.radius.to_bits()]);
+        key.extend(s.centre.iter().map(|x| x.to_bits()));
+    }
+    key.extend(original.iter().map(|&i| i as u64));
+    for g in groups {
+        key.extend([
+            g.body as u64,
+            u64::from(g.attached),
+            g.start as u64,
+            g.end as u64,
+        ]);
+    }
+    key.extend(clusters.iter().flat_map(|c| [c.first as u64, c.end as u64]));
+    let bodies = chain.dof() + 2;
+    for a in 0..bodies {
+        key.extend((a + 1..bodies).map(|b| u64::from(checks_body_pair(robot, a, b))));
+    }
+    key
+}
+
+/// Proves the [`SelfPlan`] (see [`self_plan`]).
+fn prove_self_plan(
+    robot: &Robot,
+    local: &[LocalSphere],
+    original: &[usize],
+    groups: &[Group],
+    clusters: &[Cluster],
+) -> SelfPlan {
+    let margin = SPHERE_F32_MARGIN as f32;
+    let (mut self_groups, mut self_clusters) = (Vec::new(), Vec::new());
+    let (mut rule_pairs, mut tested_pairs) = (0, 0);
+    for (ca, a) in clusters.iter().enumerate() {
+        for (cb, b) in clusters.iter().enumerate().skip(ca + 1) {
+            let (ga, gb) = (&groups[a.first], &groups[b.first]);
+            if ga.attached || gb.attached || !checks_body_pair(robot, ga.body, gb.body) {
+                continue;
+            }
+            let start = self_groups.len();
+            for i in a.first..a.end {
+                for j in b.first..b.end {
+                    let (gi, gj) = (&groups[i], &groups[j]);
+                    let mut keep = [0u8; GROUP_SIZE];
+                    let mut kept: Vec<prune::PointPair> = Vec::new();
+                    for (si, k) in (gi.start..gi.end).zip(&mut keep) {
+                        for (bit, sj) in (gj.start..gj.end).enumerate() {
+                            let (x, y) = (&local[original[si]], &local[original[sj]]);
+                            // Beyond this the kernel's f32 test never flags the pair (its
+                            // centres are within a tenth of the margin of the exact ones).
+                            let reach = x.radius
+                                + y.radius
+                                + 2.0 * f64::from(margin)
+                                + f64::from(CULL_SLACK);
+                            let touch = can_touch(
+                                &robot.chain,
+                                gi.body,
+                                &x.centre,
+                                gj.body,
+                                &y.centre,
+                                reach,
+                            );
+                            *k |= u8::from(touch) << bit;
+                            if touch {
+                                kept.push((x.centre, y.centre, reach));
+                            }
+                            rule_pairs += 1;
+                            tested_pairs += usize::from(touch);
+                        }
+                    }
+                    if keep.iter().any(|&k| k != 0) {
+                        let gate = prune::gate(&robot.chain, gi.body, gj.body, &kept);
+                        self_groups.push(SelfGroup {
+                            a: i,
+                            b: j,
+                            keep,
+                            gate,
+                        });
+                    }
+                }
+            }
+            if self_groups.len() == start {
+                continue;
+            }
+            self_clusters.push(SelfCluster {
+                a: ca,
+                b: cb,
+                start,
+                end: self_groups.len(),
+                singles: a.is_single() && b.is_single(),
+            });
+        }
+    }
+    SelfPlan {
+        groups: self_groups,
+        clusters: self_clusters,
+        rule_pairs,
+        tested_pairs,
+    }
+}
+
+/// The sphere enclosing the cover spheres `members` of `local` (all of one body): centred at
+/// the mean of their centres, reaching each one's far side.
+fn enclosing(local: &[LocalSphere], members: &[usize]) -> (Vector3<f64>, f64) {
+    let mean: Vector3<f64> = members
+        .iter()
+        .map(|&i| local[i].centre)
+        .sum::<Vector3<f64>>()
+        / members.len() as f64;
+    let radius = members
+        .iter()
+        .map(|&i| (local[i].centre - mean).norm() + local[i].radius)
+        .fold(0.0, f64::max);
+    (mean, radius)
 }
 
 /// Whether the robot's base (body 0, which no joint moves) touches an obstacle, as the scalar

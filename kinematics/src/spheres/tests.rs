@@ -241,13 +241,188 @@ fn obstacles_out_of_reach_are_culled_once_and_the_rest_kept() {
     assert!(cc.is_free(&[0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]));
     let cc = SphereCollision::new(&robot, &[far, shoulder]).unwrap();
     // Every moving body's reach ball is centred at the shoulder (the first two joint origins),
-    // so each of their groups keeps the shoulder obstacle, and only it.
-    for g in &cc.groups {
-        let kept = g.near_end - g.near_start;
-        assert!(if g.body == 0 { kept <= 1 } else { kept == 1 }, "{g:?}");
+    // so each of their clusters keeps the shoulder obstacle, and only it.
+    for c in &cc.clusters {
+        let kept = c.near_end - c.near_start;
+        let body = cc.groups[c.first].body;
+        assert!(if body == 0 { kept <= 1 } else { kept == 1 }, "{c:?}");
     }
     assert!(
         cc.near.iter().all(|o| o.inflate > 0.0),
         "only the sphere is kept"
     );
+}
+
+/// `clutter` turned about the vertical only (the upright shortcut of the frame change), with
+/// a tilt of 1e-13 rad on every other obstacle, under the tolerance.
+fn upright_clutter(seed: u64, n: usize) -> Vec<Obstacle> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    clutter(seed, n)
+        .into_iter()
+        .enumerate()
+        .map(|(i, mut o)| {
+            let tilt = if i % 2 == 0 { 1e-13 } else { 0.0 };
+            o.pose.rotation =
+                nalgebra::UnitQuaternion::from_euler_angles(tilt, 0.0, rng.random_range(-3.0..3.0));
+            o
+        })
+        .collect()
+}
+
+#[test]
+fn upright_obstacles_agree_with_the_scalar_checker() {
+    let robot = Robot::panda_spherized();
+    let mut rng = ChaCha8Rng::seed_from_u64(31);
+    let (mut hits, mut total) = (0, 0);
+    for scene in 0..6 {
+        let obstacles = upright_clutter(200 + scene, 6 + 2 * scene as usize);
+        let lane: Vec<LaneObstacle> = obstacles
+            .iter()
+            .map(|o| LaneObstacle::new(o, 0).unwrap())
+            .collect();
+        assert!(lane.iter().all(LaneObstacle::is_upright), "scene {scene}");
+        let scalar = ArmCollision::new(&robot, &obstacles, &[]).unwrap();
+        let fast = SphereCollision::new(&robot, &obstacles).unwrap();
+        for _ in 0..60 {
+            let states: Vec<Vec<f64>> = (0..LANES).map(|_| random_q(&robot, &mut rng)).collect();
+            let want = scalar_mask(&scalar, &states);
+            assert_eq!(fast.free_mask(&lanes_of(&states, 7), LANES), want);
+            hits += LANES - want.count_ones() as usize;
+            total += LANES;
+        }
+    }
+    assert!(
+        hits > total / 5 && hits < 4 * total / 5,
+        "{hits} of {total}"
+    );
+    // A real tilt is not upright.
+    let mut tilted = upright_clutter(7, 1).remove(0);
+    tilted.pose.rotation = nalgebra::UnitQuaternion::from_euler_angles(1e-6, 0.0, 0.3);
+    assert!(!LaneObstacle::new(&tilted, 0).unwrap().is_upright());
+}
+
+#[test]
+fn clusters_enclose_their_groups_and_keep_every_self_pair() {
+    let robot = Robot::panda_spherized();
+    let fast = SphereCollision::new(&robot, &[]).unwrap();
+    // The hand (body 7 with its fingers) is one cluster of 5 groups, link 5 one of 2.
+    let sizes: Vec<usize> = fast.clusters.iter().map(|c| c.end - c.first).collect();
+    assert_eq!(sizes, [1, 1, 1, 1, 1, 2, 1, 5]);
+    for c in &fast.clusters {
+        for g in &fast.groups[c.first..c.end] {
+            for s in g.start..g.end {
+                let d: f32 = (0..3)
+                    .map(|k| (fast.centres[s][k] - c.centre[k]).powi(2))
+                    .sum::<f32>()
+                    .sqrt();
+                assert!(d + fast.radii[s] <= c.radius * (1.0 + 1e-6), "{c:?}");
+            }
+        }
+    }
+    let listed: usize = fast.self_clusters.iter().map(|sc| sc.end - sc.start).sum();
+    assert_eq!(listed, fast.self_groups.len());
+}
+
+/// Pairs proved apart within the limits are not tested; configurations outside the limits
+/// (where they may touch) are decided by the scalar checker, so the answers stay its own.
+#[test]
+fn pruned_self_pairs_keep_the_answers_outside_the_limits_too() {
+    let robot = Robot::panda_spherized();
+    let scalar = ArmCollision::new(&robot, &[], &[]).unwrap();
+    let fast = SphereCollision::new(&robot, &[]).unwrap();
+    assert!(fast.tested_self_pair_count() < fast.self_pair_count());
+    assert!(fast.limits.is_some());
+    let mut rng = ChaCha8Rng::seed_from_u64(41);
+    let mut colliding = 0;
+    for _ in 0..300 {
+        // Each joint up to 1.5 rad beyond its limits.
+        let states: Vec<Vec<f64>> = (0..LANES)
+            .map(|_| {
+                robot
+                    .chain
+                    .limits()
+                    .iter()
+                    .map(|l| rng.random_range(l.lo - 1.5..l.hi + 1.5))
+                    .collect()
+            })
+            .collect();
+        let want = scalar_mask(&scalar, &states);
+        assert_eq!(fast.free_mask(&lanes_of(&states, 7), LANES), want);
+        colliding += LANES - want.count_ones() as usize;
+    }
+    assert!(colliding > 20, "{colliding} self-colliding");
+}
+
+/// A gated self pair never touches with its joint outside the gate, on random configurations
+/// within the limits (and the Panda's hand against link 5 is gated).
+#[test]
+fn gated_self_pairs_never_touch_outside_their_gate() {
+    let robot = Robot::panda_spherized();
+    let fast = SphereCollision::new(&robot, &[]).unwrap();
+    let limits = robot.chain.limits();
+    let mut rng = ChaCha8Rng::seed_from_u64(43);
+    let mut gated = 0;
+    for sg in &fast.self_groups {
+        let Some((j, lo, hi)) = sg.gate else {
+            continue;
+        };
+        gated += 1;
+        let (ga, gb) = (&fast.groups[sg.a], &fast.groups[sg.b]);
+        let below = lo - limits[j].lo;
+        let above = limits[j].hi - hi;
+        assert!(below > 0.0 || above > 0.0, "a gate narrows the range");
+        for _ in 0..1500 {
+            let mut q = random_q(&robot, &mut rng);
+            // Joint j outside the gate, on either side in proportion to its room.
+            let u = rng.random_range(0.0..below.max(0.0) + above.max(0.0));
+            q[j] = if u < below.max(0.0) {
+                limits[j].lo + u
+            } else {
+                hi + (u - below.max(0.0)) + 1e-12
+            };
+            let at = fast.scalar().shape_positions(&q).unwrap();
+            for (i, &keep) in (ga.start..ga.end).zip(&sg.keep) {
+                for (bit, k) in (gb.start..gb.end).enumerate() {
+                    if keep & (1 << bit) == 0 {
+                        continue;
+                    }
+                    let (pi, pk) = (at[fast.original[i]], at[fast.original[k]]);
+                    let d = (0..3).map(|c| (pi[c] - pk[c]).powi(2)).sum::<f64>().sqrt();
+                    let reach = f64::from(fast.radii[i]) + f64::from(fast.radii[k]);
+                    assert!(d >= reach, "pair {i}-{k} touches at {q:?} outside its gate");
+                }
+            }
+        }
+    }
+    assert!(gated > 0, "no self pair of the Panda is gated");
+}
+
+/// The remembered self plan is the one a fresh proof gives, and a robot that differs only in
+/// its limits gets its own.
+#[test]
+fn self_plans_are_remembered_per_robot() {
+    let robot = Robot::panda_spherized();
+    let fast = SphereCollision::new(&robot, &[]).unwrap();
+    let local = cover::body_spheres(&robot, &[]).unwrap();
+    let fresh = prove_self_plan(&robot, &local, &fast.original, &fast.groups, &fast.clusters);
+    assert_eq!(
+        format!("{:?}", fresh.groups),
+        format!("{:?}", fast.self_groups)
+    );
+    assert_eq!(
+        format!("{:?}", fresh.clusters),
+        format!("{:?}", fast.self_clusters)
+    );
+    let mut narrow = robot.clone();
+    let limits: Vec<_> = robot
+        .chain
+        .limits()
+        .iter()
+        .map(|l| crate::JointLimit::new(l.lo * 0.5, l.hi * 0.5))
+        .collect();
+    narrow.chain = narrow.chain.with_limits(&limits).unwrap();
+    let key = |r: &Robot| self_plan_key(r, &local, &fast.original, &fast.groups, &fast.clusters);
+    assert_ne!(key(&robot), key(&narrow));
+    let tight = SphereCollision::new(&narrow, &[]).unwrap();
+    assert!(tight.tested_self_pair_count() <= fast.tested_self_pair_count());
 }
