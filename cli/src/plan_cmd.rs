@@ -93,7 +93,7 @@ pub(crate) struct PlanArgs {
     #[arg(long, value_enum, default_value_t = Motion::Auto)]
     motion: Motion,
     /// Racing RRT-Connect searches (one thread each; 0: one per core); the one that connects in
-    /// the fewest iterations wins, so the same seed and thread count give the same path (see
+    /// the least work (state checks) wins, so the same seed and thread count give the same path (see
     /// --first-to-connect). 1 is the plain single-threaded planner. At most 64: more workers
     /// than cores only share them.
     #[arg(long, default_value_t = defaults::PARALLEL_WORKERS)]

@@ -19,12 +19,13 @@
 //!   within the stretch is a matter of time).
 //! - [`Race::FewestIterations`] (the default): the winner is the worker that connected earliest
 //!   on the race's clock (ties: the lower index), and every worker searches until it connects or
-//!   its clock reaches the best connection so far. The clock counts iterations, worker 0's from
-//!   the start and a helper's from the end of worker 0's solo stretch (a helper's k-th iteration
-//!   runs beside worker 0's (solo + k)-th), so no helper redoes the head start. The same seed
-//!   and thread count give the same path for any thread schedule; the price is that a race
-//!   waits for the slowest worker to reach the winning count (on a loaded machine, a worker that
-//!   lost its core). The solo stretch is counted in iterations, so that it is deterministic too.
+//!   its clock reaches the best connection so far. The clock counts work (state checks), worker
+//!   0's from the start and a helper's from the end of worker 0's solo stretch, so no helper
+//!   redoes the head start, and a fresh search, whose first iterations check more states, is
+//!   not left behind in wall time. The same seed and thread count give the same path for any
+//!   thread schedule; the price is that a race waits for the slowest worker to reach the
+//!   winning count (on a loaded machine, a worker that lost its core). The solo stretch is
+//!   counted in iterations, so that it is deterministic too.
 //!
 //! The helper threads are started at the first race and parked between solves (a futex wake, a
 //! few microseconds, instead of a thread start and join per race); dropping the planner joins
@@ -64,7 +65,8 @@ pub enum Race {
         skip_when_busy: bool,
     },
     /// Worker 0 searches alone for `solo_iterations`; then the worker that connects in the
-    /// fewest iterations wins. Same seed, same thread count: same path, whatever the schedule.
+    /// least work (state checks, counted from worker 0's at the end of the stretch) wins. Same
+    /// seed, same thread count: same path, whatever the schedule.
     FewestIterations {
         /// Iterations worker 0 makes alone before the others start.
         solo_iterations: u64,
@@ -321,9 +323,10 @@ impl<N: NearestNeighbors + Send> ParallelRrtConnect<N> {
         let others = &mut others[..helpers];
         let mut searches: Vec<Slot<Option<Search>>> = (0..helpers).map(|_| Slot(None)).collect();
         let deterministic = matches!(self.params.race, Race::FewestIterations { .. });
-        // The race's clock: the helpers start when worker 0 has made `head_start` iterations,
-        // so a helper's k-th iteration runs beside worker 0's (head_start + k)-th.
-        let head_start = lead.iterations();
+        // The race's clock counts state checks: the helpers start when worker 0 has made
+        // `head_start` of them, so a helper's k-th check comes beside worker 0's
+        // (head_start + k)-th.
+        let head_start = lead.state_checks();
         let board = Board::new(head_start);
         let board = &board;
         let jobs: Vec<ScopedJob<'_>> = others
@@ -369,12 +372,12 @@ impl<N: NearestNeighbors + Send> ParallelRrtConnect<N> {
                 .filter_map(|(i, (w, s))| s.0.as_ref().map(|s| (i + 1, &w.0, s))),
         );
         let winner = if deterministic {
-            // Fewest iterations on the race's clock to connect (ties: the lower index, the
-            // order of `results`).
+            // The earliest connection on the race's clock, in state checks (ties: the lower
+            // index, the order of `results`).
             results
                 .iter()
                 .filter(|(_, _, s)| s.is_solved())
-                .min_by_key(|(i, _, s)| board.clock(*i, s.iterations()))
+                .min_by_key(|(i, _, s)| board.clock(*i, s.state_checks()))
         } else {
             let w = board.winner.load(Ordering::Acquire);
             results.iter().find(|(i, _, _)| *i == w)
@@ -426,7 +429,7 @@ struct Board {
     /// [`Race::FewestIterations`]: the earliest connection so far on the race's clock
     /// ([`Board::clock`]).
     best: Line<AtomicU64>,
-    /// Worker 0's iterations when the helpers started (its solo stretch).
+    /// Worker 0's state checks when the helpers started (its solo stretch).
     head_start: u64,
     /// [`Race::FirstToConnect`]: the index of the first worker to connect ([`NONE`] until then).
     winner: Line<AtomicUsize>,
@@ -489,16 +492,18 @@ impl Board {
         }
     }
 
-    /// Worker `index`'s iteration count on the race's clock: a helper's iterations run beside
-    /// worker 0's after its solo stretch, so they count from there. Comparing raw counts
-    /// instead made every helper redo worker 0's head start before it could win or stop: on
-    /// problems solved soon after the stretch, the race waited for the helper most of the time
-    /// (1.2–1.4× one worker on the 4–5-D narrow problems).
-    fn clock(&self, index: usize, iterations: u64) -> u64 {
+    /// Worker `index`'s time on the race's clock, given its state checks so far: the clock
+    /// counts work, because a fresh search's first iterations check more states than a long
+    /// one's (its trees still grow) and a clock in iterations left worker 0 waiting for the
+    /// helper (116 µs a race on the 5-D narrow problem, `data/problems/narrow/README.md`). A
+    /// helper starts when worker 0's solo stretch ends, so its count starts from worker 0's
+    /// there; comparing raw counts made every helper redo that head start before it could win
+    /// or stop (1.2–1.4× one worker on the 4–5-D narrow problems).
+    fn clock(&self, index: usize, checks: u64) -> u64 {
         if index == 0 {
-            iterations
+            checks
         } else {
-            iterations.saturating_add(self.head_start)
+            checks.saturating_add(self.head_start)
         }
     }
 
@@ -520,10 +525,30 @@ impl Board {
         T: Termination,
     {
         if deterministic {
-            let offset = self.clock(index, 0);
-            if rrt.advance(problem, search, &Either(Passed(&self.best, offset), stop)) {
-                self.best
-                    .fetch_min(self.clock(index, search.iterations()), Ordering::Relaxed);
+            // One iteration at a time: the clock is the work done, which only the search knows
+            // between calls. A worker whose clock has reached the best connection can no
+            // longer win (a connection comes after at least one more check), so stopping it
+            // then changes no winner; a connection's clock is exact, as the search stops the
+            // moment its trees join. (Strides of 2 measured the same; strides of 8 were 1.7–3.3×
+            // slower on the 4-D narrow problems, for a reason not found.)
+            loop {
+                let now = self.clock(index, search.state_checks());
+                if now >= self.best.load(Ordering::Relaxed) {
+                    break;
+                }
+                let before = search.iterations();
+                let one_more = IterationLimit(before.saturating_add(1));
+                if rrt.advance(problem, search, &Either(one_more, &stop)) {
+                    let at = self.clock(index, search.state_checks());
+                    self.best.fetch_min(at, Ordering::Relaxed);
+                    break;
+                }
+                if search.iterations() == before
+                    || search.was_interrupted()
+                    || stop.should_stop(search.started(), search.iterations())
+                {
+                    break;
+                }
             }
         } else if rrt.advance(problem, search, &Either(Decided(&self.winner), stop)) {
             // Two workers connecting at once: the first to get here wins, the other is ignored.
@@ -547,22 +572,6 @@ impl Drop for StopAllOnPanic<'_> {
                     .winner
                     .compare_exchange(NONE, NONE - 1, Ordering::AcqRel, Ordering::Acquire);
         }
-    }
-}
-
-/// [`Race::FewestIterations`]: stops a worker once its count on the race's clock (its own
-/// iterations plus the offset, [`Board::clock`]) has reached the best connection so far: it
-/// can no longer win.
-/// Asked inside iterations too (a [`Watch`](crate::termination::Watch) passes the completed
-/// count): a worker interrupted in iteration k + 1 with k + offset ≥ best would have needed
-/// more than the best, so interrupting it changes no winner.
-#[derive(Debug, Clone, Copy)]
-struct Passed<'a>(&'a AtomicU64, u64);
-
-impl Termination for Passed<'_> {
-    #[inline]
-    fn should_stop(&self, _started: Instant, iterations: u64) -> bool {
-        iterations.saturating_add(self.1) >= self.0.load(Ordering::Relaxed)
     }
 }
 
@@ -663,9 +672,9 @@ mod tests {
 
     #[test]
     fn the_race_by_iteration_count_is_decided_on_the_race_clock() {
-        // Helpers start after worker 0's solo stretch of k iterations, so helper i's n-th
-        // iteration is the race's (k + n)-th: the winner is the smallest of n_0 and k + n_i
-        // (ties: the lower index), whatever the schedule.
+        // Helpers start after worker 0's solo stretch of k iterations, in which it made c_k
+        // state checks; the clock counts state checks, so the winner is the smallest of
+        // c_0 and c_k + c_i (ties: the lower index), whatever the schedule.
         let text = include_str!("../../tests/problems/cspace_6d_narrow.json");
         let p = ProblemFile::from_json_str(text)
             .unwrap()
@@ -688,9 +697,16 @@ mod tests {
                 })
                 .collect();
             let n0 = own[0].stats.iterations;
+            // Worker 0's state checks in its solo stretch: its first k iterations alone.
+            let head = RrtConnect::<SoaScan>::with_stream(params(seed, 3, race).rrt, 0)
+                .solve(&p, IterationLimit(k))
+                .unwrap()
+                .stats
+                .checks
+                .state_checks;
             let clock = |i: usize| {
-                let n = own[i].stats.iterations;
-                if i == 0 { n } else { k + n }
+                let c = own[i].stats.checks.state_checks;
+                if i == 0 { c } else { head + c }
             };
             let winner = if n0 <= k {
                 0

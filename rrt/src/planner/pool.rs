@@ -62,7 +62,10 @@ fn lock(m: &Mutex<State>) -> MutexGuard<'_, State> {
 const DONE_SPIN: Duration = Duration::from_micros(300);
 
 /// Spins until `ready()` or `budget` has passed (the clock read every 64 spins); whether it
-/// became ready.
+/// became ready. Every 64 spins it also yields: the scheduler may have put the spinner on the
+/// core of the thread it waits for (a woken thread often starts on its waker's core), and a
+/// spin that does not yield then holds that thread off its core. Alone on a core, a yield
+/// returns at once.
 fn spin_until(ready: impl Fn() -> bool, budget: Duration) -> bool {
     let start = Instant::now();
     loop {
@@ -75,6 +78,7 @@ fn spin_until(ready: impl Fn() -> bool, budget: Duration) -> bool {
         if start.elapsed() >= budget {
             return ready();
         }
+        std::thread::yield_now();
     }
 }
 

@@ -306,6 +306,17 @@ impl Search {
         self.iterations
     }
 
+    /// When the solve began (what the termination rule is asked with).
+    pub(crate) fn started(&self) -> Instant {
+        self.started
+    }
+
+    /// State checks made so far: the work done, which the race by iteration count's clock
+    /// counts (a fresh search's iterations do more of it than a long-running one's).
+    pub(crate) fn state_checks(&self) -> u64 {
+        self.w.stats.state_checks
+    }
+
     /// Whether the trees have been joined.
     pub(crate) fn is_solved(&self) -> bool {
         self.joined.is_some()
