@@ -202,24 +202,9 @@ mod tests {
     use crate::Robot;
     use crate::collision::checks_body_pair;
     use crate::spheres::cover::body_spheres;
+    use crate::spheres::reach::place;
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
-
-    /// World position of `point` of `body` at `q`.
-    fn place(chain: &SerialChain, body: usize, point: &Vector3<f64>, q: &[f64]) -> Vector3<f64> {
-        let mut f = Frame::IDENTITY;
-        for (j, &x) in chain.joints.iter().zip(q).take(body) {
-            f = f.mul(&j.pre);
-            f = match j.motion {
-                Motion::Revolute => f.rot_z(x.cos(), x.sin()),
-                Motion::Prismatic => f.trans_z(x),
-            };
-        }
-        if body > chain.joints.len() {
-            f = f.mul(&chain.tool);
-        }
-        f.apply(point)
-    }
 
     /// Every pair proved apart stays apart on random configurations within the limits, and
     /// near the limits' corners; the proof prunes some pairs of the Panda and keeps others.

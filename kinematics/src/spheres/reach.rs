@@ -58,29 +58,35 @@ pub(crate) fn reach(chain: &SerialChain, body: usize, point: &Vector3<f64>) -> (
     (frame.p, offsets + tool + strokes + point.norm())
 }
 
+/// The world position of `point` of `body` at `q`, as the lane walk composes it (the tests'
+/// reference, here and in [`super::prune`]).
+#[cfg(test)]
+pub(crate) fn place(
+    chain: &SerialChain,
+    body: usize,
+    point: &Vector3<f64>,
+    q: &[f64],
+) -> Vector3<f64> {
+    let mut f = crate::frame::Frame::IDENTITY;
+    for (j, &x) in chain.joints.iter().zip(q).take(body) {
+        f = f.mul(&j.pre);
+        f = match j.motion {
+            Motion::Revolute => f.rot_z(x.cos(), x.sin()),
+            Motion::Prismatic => f.trans_z(x),
+        };
+    }
+    if body > chain.joints.len() {
+        f = f.mul(&chain.tool);
+    }
+    f.apply(point)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::Robot;
-    use crate::frame::Frame;
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
-
-    /// The world position of `point` of `body` at `q`, as the lane walk composes it.
-    fn place(chain: &SerialChain, body: usize, point: &Vector3<f64>, q: &[f64]) -> Vector3<f64> {
-        let mut f = Frame::IDENTITY;
-        for (j, &x) in chain.joints.iter().zip(q).take(body) {
-            f = f.mul(&j.pre);
-            f = match j.motion {
-                Motion::Revolute => f.rot_z(x.cos(), x.sin()),
-                Motion::Prismatic => f.trans_z(x),
-            };
-        }
-        if body > chain.joints.len() {
-            f = f.mul(&chain.tool);
-        }
-        f.apply(point)
-    }
 
     #[test]
     fn every_configuration_keeps_a_point_in_its_ball() {

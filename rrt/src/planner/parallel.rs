@@ -630,14 +630,37 @@ mod tests {
         }
     }
 
+    /// The shared 6-D narrow problem with exact segment checks: milliseconds a solve.
+    fn narrow_6d()
+    -> Problem<crate::RealVectorSpace, crate::SphereWorld, crate::Unconstrained, crate::SphereWorld>
+    {
+        let text = include_str!("../../tests/problems/cspace_6d_narrow.json");
+        ProblemFile::from_json_str(text)
+            .unwrap()
+            .cspace_problem_exact()
+            .unwrap()
+    }
+
+    /// Worker i's search alone on its own stream, for each of the `n` workers.
+    fn own_solves<V: ValidityChecker, M: MotionValidator<crate::RealVectorSpace>>(
+        p: &Problem<crate::RealVectorSpace, V, crate::Unconstrained, M>,
+        seed: u64,
+        race: Race,
+        n: usize,
+    ) -> Vec<Solution> {
+        (0..n as u64)
+            .map(|i| {
+                RrtConnect::<SoaScan>::with_stream(params(seed, n, race).rrt, i)
+                    .solve(p, IterationLimit(10_000_000))
+                    .unwrap()
+            })
+            .collect()
+    }
+
     #[test]
     fn the_first_to_connect_returns_one_workers_own_search() {
         // Milliseconds a solve: long enough for the helpers to get a core on a loaded machine.
-        let text = include_str!("../../tests/problems/cspace_6d_narrow.json");
-        let p = ProblemFile::from_json_str(text)
-            .unwrap()
-            .cspace_problem_exact()
-            .unwrap();
+        let p = narrow_6d();
         // Forced: this test is about the rule, whatever else runs on the machine.
         let race = Race::FirstToConnect {
             solo: Duration::ZERO,
@@ -652,13 +675,7 @@ mod tests {
             assert!(sol.is_exact());
             // Worker i alone, on its own stream: the race's path is one of these, with the
             // same iteration count.
-            let own: Vec<Solution> = (0..3)
-                .map(|i| {
-                    RrtConnect::<SoaScan>::with_stream(params(seed, 3, race).rrt, i)
-                        .solve(&p, IterationLimit(10_000_000))
-                        .unwrap()
-                })
-                .collect();
+            let own = own_solves(&p, seed, race, 3);
             let i = own
                 .iter()
                 .position(|o| o.path == sol.path)
@@ -675,11 +692,7 @@ mod tests {
         // Helpers start after worker 0's solo stretch of k iterations, in which it made c_k
         // state checks; the clock counts state checks, so the winner is the smallest of
         // c_0 and c_k + c_i (ties: the lower index), whatever the schedule.
-        let text = include_str!("../../tests/problems/cspace_6d_narrow.json");
-        let p = ProblemFile::from_json_str(text)
-            .unwrap()
-            .cspace_problem_exact()
-            .unwrap();
+        let p = narrow_6d();
         // About a third of a typical solve here (10^4–10^5 iterations), so that the rule
         // matters: comparing raw counts gives some of these seeds to another worker.
         let k = 40_000;
@@ -689,13 +702,7 @@ mod tests {
         for seed in 0..10 {
             planner.set_seed(seed);
             let sol = planner.solve(&p, IterationLimit(10_000_000)).unwrap();
-            let own: Vec<Solution> = (0..3)
-                .map(|i| {
-                    RrtConnect::<SoaScan>::with_stream(params(seed, 3, race).rrt, i)
-                        .solve(&p, IterationLimit(10_000_000))
-                        .unwrap()
-                })
-                .collect();
+            let own = own_solves(&p, seed, race, 3);
             let n0 = own[0].stats.iterations;
             // Worker 0's state checks in its solo stretch: its first k iterations alone.
             let head = RrtConnect::<SoaScan>::with_stream(params(seed, 3, race).rrt, 0)
