@@ -298,8 +298,9 @@ where
     } = planned;
     let limit = TimeLimit::seconds(args.time_limit);
     let mut time_s = time.as_secs_f64();
-    let certified_ok = certified.is_none_or(|c| c.valid);
-    let simplify = (args.simplify && solution.is_exact() && certified_ok).then(|| {
+    // A robot path that could not be certified within the time limit is not a solution.
+    let solved = solution.is_exact() && certified.is_none_or(|c| c.valid);
+    let simplify = (args.simplify && solved).then(|| {
         let left = limit.limit().saturating_sub(time);
         let rep = Simplifier::new(SimplifyParams {
             seed: args.seed,
@@ -309,8 +310,6 @@ where
         time_s += rep.time.as_secs_f64();
         rep
     });
-    // A robot path that could not be certified within the time limit is not a solution.
-    let solved = solution.is_exact() && certified.is_none_or(|c| c.valid);
     let out = Output {
         problem: name,
         solved,

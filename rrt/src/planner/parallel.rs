@@ -306,10 +306,10 @@ impl<N: NearestNeighbors + Send> ParallelRrtConnect<N> {
             first.advance(problem, &mut lead, &stop);
             return Ok(first.finish(problem, &lead));
         }
-        // Near the end of the stretch the helpers wake and spin until the race starts, so that
-        // it does not wait for their wake-up (7–40 µs on the project's 2-core VM, with an idle
-        // core). The spin lasts twice the expected rest of the stretch; stretches so long that
-        // a wake-up is small beside them are not worth a spinning core.
+        // Half-way through the stretch (`WARM_AT`) the helpers wake and spin until the race
+        // starts, so that it does not wait for their wake-up (7–150 µs on the project's 2-core
+        // VM). The spin lasts twice the expected rest of the stretch; stretches so long that a
+        // wake-up is small beside them are not worth a spinning core.
         let so_far = started.elapsed();
         if so_far <= defaults::PARALLEL_WARM_LIMIT {
             let rest = so_far.mul_f64((1.0 - WARM_AT) / WARM_AT);
@@ -322,7 +322,7 @@ impl<N: NearestNeighbors + Send> ParallelRrtConnect<N> {
         let helpers = self.pool.reserve(others.len()).min(others.len());
         let others = &mut others[..helpers];
         let mut searches: Vec<Slot<Option<Search>>> = (0..helpers).map(|_| Slot(None)).collect();
-        let deterministic = matches!(self.params.race, Race::FewestIterations { .. });
+        let deterministic = matches!(race, Race::FewestIterations { .. });
         // The race's clock counts state checks: the helpers start when worker 0 has made
         // `head_start` of them, so a helper's k-th check comes beside worker 0's
         // (head_start + k)-th.
