@@ -118,6 +118,8 @@ fn plan<N, M>(
     let params = RrtConnectParams {
         range: input.range.map(|r| r.0),
         seed: input.seed,
+        // Both turn rules, from the seed's low bit.
+        strict_alternation: input.seed & 1 == 1,
     };
     let mut planner = RrtConnect::<N>::with_nn(params);
     if let Some(ms) = input.time_limit_ms {

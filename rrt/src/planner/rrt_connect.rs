@@ -1,4 +1,5 @@
-//! RRT-Connect (Kuffner & LaValle, ICRA 2000), with OMPL's `RRTConnect` behaviour.
+//! RRT-Connect (Kuffner & LaValle, ICRA 2000), with OMPL's `RRTConnect` behaviour and VAMP's
+//! tree balance.
 
 use std::time::Instant;
 
@@ -24,13 +25,23 @@ pub struct RrtConnectParams {
     pub range: Option<f64>,
     /// Seed of the sampler: same seed, same problem, same path.
     pub seed: u64,
+    /// Grow the two trees strictly in turn, as OMPL's `RRTConnect` does. `false` (the
+    /// default): balance them as VAMP does, letting a tree grow again while it has fewer than
+    /// half the other's states (see [`RrtConnect`]).
+    pub strict_alternation: bool,
 }
 
 /// Bidirectional RRT with greedy CONNECT (the EXT-CON variant).
 ///
 /// Each iteration samples a state, EXTENDs the current tree one step toward it and, if that
 /// added a state, CONNECTs the other tree to the new state (repeated steps until REACHED or
-/// TRAPPED); then the trees swap roles. As in OMPL: no goal bias, the start tree checks motions
+/// TRAPPED); then the trees swap roles, unless the tree just extended has fewer than half the
+/// other's states: then it is extended again (VAMP's balance). Why: CONNECT grows the other
+/// tree by many states at a time, so when one end lies in open space and the other in a
+/// cluttered pocket (a goal inside a shelf), the open tree swells and the pocket's tree, which
+/// must find the way out, got only every other sample; balancing gives it the samples. On the
+/// MotionBenchMaker problems it halves the state checks (`strict_alternation` restores
+/// OMPL's strict turns). As in OMPL otherwise: no goal bias, the start tree checks motions
 /// `near → new`, the goal tree checks `new` and then `new → near` (the direction the path runs),
 /// the edge that joins the trees is checked like every other, and on timeout the path to the
 /// start-tree state closest to the goal is returned as an approximate solution.
@@ -482,7 +493,12 @@ impl<N: NearestNeighbors> RrtConnect<N> {
                 }
             }
             *interrupted = watch.fired();
-            *start_turn = !*start_turn;
+            *start_turn = next_turn(
+                *start_turn,
+                ts.len(),
+                tg.len(),
+                self.params.strict_alternation,
+            );
         }
         joined.is_some()
     }
@@ -588,11 +604,49 @@ impl<N: NearestNeighbors> Planner for RrtConnect<N> {
     }
 }
 
+/// Whether the start tree grows in the next iteration, after one that grew the start tree
+/// (`start_turn`) or the goal tree: the other one, unless balancing and the tree just grown has
+/// fewer than half the other's states (VAMP's rule: swap while `|a − b| / a < 1`).
+fn next_turn(start_turn: bool, start_len: usize, goal_len: usize, strict: bool) -> bool {
+    let (grown, other) = if start_turn {
+        (start_len, goal_len)
+    } else {
+        (goal_len, start_len)
+    };
+    if !strict && other >= 2 * grown {
+        start_turn
+    } else {
+        !start_turn
+    }
+}
+
 /// Appends the states from `id` up to the root of `tree` to `path`.
 fn chain<N>(tree: &Tree<N>, id: usize, d: usize, path: &mut Path) {
     let mut id = id as u32;
     while id != ROOT {
         path.push(&tree.data[id as usize * d..(id as usize + 1) * d]);
         id = tree.parent[id as usize];
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::next_turn;
+
+    #[test]
+    fn strict_turns_alternate_and_balanced_ones_feed_the_smaller_tree() {
+        for (start, goal) in [(1, 1), (1, 50), (50, 1), (7, 13)] {
+            assert!(!next_turn(true, start, goal, true));
+            assert!(next_turn(false, start, goal, true));
+        }
+        // The start tree just grew: it grows again while it has fewer than half the goal
+        // tree's states (VAMP: swap while |a − b| / a < 1).
+        assert!(next_turn(true, 5, 10, false));
+        assert!(!next_turn(true, 5, 9, false));
+        assert!(!next_turn(true, 10, 5, false));
+        // The goal tree just grew.
+        assert!(!next_turn(false, 10, 5, false));
+        assert!(next_turn(false, 9, 5, false));
+        assert!(next_turn(false, 1, 1, false));
     }
 }

@@ -67,6 +67,7 @@ fn zero_range_is_a_typed_error() {
         let mut rrt = RrtConnect::new(RrtConnectParams {
             range: Some(r),
             seed: 0,
+            ..Default::default()
         });
         assert!(matches!(
             rrt.solve(&p, IterationLimit(10)),

@@ -40,6 +40,7 @@ fn plans_on_the_sphere_around_an_obstacle() {
         let mut rrt = RrtConnect::new(RrtConnectParams {
             range: Some(0.15),
             seed,
+            ..Default::default()
         });
         let sol = rrt.solve(&problem, IterationLimit(20_000)).unwrap();
         if !sol.is_exact() {

@@ -66,6 +66,7 @@ fn a_range_too_small_for_the_space_is_an_error() {
     let mut rrt = RrtConnect::new(RrtConnectParams {
         range: Some(f64::EPSILON),
         seed: 279275991990272,
+        ..Default::default()
     });
     match rrt.solve(&problem, IterationLimit(10)) {
         Err(PlanError::InvalidParameter { name: "range", .. }) => {}
@@ -75,6 +76,7 @@ fn a_range_too_small_for_the_space_is_an_error() {
     let mut rrt = RrtConnect::new(RrtConnectParams {
         range: Some(2.6e-6),
         seed: 1,
+        ..Default::default()
     });
     let sol = rrt.solve(&problem, IterationLimit(3)).unwrap();
     assert!(sol.stats.iterations <= 3);
@@ -93,6 +95,7 @@ fn a_step_rounding_swallows_is_trapped() {
     let mut rrt = RrtConnect::new(RrtConnectParams {
         range: Some(1.2e-5),
         seed: 3,
+        ..Default::default()
     });
     let sol = rrt.solve(&problem, IterationLimit(50)).unwrap();
     assert!(sol.stats.iterations <= 50);
