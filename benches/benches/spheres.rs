@@ -4,8 +4,10 @@
 //!   (cycling through 512 batches drawn uniformly within the limits, seed 7): `scalar_x8` asks
 //!   the scalar checker 8 times, `vectorised_batch` checks them in one batch,
 //!   `vectorised_single_x8` one lane at a time.
-//! - `mbm_plan/<family>/{scalar,vectorised}`: single-threaded RRT-Connect on the first problem
-//!   of each family, one solve per iteration cycling through seeds 0..10 (a mean over seeds).
+//! - `mbm_plan/<family>/{scalar,vectorised,vectorised_strict_turns}`: single-threaded
+//!   RRT-Connect on the first problem of each family, one solve per iteration cycling through
+//!   seeds 0..10 (a mean over seeds); `vectorised_strict_turns` grows the trees in strict turns
+//!   as OMPL does, the baseline of the default's balance.
 //! - `mbm_plan/panda_sphere_cage/…`: the same on the shared sphere-cage problem.
 //!
 //! machine: AMD EPYC (2 cores, AVX2 + FMA, no AVX-512; the kernel's AVX2 copy runs), shared
@@ -131,17 +133,25 @@ fn plan(
     name: &str,
     file: &ProblemFile,
 ) {
-    for (checker, problem) in both(file) {
+    let [scalar, vectorised] = both(file);
+    // The vectorised checker with OMPL's strict turns too: what the trees' balance buys.
+    let runs = [
+        ("scalar", &scalar.1, false),
+        ("vectorised", &vectorised.1, false),
+        ("vectorised_strict_turns", &vectorised.1, true),
+    ];
+    for (label, problem, strict_alternation) in runs {
         let seed = Cell::new(0u64);
-        g.bench_function(format!("{name}/{checker}"), |b| {
+        g.bench_function(format!("{name}/{label}"), |b| {
             b.iter(|| {
                 let s = seed.get();
                 seed.set((s + 1) % 10);
                 let mut planner: RrtConnect = RrtConnect::new(RrtConnectParams {
                     seed: s,
+                    strict_alternation,
                     ..Default::default()
                 });
-                black_box(planner.solve(&problem, TimeLimit::seconds(1.0)))
+                black_box(planner.solve(problem, TimeLimit::seconds(1.0)))
             })
         });
     }
