@@ -61,12 +61,10 @@ fn first_of(family: &str) -> ProblemFile {
     ProblemFile::from_json_str(&text).expect("shipped problem parses")
 }
 
-fn both(file: &ProblemFile) -> [(&'static str, RobotProblem); 2] {
+/// The problem with the scalar checker, and with the vectorised one.
+fn both(file: &ProblemFile) -> [RobotProblem; 2] {
     let build = |c| robot_problem_checked(file, None, c).expect("shipped problem builds");
-    [
-        ("scalar", build(Checking::Scalar)),
-        ("vectorised", build(Checking::Auto)),
-    ]
+    [build(Checking::Scalar), build(Checking::Auto)]
 }
 
 fn sphere_check(c: &mut Criterion) {
@@ -75,7 +73,7 @@ fn sphere_check(c: &mut Criterion) {
     g.warm_up_time(Duration::from_millis(500));
     for family in FAMILIES {
         let file = first_of(family);
-        let [(_, scalar), (_, fast)] = both(&file);
+        let [scalar, fast] = both(&file);
         let limits = scalar.checker().collision().robot().chain.limits().to_vec();
         let mut rng = ChaCha8Rng::seed_from_u64(7);
         let states: Vec<Vec<f64>> = (0..512 * BATCH_LANES)
@@ -136,9 +134,9 @@ fn plan(
     let [scalar, vectorised] = both(file);
     // The vectorised checker with OMPL's strict turns too: what the trees' balance buys.
     let runs = [
-        ("scalar", &scalar.1, false),
-        ("vectorised", &vectorised.1, false),
-        ("vectorised_strict_turns", &vectorised.1, true),
+        ("scalar", &scalar, false),
+        ("vectorised", &vectorised, false),
+        ("vectorised_strict_turns", &vectorised, true),
     ];
     for (label, problem, strict_alternation) in runs {
         let seed = Cell::new(0u64);
