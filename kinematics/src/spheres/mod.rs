@@ -654,12 +654,7 @@ impl SphereCollision {
                             band(self.inner[s] + o.inflate, self.radii[s] + o.inflate, m);
                         hits.add(&o.distance_squared(spheres.centre(s)), lo, hi);
                     }
-                    let (certain, maybe) = hits.masks(live);
-                    if certain != 0 {
-                        collide |= certain;
-                        dead = dead_lanes(full & !collide);
-                    }
-                    uncertain |= maybe;
+                    merge(&hits, live, full, &mut collide, &mut uncertain, &mut dead);
                     if early && collide & full != 0 {
                         return collide & full;
                     }
@@ -727,12 +722,7 @@ impl SphereCollision {
                         );
                     }
                 }
-                let (certain, maybe) = hits.masks(live);
-                if certain != 0 {
-                    collide |= certain;
-                    dead = dead_lanes(full & !collide);
-                }
-                uncertain |= maybe;
+                merge(&hits, live, full, &mut collide, &mut uncertain, &mut dead);
                 if early && collide & full != 0 {
                     return collide & full;
                 }
@@ -1042,6 +1032,26 @@ fn active_mask(active: usize) -> u32 {
     } else {
         (1u32 << active) - 1
     }
+}
+
+/// Adds a run of tests' `hits` among the `live` lanes to the query's verdict: certain contacts
+/// collide (and their lanes stop counting in culling tests, `dead`), possible ones are left to
+/// the scalar checker.
+#[inline(always)]
+fn merge(
+    hits: &Hits,
+    live: u32,
+    full: u32,
+    collide: &mut u32,
+    uncertain: &mut u32,
+    dead: &mut Lane,
+) {
+    let (certain, maybe) = hits.masks(live);
+    if certain != 0 {
+        *collide |= certain;
+        *dead = dead_lanes(full & !*collide);
+    }
+    *uncertain |= maybe;
 }
 
 /// 0 for each lane in `live`, +∞ for the others (added to distances, it hides dead lanes
