@@ -1,7 +1,7 @@
 //! Rigid frames of a batch of configurations, one lane per configuration (structure of arrays),
 //! and the constant frames of a chain in `f32`.
 
-use super::lanes::{LANES, Lane, sin_cos, splat};
+use super::lanes::{LANES, Lane, madd, sin_cos, splat};
 use crate::frame::Frame;
 
 /// A constant frame (`x_parent = r x_child + p`), `r[col][row]`, in `f32`.
@@ -38,33 +38,34 @@ impl LaneFrame {
         p: [[0.0; LANES]; 3],
     };
 
-    /// `self * b` for a constant `b`.
+    /// `self * b` for a constant `b` (products and sums fused with `FMA`, [`madd`]).
     #[inline(always)]
-    pub(crate) fn mul_const(&self, b: &ConstFrame) -> LaneFrame {
+    pub(crate) fn mul_const<const FMA: bool>(&self, b: &ConstFrame) -> LaneFrame {
         let mut out = LaneFrame::IDENTITY;
         for j in 0..3 {
             for i in 0..3 {
                 for l in 0..LANES {
-                    out.r[j][i][l] = self.r[0][i][l] * b.r[j][0]
-                        + self.r[1][i][l] * b.r[j][1]
-                        + self.r[2][i][l] * b.r[j][2];
+                    out.r[j][i][l] = madd::<FMA>(
+                        self.r[2][i][l],
+                        b.r[j][2],
+                        madd::<FMA>(self.r[1][i][l], b.r[j][1], self.r[0][i][l] * b.r[j][0]),
+                    );
                 }
             }
         }
-        out.p = self.apply(&b.p);
+        out.p = self.apply::<FMA>(&b.p);
         out
     }
 
     /// `r v + p` for a constant point `v`.
     #[inline(always)]
-    pub(crate) fn apply(&self, v: &[f32; 3]) -> [Lane; 3] {
+    pub(crate) fn apply<const FMA: bool>(&self, v: &[f32; 3]) -> [Lane; 3] {
         let mut out = [splat(0.0); 3];
         for (i, o) in out.iter_mut().enumerate() {
             for l in 0..LANES {
-                o[l] = self.r[0][i][l] * v[0]
-                    + self.r[1][i][l] * v[1]
-                    + self.r[2][i][l] * v[2]
-                    + self.p[i][l];
+                let x = madd::<FMA>(self.r[0][i][l], v[0], self.p[i][l]);
+                let x = madd::<FMA>(self.r[1][i][l], v[1], x);
+                o[l] = madd::<FMA>(self.r[2][i][l], v[2], x);
             }
         }
         out
@@ -72,22 +73,22 @@ impl LaneFrame {
 
     /// `self * Rz(θ)` given cos θ and sin θ per lane.
     #[inline(always)]
-    pub(crate) fn rot_z(&mut self, c: &Lane, s: &Lane) {
+    pub(crate) fn rot_z<const FMA: bool>(&mut self, c: &Lane, s: &Lane) {
         for i in 0..3 {
             for l in 0..LANES {
                 let (x, y) = (self.r[0][i][l], self.r[1][i][l]);
-                self.r[0][i][l] = x * c[l] + y * s[l];
-                self.r[1][i][l] = y * c[l] - x * s[l];
+                self.r[0][i][l] = madd::<FMA>(x, c[l], y * s[l]);
+                self.r[1][i][l] = madd::<FMA>(y, c[l], -(x * s[l]));
             }
         }
     }
 
     /// `self * Tz(d)` per lane.
     #[inline(always)]
-    pub(crate) fn trans_z(&mut self, d: &Lane) {
+    pub(crate) fn trans_z<const FMA: bool>(&mut self, d: &Lane) {
         for i in 0..3 {
             for l in 0..LANES {
-                self.p[i][l] += self.r[2][i][l] * d[l];
+                self.p[i][l] = madd::<FMA>(self.r[2][i][l], d[l], self.p[i][l]);
             }
         }
     }
@@ -105,7 +106,7 @@ pub(crate) struct LaneJoint {
 /// closure, so that the whole check inlines into one function and is compiled for the ISA of
 /// its caller (the AVX2 kernel of [`super::SphereCollision`]).
 #[derive(Debug)]
-pub(crate) struct ChainWalk<'a> {
+pub(crate) struct ChainWalk<'a, const FMA: bool> {
     joints: &'a [LaneJoint],
     tool: &'a ConstFrame,
     q: &'a [[f64; LANES]],
@@ -113,7 +114,7 @@ pub(crate) struct ChainWalk<'a> {
     body: usize,
 }
 
-impl<'a> ChainWalk<'a> {
+impl<'a, const FMA: bool> ChainWalk<'a, FMA> {
     /// At the base; `q` has one row per joint.
     #[inline(always)]
     pub(crate) fn new(
@@ -137,16 +138,16 @@ impl<'a> ChainWalk<'a> {
         while self.body < body && self.body <= self.joints.len() {
             match (self.joints.get(self.body), self.q.get(self.body)) {
                 (Some(j), Some(qj)) => {
-                    self.frame = self.frame.mul_const(&j.pre);
+                    self.frame = self.frame.mul_const::<FMA>(&j.pre);
                     let x: Lane = qj.map(|v| v as f32);
                     if j.revolute {
-                        let (s, c) = sin_cos(&x);
-                        self.frame.rot_z(&c, &s);
+                        let (s, c) = sin_cos::<FMA>(&x);
+                        self.frame.rot_z::<FMA>(&c, &s);
                     } else {
-                        self.frame.trans_z(&x);
+                        self.frame.trans_z::<FMA>(&x);
                     }
                 }
-                _ => self.frame = self.frame.mul_const(self.tool),
+                _ => self.frame = self.frame.mul_const::<FMA>(self.tool),
             }
             self.body += 1;
         }

@@ -14,6 +14,16 @@ pub const LANES: usize = 8;
 /// One value per configuration.
 pub(crate) type Lane = [f32; LANES];
 
+/// `a * b + c`. In the kernel's AVX2 copy (`FMA`) fused, with one rounding, which is one
+/// instruction where a product and a sum are two and their latency is paid twice on every
+/// frame product of the chain; in the portable copy two roundings, as `mul_add` would be a
+/// libm call there (no FMA in the baseline target) and stop vectorisation. Either way the
+/// error stays far within the kernel's `f32` margin.
+#[inline(always)]
+pub(crate) fn madd<const FMA: bool>(a: f32, b: f32, c: f32) -> f32 {
+    if FMA { a.mul_add(b, c) } else { a * b + c }
+}
+
 /// A lane with every entry `x`.
 #[inline(always)]
 pub(crate) fn splat(x: f32) -> Lane {
@@ -39,7 +49,7 @@ const C3: f32 = 4.166_664_568_298_827e-2;
 /// ulp). Branch-free: quadrant selection by masks, from integer bits rather than a float to
 /// integer conversion, so the whole loop vectorises.
 #[inline(always)]
-pub(crate) fn sin_cos(x: &Lane) -> (Lane, Lane) {
+pub(crate) fn sin_cos<const FMA: bool>(x: &Lane) -> (Lane, Lane) {
     let mut s = [0.0; LANES];
     let mut c = [0.0; LANES];
     for l in 0..LANES {
@@ -47,8 +57,12 @@ pub(crate) fn sin_cos(x: &Lane) -> (Lane, Lane) {
         let k = shifted - ROUND_MAGIC;
         let r = (x[l] - k * PIO2_HI) - k * PIO2_LO;
         let z = r * r;
-        let ps = ((S1 * z + S2) * z + S3) * z * r + r;
-        let pc = ((C1 * z + C2) * z + C3) * z * z - 0.5 * z + 1.0;
+        let ps = madd::<FMA>(madd::<FMA>(madd::<FMA>(S1, z, S2), z, S3) * z, r, r);
+        let pc = madd::<FMA>(
+            madd::<FMA>(madd::<FMA>(C1, z, C2), z, C3) * z,
+            z,
+            madd::<FMA>(-0.5, z, 1.0),
+        );
         // The quadrant k mod 4, from the low mantissa bits of `shifted` (2²² + k there, and 2²²
         // is a multiple of 4): `k as i32` would be a saturating conversion that LLVM does
         // not vectorise.
@@ -69,11 +83,16 @@ mod tests {
 
     #[test]
     fn sin_cos_is_within_a_few_ulp_of_libm() {
+        worst_sin_cos_deviation::<false>();
+        worst_sin_cos_deviation::<true>();
+    }
+
+    fn worst_sin_cos_deviation<const FMA: bool>() {
         let mut worst = 0.0f64;
         for i in 0..20_000 {
             let base = -7.0 + 14.0 * i as f32 / 20_000.0;
             let x: Lane = std::array::from_fn(|l| base + l as f32 * 1e-4);
-            let (s, c) = sin_cos(&x);
+            let (s, c) = sin_cos::<FMA>(&x);
             for l in 0..LANES {
                 let (s0, c0) = f64::from(x[l]).sin_cos();
                 worst = worst
@@ -81,6 +100,6 @@ mod tests {
                     .max((f64::from(c[l]) - c0).abs());
             }
         }
-        assert!(worst < 3e-7, "worst deviation {worst}");
+        assert!(worst < 3e-7, "worst deviation {worst} (fused: {FMA})");
     }
 }

@@ -10,8 +10,9 @@
 //! - **Structure of arrays.** Every quantity is an array of [`LANES`] `f32`, one entry per
 //!   configuration ([`lanes`]); the FK ([`frame`]) and the distance tests ([`obstacle`]) are
 //!   branch-free loops over the lanes that LLVM vectorises. The kernel is compiled twice, for
-//!   the default target (SSE2: two instructions per 8-lane operation) and for AVX2 (one),
-//!   and the AVX2 copy is chosen at run time when the CPU has it.
+//!   the default target (SSE2: two instructions per 8-lane operation) and for AVX2 with FMA
+//!   (one, and products fused with their sums), and the AVX2 copy is chosen at run time when
+//!   the CPU has both.
 //! - **Culling, early exit.** Each body's spheres come in runs of at most six
 //!   ([`crate::collision`]'s groups) with an enclosing sphere, tested first: a run far from an
 //!   obstacle costs one test for all its spheres. Obstacles that a run cannot reach at any
@@ -63,7 +64,7 @@ use crate::robot::Robot;
 use crate::shape::Primitive;
 use cover::{LocalSphere, body_spheres};
 use frame::{ChainWalk, ConstFrame, LaneFrame, LaneJoint};
-use lanes::{Lane, splat};
+use lanes::{Lane, madd, splat};
 use obstacle::LaneObstacle;
 use prune::can_touch;
 use reach::reach;
@@ -273,8 +274,8 @@ pub struct SphereCollision {
     base_blocked: bool,
     margin: f32,
     scalar: ArmCollision,
-    /// Whether the running CPU has AVX2, so the AVX2 copy of the kernel is used.
-    avx2: bool,
+    /// Whether the running CPU has AVX2 and FMA, so the kernel's AVX2 copy is used.
+    avx2_fma: bool,
 }
 
 impl SphereCollision {
@@ -401,7 +402,7 @@ impl SphereCollision {
                 // one, which is within `bound` of `centre`: beyond this, its culling test can
                 // never pass (the slack covers the rounding of this test itself).
                 let keep = *bound as f32 + c.radius + o.inflate + 2.0 * margin + CULL_SLACK;
-                if o.distance_squared(&at)[0] < keep * keep || !keep.is_finite() {
+                if o.distance_squared::<false>(&at)[0] < keep * keep || !keep.is_finite() {
                     near.push(*o);
                 }
             }
@@ -436,7 +437,7 @@ impl SphereCollision {
             base_blocked: base_blocked(robot, obstacles)?,
             margin,
             scalar,
-            avx2: avx2_available(),
+            avx2_fma: avx2_fma_available(),
         })
     }
 
@@ -505,11 +506,11 @@ impl SphereCollision {
         self.scalar.robot().chain.validate(q)?;
         let lanes: Vec<[f64; LANES]> = q.iter().map(|&x| [x; LANES]).collect();
         let mut out = vec![[0.0; 4]; self.centres.len()];
-        let mut walk = ChainWalk::new(&self.joints, &self.tool, &lanes);
+        let mut walk = ChainWalk::<false>::new(&self.joints, &self.tool, &lanes);
         for g in &self.groups {
             let frame = walk.advance_to(g.body);
             for s in g.start..g.end {
-                let c = frame.apply(&self.centres[s]);
+                let c = frame.apply::<false>(&self.centres[s]);
                 out[self.original[s]] = [
                     f64::from(c[0][0]),
                     f64::from(c[1][0]),
@@ -524,33 +525,41 @@ impl SphereCollision {
     /// The colliding lanes among the first `active` (inactive lanes repeat lane 0). With
     /// `early`, returns as soon as one is found (then the mask may miss others).
     ///
-    /// Compiled twice from [`colliding_lanes`](Self::colliding_lanes): for AVX2 (one
-    /// instruction per 8-lane operation) when the CPU has it, else for the default target
-    /// (two SSE2 instructions). The two make the same IEEE operations in the same order, so
-    /// their answers are bit for bit the same (tested); FMA is not used, because Rust does not
-    /// fuse `a * b + c` by itself and `mul_add` would be a libm call on the portable path.
+    /// Compiled twice from [`colliding_lanes`](Self::colliding_lanes): for AVX2 with FMA (one
+    /// instruction per 8-lane operation, and one per product and sum, [`lanes::madd`]) when the
+    /// CPU has both, else for the default target (two SSE2 instructions, products and sums
+    /// apart: Rust does not fuse `a * b + c` by itself, and `mul_add` would be a libm call
+    /// there). Fused sums round differently, so the two copies' `f32` distances differ in
+    /// the last bits; both are within the kernel's margin of the exact ones, so both give the
+    /// scalar checker's answers (tested), and a full mask is the same from either.
     fn colliding(&self, q: &[[f64; LANES]], active: usize, early: bool) -> u32 {
         #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
-        if self.avx2 {
-            // SAFETY: `avx2` is set only when the running CPU reports AVX2 (`new`).
-            return unsafe { self.colliding_avx2(q, active, early) };
+        if self.avx2_fma {
+            // SAFETY: `avx2_fma` is set only when the running CPU reports AVX2 and FMA (`new`).
+            return unsafe { self.colliding_avx2_fma(q, active, early) };
         }
-        self.colliding_lanes(q, active, early)
+        self.colliding_lanes::<false>(q, active, early)
     }
 
-    /// [`colliding_lanes`](Self::colliding_lanes) compiled for AVX2.
+    /// [`colliding_lanes`](Self::colliding_lanes) compiled for AVX2 and FMA.
     ///
     /// # Safety
-    /// The CPU must support AVX2.
+    /// The CPU must support AVX2 and FMA.
     #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
-    #[target_feature(enable = "avx2")]
-    unsafe fn colliding_avx2(&self, q: &[[f64; LANES]], active: usize, early: bool) -> u32 {
-        self.colliding_lanes(q, active, early)
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn colliding_avx2_fma(&self, q: &[[f64; LANES]], active: usize, early: bool) -> u32 {
+        self.colliding_lanes::<true>(q, active, early)
     }
 
-    /// The body of [`colliding`](Self::colliding), inlined into each ISA's copy.
+    /// The body of [`colliding`](Self::colliding), inlined into each ISA's copy; `FMA` fuses
+    /// products and sums ([`lanes::madd`]).
     #[inline(always)]
-    fn colliding_lanes(&self, q: &[[f64; LANES]], active: usize, early: bool) -> u32 {
+    fn colliding_lanes<const FMA: bool>(
+        &self,
+        q: &[[f64; LANES]],
+        active: usize,
+        early: bool,
+    ) -> u32 {
         let active = active.min(LANES);
         let full = active_mask(active);
         if active == 0 {
@@ -608,16 +617,16 @@ impl SphereCollision {
         let mut cluster_centres = [const { MaybeUninit::<[Lane; 3]>::uninit() }; MAX_SHAPES];
         let mut spheres = Placement::new();
         let mut dead = dead_lanes(full & !collide);
-        let mut walk = ChainWalk::new(&self.joints, &self.tool, q);
+        let mut walk = ChainWalk::<FMA>::new(&self.joints, &self.tool, q);
         for (ci, c) in self.clusters.iter().enumerate() {
             let body = self.groups[c.first].body;
             let frame = walk.advance_to(body);
             spheres.frames[body].write(*frame);
             if !c.is_single() {
-                cluster_centres[ci].write(frame.apply(&c.centre));
+                cluster_centres[ci].write(frame.apply::<FMA>(&c.centre));
             }
             for gi in c.first..c.end {
-                group_centres[gi].write(frame.apply(&self.groups[gi].centre));
+                group_centres[gi].write(frame.apply::<FMA>(&self.groups[gi].centre));
             }
         }
         // SAFETY: every group, and every cluster of several groups, was placed by the loop
@@ -635,24 +644,28 @@ impl SphereCollision {
             let cc = cluster_centre(ci);
             for o in &self.near[c.near_start..c.near_end] {
                 let reach = c.radius + o.inflate + m;
-                if !any_below(&o.distance_squared(cc), &dead, reach * reach) {
+                if !any_below(&o.distance_squared::<FMA>(cc), &dead, reach * reach) {
                     continue;
                 }
                 for gi in (c.first..c.end).rev() {
                     let g = &self.groups[gi];
                     let reach = g.radius + o.inflate + m;
                     if !c.is_single()
-                        && !any_below(&o.distance_squared(group_centre(gi)), &dead, reach * reach)
+                        && !any_below(
+                            &o.distance_squared::<FMA>(group_centre(gi)),
+                            &dead,
+                            reach * reach,
+                        )
                     {
                         continue;
                     }
                     let live = full & !collide;
                     let mut hits = Hits::default();
-                    spheres.place(self, gi);
+                    spheres.place::<FMA>(self, gi);
                     for s in g.start..g.end {
                         let (lo, hi) =
                             band(self.inner[s] + o.inflate, self.radii[s] + o.inflate, m);
-                        hits.add(&o.distance_squared(spheres.centre(s)), lo, hi);
+                        hits.add(&o.distance_squared::<FMA>(spheres.centre(s)), lo, hi);
                     }
                     merge(&hits, live, full, &mut collide, &mut uncertain, &mut dead);
                     if early && collide & full != 0 {
@@ -667,7 +680,7 @@ impl SphereCollision {
             }
             let (ca, cb) = (&self.clusters[sc.a], &self.clusters[sc.b]);
             let reach = ca.radius + cb.radius + m;
-            let d2 = distance_squared(cluster_centre(sc.a), cluster_centre(sc.b));
+            let d2 = distance_squared::<FMA>(cluster_centre(sc.a), cluster_centre(sc.b));
             if !any_below(&d2, &dead, reach * reach) {
                 continue;
             }
@@ -689,7 +702,7 @@ impl SphereCollision {
                 let reach = ga.radius + gb.radius + m;
                 if !sc.singles
                     && !any_below(
-                        &distance_squared(group_centre(sg.a), group_centre(sg.b)),
+                        &distance_squared::<FMA>(group_centre(sg.a), group_centre(sg.b)),
                         &dead,
                         reach * reach,
                     )
@@ -697,7 +710,7 @@ impl SphereCollision {
                     continue;
                 }
                 let mut hits = Hits::default();
-                spheres.place(self, sg.a);
+                spheres.place::<FMA>(self, sg.a);
                 // Each sphere of one run against the other run's enclosing sphere first.
                 for (i, &keep) in (ga.start..ga.end).zip(&sg.keep) {
                     if keep == 0 {
@@ -705,18 +718,18 @@ impl SphereCollision {
                     }
                     let (ri, ii) = (self.radii[i], self.inner[i]);
                     let reach = ri + gb.radius + m;
-                    let d2 = distance_squared(spheres.centre(i), group_centre(sg.b));
+                    let d2 = distance_squared::<FMA>(spheres.centre(i), group_centre(sg.b));
                     if !any_below(&d2, &dead, reach * reach) {
                         continue;
                     }
-                    spheres.place(self, sg.b);
+                    spheres.place::<FMA>(self, sg.b);
                     for (bit, j) in (gb.start..gb.end).enumerate() {
                         if keep & (1 << bit) == 0 {
                             continue;
                         }
                         let (lo, hi) = band(ii + self.inner[j], ri + self.radii[j], m);
                         hits.add(
-                            &distance_squared(spheres.centre(i), spheres.centre(j)),
+                            &distance_squared::<FMA>(spheres.centre(i), spheres.centre(j)),
                             lo,
                             hi,
                         );
@@ -792,7 +805,7 @@ impl Placement {
     /// Places the spheres of group `gi` of `cc` unless they are placed; the frame of its body
     /// must have been written.
     #[inline(always)]
-    fn place(&mut self, cc: &SphereCollision, gi: usize) {
+    fn place<const FMA: bool>(&mut self, cc: &SphereCollision, gi: usize) {
         let bit = 1u128 << gi;
         if self.placed & bit != 0 {
             return;
@@ -803,7 +816,7 @@ impl Placement {
         // test, and so before any call of `place`.
         let frame = unsafe { self.frames[g.body].assume_init_ref() };
         for s in g.start..g.end {
-            self.centres[s].write(frame.apply(&cc.centres[s]));
+            self.centres[s].write(frame.apply::<FMA>(&cc.centres[s]));
         }
     }
 
@@ -1012,11 +1025,11 @@ fn base_blocked(robot: &Robot, obstacles: &[Obstacle]) -> Result<bool> {
     Ok(!ArmCollision::new(&base, obstacles, &[])?.is_free(&q))
 }
 
-/// Whether the running CPU has AVX2 (detected once per checker).
-fn avx2_available() -> bool {
+/// Whether the running CPU has AVX2 and FMA (detected once per checker).
+fn avx2_fma_available() -> bool {
     #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
     {
-        std::is_x86_feature_detected!("avx2")
+        std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma")
     }
     #[cfg(not(any(target_arch = "x86", target_arch = "x86_64")))]
     {
@@ -1081,12 +1094,12 @@ fn any_below(d2: &Lane, dead: &Lane, t: f32) -> bool {
 
 /// `|a − b|²` per lane.
 #[inline(always)]
-fn distance_squared(a: &[Lane; 3], b: &[Lane; 3]) -> Lane {
+fn distance_squared<const FMA: bool>(a: &[Lane; 3], b: &[Lane; 3]) -> Lane {
     let mut out = splat(0.0);
     for k in 0..3 {
         for l in 0..LANES {
             let d = a[k][l] - b[k][l];
-            out[l] += d * d;
+            out[l] = madd::<FMA>(d, d, out[l]);
         }
     }
     out

@@ -12,7 +12,7 @@
 //! turned about the vertical only): for such an obstacle the frame change skips the terms that
 //! are zero, 4 products instead of 9 per point.
 
-use super::lanes::{LANES, Lane, splat};
+use super::lanes::{LANES, Lane, madd, splat};
 use crate::collision::Obstacle;
 use crate::error::{KinError, Result};
 use crate::shape::Primitive;
@@ -119,7 +119,7 @@ impl LaneObstacle {
 
     /// The points in the obstacle's frame.
     #[inline(always)]
-    fn local(&self, c: &[Lane; 3]) -> [Lane; 3] {
+    fn local<const FMA: bool>(&self, c: &[Lane; 3]) -> [Lane; 3] {
         let mut d = [splat(0.0); 3];
         for (k, dk) in d.iter_mut().enumerate() {
             for l in 0..LANES {
@@ -131,7 +131,7 @@ impl LaneObstacle {
             for (i, o) in out.iter_mut().take(2).enumerate() {
                 let row = &self.rt[i];
                 for l in 0..LANES {
-                    o[l] = row[0] * d[0][l] + row[1] * d[1][l];
+                    o[l] = madd::<FMA>(row[1], d[1][l], row[0] * d[0][l]);
                 }
             }
             return out;
@@ -140,15 +140,19 @@ impl LaneObstacle {
         for (i, o) in out.iter_mut().enumerate() {
             let row = &self.rt[i];
             for l in 0..LANES {
-                o[l] = row[0] * d[0][l] + row[1] * d[1][l] + row[2] * d[2][l];
+                o[l] = madd::<FMA>(
+                    row[2],
+                    d[2][l],
+                    madd::<FMA>(row[1], d[1][l], row[0] * d[0][l]),
+                );
             }
         }
         out
     }
 
-    /// `d²` of the module docs, per lane.
+    /// `d²` of the module docs, per lane (products and sums fused with `FMA`, [`madd`]).
     #[inline(always)]
-    pub(crate) fn distance_squared(&self, c: &[Lane; 3]) -> Lane {
+    pub(crate) fn distance_squared<const FMA: bool>(&self, c: &[Lane; 3]) -> Lane {
         let mut out = splat(0.0);
         match self.kind {
             Kind::Sphere => {
@@ -158,35 +162,35 @@ impl LaneObstacle {
                         c[1][l] - self.t[1],
                         c[2][l] - self.t[2],
                     );
-                    out[l] = x * x + y * y + z * z;
+                    out[l] = madd::<FMA>(z, z, madd::<FMA>(y, y, x * x));
                 }
             }
             Kind::Box { half } => {
-                let p = self.local(c);
+                let p = self.local::<FMA>(c);
                 for l in 0..LANES {
                     let dx = (p[0][l].abs() - half[0]).max(0.0);
                     let dy = (p[1][l].abs() - half[1]).max(0.0);
                     let dz = (p[2][l].abs() - half[2]).max(0.0);
-                    out[l] = dx * dx + dy * dy + dz * dz;
+                    out[l] = madd::<FMA>(dz, dz, madd::<FMA>(dy, dy, dx * dx));
                 }
             }
             Kind::Cylinder {
                 radius,
                 half_length,
             } => {
-                let p = self.local(c);
+                let p = self.local::<FMA>(c);
                 for l in 0..LANES {
-                    let radial = (p[0][l] * p[0][l] + p[1][l] * p[1][l]).sqrt();
+                    let radial = madd::<FMA>(p[1][l], p[1][l], p[0][l] * p[0][l]).sqrt();
                     let dr = (radial - radius).max(0.0);
                     let dz = (p[2][l].abs() - half_length).max(0.0);
-                    out[l] = dr * dr + dz * dz;
+                    out[l] = madd::<FMA>(dz, dz, dr * dr);
                 }
             }
             Kind::Capsule { half_length } => {
-                let p = self.local(c);
+                let p = self.local::<FMA>(c);
                 for l in 0..LANES {
                     let dz = (p[2][l].abs() - half_length).max(0.0);
-                    out[l] = p[0][l] * p[0][l] + p[1][l] * p[1][l] + dz * dz;
+                    out[l] = madd::<FMA>(dz, dz, madd::<FMA>(p[1][l], p[1][l], p[0][l] * p[0][l]));
                 }
             }
         }

@@ -103,9 +103,11 @@ pub(super) fn scalar_mask(scalar: &ArmCollision, states: &[Vec<f64>]) -> u32 {
         .sum()
 }
 
-/// The AVX2 copy of the kernel (used when the CPU has AVX2) and the portable one give the same
-/// masks, early exit or not, and both the scalar checker's answers. On a CPU without AVX2 both
-/// runs take the portable path, and the test checks it alone.
+/// The AVX2 + FMA copy of the kernel (used when the CPU has both) and the portable one give
+/// the scalar checker's answers: the same full masks, and the same verdict with early exit
+/// (whose mask holds the collisions found first, which may differ where fused and unfused
+/// rounding put a lane on either side of the certain band). On a CPU without AVX2 and FMA
+/// both runs take the portable path, and the test checks it alone.
 #[test]
 fn the_avx2_and_portable_kernels_agree() {
     let robot = Robot::panda_spherized();
@@ -114,21 +116,30 @@ fn the_avx2_and_portable_kernels_agree() {
         let obstacles = clutter(100 + scene, 6 + 3 * scene as usize);
         let scalar = ArmCollision::new(&robot, &obstacles, &[]).unwrap();
         let native = SphereCollision::new(&robot, &obstacles).unwrap();
-        assert_eq!(native.avx2, avx2_available());
+        assert_eq!(native.avx2_fma, avx2_fma_available());
         let mut portable = native.clone();
-        portable.avx2 = false;
+        portable.avx2_fma = false;
         for _ in 0..80 {
             let states: Vec<Vec<f64>> = (0..LANES).map(|_| random_q(&robot, &mut rng)).collect();
             let want = scalar_mask(&scalar, &states);
             let q = lanes_of(&states, 7);
             for active in [1, 4, LANES] {
-                for early in [false, true] {
-                    assert_eq!(
-                        native.colliding(&q, active, early),
-                        portable.colliding(&q, active, early),
-                        "scene {scene}, active {active}, early {early}"
-                    );
-                }
+                let full = active_mask(active);
+                assert_eq!(
+                    native.colliding(&q, active, false),
+                    portable.colliding(&q, active, false),
+                    "scene {scene}, active {active}"
+                );
+                assert_eq!(
+                    native.colliding(&q, active, true) & full == 0,
+                    want & full == full,
+                    "scene {scene}, active {active}, early exit"
+                );
+                assert_eq!(
+                    portable.colliding(&q, active, true) & full == 0,
+                    want & full == full,
+                    "scene {scene}, active {active}, early exit"
+                );
             }
             assert_eq!(portable.free_mask(&q, LANES), want);
             assert_eq!(native.free_mask(&q, LANES), want);
