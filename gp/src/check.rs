@@ -103,7 +103,8 @@ fn max_abs(a: &Mat<f64>) -> f64 {
 /// relative jitter 1e-8), counts of theta / bounds / gradients, the theta round trip and
 /// all-or-nothing `set_theta`, shift invariance if stationary, and the analytic gradient against
 /// central finite differences with step 1e-5 in log space, to `tol` relative to the gradient's
-/// scale.
+/// scale, plus the differences' own rounding error (8 ε · max |K| / step: a gradient entry far
+/// below the Gram matrix's scale cannot be resolved more finely than that).
 ///
 /// # Errors
 /// The first [`CheckFailure`] found.
@@ -240,7 +241,8 @@ pub fn kernel<K: Kernel>(k: &K, x: MatRef<'_, f64>, tol: f64) -> Result<(), Chec
         let fd = Mat::from_fn(n, n, |i, j| (gp[(i, j)] - gm[(i, j)]) / (2.0 * h));
         let (_, _, err) = max_diff(analytic, &fd);
         let s = max_abs(&fd).max(scale * 1e-6);
-        if err > tol * s {
+        let rounding = 8.0 * f64::EPSILON * scale / h;
+        if err > tol * s + rounding {
             return Err(CheckFailure::Gradient {
                 index,
                 err,

@@ -166,6 +166,16 @@ fn ard_kernel_rejects_wrong_input_dimension() {
     assert_eq!(k.check_input_dim(2), Ok(()));
 }
 
+/// Found by the proptest below: a gradient entry 10⁻⁶ of the Gram matrix's scale, where the
+/// central differences' own rounding (ε · max |K| / step) exceeded `TOL` relative to it.
+#[test]
+fn a_gradient_far_below_the_gram_scale_conforms() {
+    let x = random_points(9, 2, 640);
+    let base = Constant::new(0.05).unwrap() * SquaredExponential::new(0.05).unwrap();
+    let k = base * Matern52::ard(vec![3.982693609963231, 0.05]).unwrap();
+    assert_eq!(check::kernel(&k, x.as_ref(), TOL), Ok(()));
+}
+
 proptest! {
     #[test]
     fn composed_kernels_conform_for_random_hyperparameters(
