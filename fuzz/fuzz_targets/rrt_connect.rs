@@ -118,8 +118,9 @@ fn plan<N, M>(
     let params = RrtConnectParams {
         range: input.range.map(|r| r.0),
         seed: input.seed,
-        // Both turn rules, from the seed's low bit.
+        // Both turn rules and both sampling rules, from the seed's low bits.
         strict_alternation: input.seed & 1 == 1,
+        dynamic_domain: input.seed & 2 == 2,
     };
     let mut planner = RrtConnect::<N>::with_nn(params);
     if let Some(ms) = input.time_limit_ms {

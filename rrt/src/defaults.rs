@@ -4,6 +4,18 @@
 /// OMPL's `MAX_MOTION_LENGTH_AS_SPACE_EXTENT_FRACTION`.
 pub const RANGE_AS_EXTENT_FRACTION: f64 = 0.2;
 
+/// RRT-Connect's dynamic domain: the radius a state gets when an EXTEND from it first fails, in
+/// ranges. VAMP's 4 rad beside its 2 rad range; Yershova et al. (2005) find radii of a few
+/// steps best.
+pub const DYNAMIC_DOMAIN_RADIUS_IN_RANGES: f64 = 2.0;
+
+/// RRT-Connect's dynamic domain: the smallest radius, in ranges (VAMP's 1 rad beside 2 rad).
+pub const DYNAMIC_DOMAIN_MIN_RADIUS_IN_RANGES: f64 = 0.5;
+
+/// RRT-Connect's dynamic domain: the fraction by which a radius shrinks after a failed EXTEND
+/// and grows after a successful one (VAMP's `alpha`).
+pub const DYNAMIC_DOMAIN_ALPHA: f64 = 1e-4;
+
 /// The smallest range a solve accepts, as a fraction of the space's maximum extent. One CONNECT
 /// takes up to extent / range steps inside a single iteration, each adding a state and asking
 /// the nearest neighbour, so an iteration budget bounds the work only through this ratio: at

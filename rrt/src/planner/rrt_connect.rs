@@ -17,8 +17,9 @@ use crate::space::StateSpace;
 use crate::termination::{Termination, Watch};
 use crate::validity::ValidityChecker;
 
-/// Settings of [`RrtConnect`].
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+/// Settings of [`RrtConnect`]. The default: OMPL's range, seed 0, VAMP's tree balance and
+/// dynamic domain.
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RrtConnectParams {
     /// Longest extension step; `None`: [`defaults::RANGE_AS_EXTENT_FRACTION`] of the space's
     /// maximum extent (OMPL's default).
@@ -29,6 +30,22 @@ pub struct RrtConnectParams {
     /// default): balance them as VAMP does, letting a tree grow again while it has fewer than
     /// half the other's states (see [`RrtConnect`]).
     pub strict_alternation: bool,
+    /// Dynamic-domain sampling (Yershova et al., ICRA 2005; on by default in VAMP's
+    /// RRT-Connect): a tree state whose EXTEND failed gets a radius, and a sample farther than
+    /// its radius from its nearest state is dropped instead of extended toward. See
+    /// [`RrtConnect`]. `false` (with `strict_alternation`) restores OMPL's `RRTConnect`.
+    pub dynamic_domain: bool,
+}
+
+impl Default for RrtConnectParams {
+    fn default() -> Self {
+        Self {
+            range: None,
+            seed: 0,
+            strict_alternation: false,
+            dynamic_domain: true,
+        }
+    }
 }
 
 /// Bidirectional RRT with greedy CONNECT (the EXT-CON variant).
@@ -45,6 +62,17 @@ pub struct RrtConnectParams {
 /// `near → new`, the goal tree checks `new` and then `new → near` (the direction the path runs),
 /// the edge that joins the trees is checked like every other, and on timeout the path to the
 /// start-tree state closest to the goal is returned as an approximate solution.
+///
+/// Dynamic domain (Yershova, Jaillet, Siméon & LaValle, ICRA 2005), as VAMP's RRT-Connect has
+/// it: a state from which an EXTEND failed lies near an obstacle, and samples far from it pull
+/// its tree into the obstacle again and again (most of RRT's failed checks in a narrow passage).
+/// So such a state gets a radius (2 ranges), and a sample whose nearest state is farther than
+/// that state's radius is dropped before any check; the radius shrinks slowly with each further
+/// failure (to half a range at least) and widens with each success. Only EXTEND toward a random
+/// sample uses and updates the radii: CONNECT's target is a state of the other tree. On the
+/// narrow C-space problems it cuts the state checks 2–8× and the time up to 1.9×; on the
+/// MotionBenchMaker problems the checks fall 7 % at the same time (`dynamic_domain: false`
+/// turns it off).
 ///
 /// The termination rule is also asked inside each iteration, every
 /// [`defaults::CHECKS_PER_STOP_QUERY`] state checks (a [`Watch`]), so one long motion check
@@ -88,6 +116,8 @@ pub struct RrtConnect<N = SoaScan> {
 struct Tree<N> {
     data: Vec<f64>,
     parent: Vec<u32>,
+    /// Dynamic domain of each state: infinite until an EXTEND from it fails.
+    radius: Vec<f64>,
     nn: N,
 }
 
@@ -95,6 +125,7 @@ impl<N: NearestNeighbors> Tree<N> {
     fn reset(&mut self) {
         self.data.clear();
         self.parent.clear();
+        self.radius.clear();
         self.nn.clear();
     }
 
@@ -107,6 +138,7 @@ impl<N: NearestNeighbors> Tree<N> {
         let id = self.parent.len();
         self.data.extend_from_slice(state);
         self.parent.push(parent);
+        self.radius.push(f64::INFINITY);
         self.nn.insert(space, &self.data, id);
         id
     }
@@ -222,16 +254,50 @@ impl<N: NearestNeighbors> Default for RrtConnect<N> {
     }
 }
 
+/// Dynamic-domain radii of one solve, from its range (VAMP's 4 and 1 rad beside its 2 rad
+/// range): an EXTEND that fails from a state gives it `initial`, each later failure shrinks it
+/// by [`defaults::DYNAMIC_DOMAIN_ALPHA`] down to `min`, each success widens it by as much.
+#[derive(Debug, Clone, Copy)]
+struct Domain {
+    initial: f64,
+    min: f64,
+}
+
+impl Domain {
+    fn for_range(range: f64) -> Self {
+        Self {
+            initial: defaults::DYNAMIC_DOMAIN_RADIUS_IN_RANGES * range,
+            min: defaults::DYNAMIC_DOMAIN_MIN_RADIUS_IN_RANGES * range,
+        }
+    }
+
+    fn update(&self, radius: &mut f64, extended: bool) {
+        let alpha = defaults::DYNAMIC_DOMAIN_ALPHA;
+        if extended {
+            if radius.is_finite() {
+                *radius *= 1.0 + alpha;
+            }
+        } else if radius.is_infinite() {
+            *radius = self.initial;
+        } else {
+            *radius = (*radius * (1.0 - alpha)).max(self.min);
+        }
+    }
+}
+
 /// One EXTEND step of `tree` toward `target`. `forward`: the tree grows from the start (motions
 /// are checked tree → new), else from the goal (new → tree). `target_is_state`: the target is a
 /// state of the other tree, already valid and on the constraint, so it is not projected. Every
-/// state check counts on `watch`; once it fires the step is TRAPPED.
+/// state check counts on `watch`; once it fires the step is TRAPPED. With a `domain`, a target
+/// outside its nearest state's domain is TRAPPED unchecked, and the step's outcome updates that
+/// domain.
 #[allow(clippy::too_many_arguments)]
 #[inline]
 fn grow<N, S, V, C, M, T>(
     tree: &mut Tree<N>,
     problem: &Problem<S, V, C, M>,
     range: f64,
+    domain: Option<Domain>,
     forward: bool,
     target: &[f64],
     target_is_state: bool,
@@ -249,8 +315,72 @@ where
     T: Termination + ?Sized,
 {
     let space = problem.space();
-    let d = space.dimension();
     let (near_id, dist2) = tree.nn.nearest_with_distance(space, &tree.data, target);
+    let Some(domain) = domain else {
+        return step(
+            tree,
+            problem,
+            range,
+            forward,
+            target,
+            target_is_state,
+            near_id,
+            dist2,
+            new,
+            scratch,
+            stats,
+            watch,
+        );
+    };
+    let radius = tree.radius[near_id];
+    if dist2 > radius * radius {
+        return Grow::Trapped;
+    }
+    let outcome = step(
+        tree,
+        problem,
+        range,
+        forward,
+        target,
+        target_is_state,
+        near_id,
+        dist2,
+        new,
+        scratch,
+        stats,
+        watch,
+    );
+    domain.update(&mut tree.radius[near_id], outcome != Grow::Trapped);
+    outcome
+}
+
+/// The step of [`grow`] from tree state `near_id`, at squared distance `dist2` from `target`.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn step<N, S, V, C, M, T>(
+    tree: &mut Tree<N>,
+    problem: &Problem<S, V, C, M>,
+    range: f64,
+    forward: bool,
+    target: &[f64],
+    target_is_state: bool,
+    near_id: usize,
+    dist2: f64,
+    new: &mut [f64],
+    scratch: &mut [f64],
+    stats: &mut CheckStats,
+    watch: &Watch<'_, T>,
+) -> Grow
+where
+    N: NearestNeighbors,
+    S: StateSpace,
+    V: ValidityChecker,
+    C: Constraint,
+    M: MotionValidator<S>,
+    T: Termination + ?Sized,
+{
+    let space = problem.space();
+    let d = space.dimension();
     let near = &tree.data[near_id * d..(near_id + 1) * d];
     let mut reach = true;
     if dist2 > range * range {
@@ -301,6 +431,7 @@ where
 pub(crate) struct Search {
     started: Instant,
     range: f64,
+    domain: Option<Domain>,
     iterations: u64,
     start_turn: bool,
     joined: Option<(usize, usize)>,
@@ -380,6 +511,7 @@ impl<N: NearestNeighbors> RrtConnect<N> {
         Ok(Search {
             started,
             range,
+            domain: self.params.dynamic_domain.then(|| Domain::for_range(range)),
             iterations: 0,
             start_turn: true,
             joined: same.then_some((0, 0)),
@@ -422,6 +554,7 @@ impl<N: NearestNeighbors> RrtConnect<N> {
         let Search {
             started,
             range,
+            domain,
             iterations,
             start_turn,
             joined,
@@ -456,6 +589,7 @@ impl<N: NearestNeighbors> RrtConnect<N> {
                 tree,
                 problem,
                 *range,
+                *domain,
                 *start_turn,
                 &w.sample,
                 false,
@@ -473,6 +607,7 @@ impl<N: NearestNeighbors> RrtConnect<N> {
                         other,
                         problem,
                         *range,
+                        None,
                         !*start_turn,
                         &w.target,
                         true,
@@ -631,7 +766,31 @@ fn chain<N>(tree: &Tree<N>, id: usize, d: usize, path: &mut Path) {
 
 #[cfg(test)]
 mod tests {
-    use super::next_turn;
+    use super::{Domain, next_turn};
+    use crate::defaults::DYNAMIC_DOMAIN_ALPHA as ALPHA;
+
+    #[test]
+    #[allow(clippy::float_cmp, reason = "the rule's own arithmetic, repeated exactly")]
+    fn a_domain_opens_at_two_ranges_shrinks_to_half_a_range_and_widens_on_success() {
+        let domain = Domain::for_range(0.5);
+        let mut r = f64::INFINITY;
+        domain.update(&mut r, true);
+        assert_eq!(
+            r,
+            f64::INFINITY,
+            "a state never trapped keeps the whole space"
+        );
+        domain.update(&mut r, false);
+        assert_eq!(r, 1.0);
+        domain.update(&mut r, false);
+        assert_eq!(r, 1.0 * (1.0 - ALPHA));
+        domain.update(&mut r, true);
+        assert_eq!(r, 1.0 * (1.0 - ALPHA) * (1.0 + ALPHA));
+        for _ in 0..100_000 {
+            domain.update(&mut r, false);
+        }
+        assert_eq!(r, 0.25, "the radius never falls below half a range");
+    }
 
     #[test]
     fn strict_turns_alternate_and_balanced_ones_feed_the_smaller_tree() {

@@ -48,3 +48,35 @@ fn reference_paths_are_valid_at_ten_times_the_resolution() {
         assert_eq!(f.straight_line_valid, Some(false), "{}", f.name);
     }
 }
+
+/// Dynamic domain's purpose, on the narrow passages: fewer checks for the same answers. Its
+/// figures over 100 seeds (`plan_stats --dir=data/problems/narrow`) are 2–8× fewer checks; this
+/// asserts the direction on 20 fixed seeds of the files up to 5-D.
+#[test]
+fn dynamic_domain_solves_the_narrow_passages_with_fewer_checks() {
+    use splice_rrt::{IterationLimit, Planner, RrtConnect, RrtConnectParams};
+    for f in narrow_files().iter().filter(|f| f.dimension <= 5) {
+        let p = f.cspace_problem().unwrap();
+        let mut checks = [0u64; 2];
+        for (on, total) in [false, true].into_iter().zip(&mut checks) {
+            for seed in 0..20 {
+                let mut rrt = RrtConnect::new(RrtConnectParams {
+                    seed,
+                    dynamic_domain: on,
+                    ..Default::default()
+                });
+                let s = rrt.solve(&p, IterationLimit(1_000_000)).unwrap();
+                assert!(s.is_exact(), "{} seed {seed} domain {on}", f.name);
+                assert_eq!(s.path.check(&p), Ok(()), "{} seed {seed}", f.name);
+                *total += s.stats.checks.state_checks;
+            }
+        }
+        assert!(
+            checks[1] < checks[0],
+            "{}: {} checks with the dynamic domain, {} without",
+            f.name,
+            checks[1],
+            checks[0]
+        );
+    }
+}

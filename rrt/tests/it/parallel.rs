@@ -78,9 +78,11 @@ fn solved_alone_is_the_single_threaded_path() {
 }
 
 #[test]
-fn racing_workers_need_fewer_iterations() {
-    // The winner is the fewest iterations of k independent searches: never more than worker
-    // 0's own count, and on a hard problem usually fewer.
+fn racing_workers_need_fewer_state_checks() {
+    // The winner is the earliest connection of k independent searches on the race's clock,
+    // state checks (with no solo stretch, each worker's own): never more than worker 0's own
+    // count, and on a hard problem usually fewer. (Not iterations: a sample that the dynamic
+    // domain drops is an iteration without a check.)
     let f = cspace_files()
         .into_iter()
         .find(|f| f.name == "cspace_2d_narrow")
@@ -97,8 +99,9 @@ fn racing_workers_need_fewer_iterations() {
         let race = ParallelRrtConnect::new(params(seed, 4, 0))
             .solve(&p, IterationLimit(1_000_000))
             .unwrap();
-        assert!(race.stats.iterations <= single.stats.iterations);
-        fewer += usize::from(race.stats.iterations < single.stats.iterations);
+        let checks = |s: &splice_rrt::Solution| s.stats.checks.state_checks;
+        assert!(checks(&race) <= checks(&single), "seed {seed}");
+        fewer += usize::from(checks(&race) < checks(&single));
     }
     assert!(fewer >= 10, "{fewer}/20");
 }
