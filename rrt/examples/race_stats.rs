@@ -1,7 +1,7 @@
 //! Does the race pay? One worker against the two race rules, interleaved seed by seed so that
 //! every planner sees the same load, with an A/A pair (one worker twice) to show the noise.
 //!
-//! `cargo run --release -p splice-rrt --example race_stats -- [SEEDS=20] [ROUNDS=3] [--dir=PATH] [--threads=2] [--solo-us=N] [--planners=one_again,first_to_connect]`
+//! `cargo run --release -p splice-rrt --example race_stats -- [SEEDS=20] [ROUNDS=3] [--dir=PATH] [--threads=2] [--solo-us=N] [--solo-iterations=N] [--planners=one_again,first_to_connect]`
 //! (default folder: `data/problems/narrow/`, the generated narrow problems; exact segment test;
 //! `PROBLEM=5d` runs only the problems whose name contains it).
 //!
@@ -44,6 +44,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .map(|us| us.parse().map(Duration::from_micros))
         .transpose()?
         .unwrap_or(defaults::PARALLEL_SOLO_TIME);
+    let solo_iterations = flag("--solo-iterations=")
+        .map(str::parse)
+        .transpose()?
+        .unwrap_or(defaults::PARALLEL_SOLO_ITERATIONS);
     let only = std::env::var("PROBLEM").unwrap_or_default();
     let mut files: Vec<_> = std::fs::read_dir(&dir)?
         .filter_map(|e| e.ok())
@@ -73,9 +77,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         (
             "fewest_iterations",
             threads,
-            Race::FewestIterations {
-                solo_iterations: defaults::PARALLEL_SOLO_ITERATIONS,
-            },
+            Race::FewestIterations { solo_iterations },
         ),
     ];
     // `--planners=one,first_to_connect`: only these (`one` always comes first, as the baseline).
