@@ -770,7 +770,10 @@ mod tests {
     use crate::defaults::DYNAMIC_DOMAIN_ALPHA as ALPHA;
 
     #[test]
-    #[allow(clippy::float_cmp, reason = "the rule's own arithmetic, repeated exactly")]
+    #[allow(
+        clippy::float_cmp,
+        reason = "the rule's own arithmetic, repeated exactly"
+    )]
     fn a_domain_opens_at_two_ranges_shrinks_to_half_a_range_and_widens_on_success() {
         let domain = Domain::for_range(0.5);
         let mut r = f64::INFINITY;
