@@ -20,6 +20,9 @@
 //! Katana `splice` 1.24 ms against `splice_scalar` 5.73 ms (4.6×), Panda 7.07 ms against
 //! 13.4 ms (1.9×); the worlds take 32 µs against 6 µs (Katana) and 43 µs against 12 µs
 //! (Panda), counted in `splice`.
+//! Again 2026-12-24 (same machine kind and command, after the fused multiply-adds and
+//! RRT-Connect's dynamic domain): Katana 0.98 ms against 4.87 ms (5.0×), Panda 7.22 ms against
+//! 19.5 ms (2.7×); worlds 25 µs / 6 µs and 43 µs / 9 µs.
 
 #![allow(missing_docs)]
 
