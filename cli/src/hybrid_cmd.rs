@@ -6,7 +6,7 @@ use std::path::Path;
 use anyhow::{Context, Result, bail};
 use clap::ValueEnum;
 use serde_json::{Value, json};
-use splice_hybrid::splice::{Outcome, Planned, TiltDecision};
+use splice_hybrid::splice::{HeldTilt, Outcome, Planned, TiltDecision};
 use splice_hybrid::{Replan, Reproduction, SpliceParams, Splicer, TiltParams};
 use splice_kinematics::{Robot, Scene};
 use splice_lfd::reproduce::Policy;
@@ -144,13 +144,25 @@ fn write(out: &Path, skill: &Skill, policy: &Policy, r: &Reproduction) -> Result
     write_csv_atomic(out, &header, lines)
 }
 
-fn tilt_text(p: &Planned) -> String {
-    match &p.tilt {
-        TiltDecision::Held(h) => format!(
-            "upright within {:.3} rad{}",
+/// "within 0.050 rad", "within 0.064 rad (relaxed)" or, widened for the end only, "within
+/// the tolerance, 0.064 rad (relaxed) from step 41".
+fn held_text(h: &HeldTilt) -> String {
+    match h.widened_from {
+        Some(step) => format!(
+            "within the tolerance, {:.3} rad (relaxed) from step {step}",
+            h.tolerance
+        ),
+        None => format!(
+            "within {:.3} rad{}",
             h.tolerance,
             if h.relaxed { " (relaxed)" } else { "" }
         ),
+    }
+}
+
+fn tilt_text(p: &Planned) -> String {
+    match &p.tilt {
+        TiltDecision::Held(h) => format!("upright {}", held_text(h)),
         TiltDecision::NoReference => "free orientation (no kept segment before)".into(),
         TiltDecision::NotHeld { std_dev } => {
             format!("free orientation (demonstrations' tilt sd {std_dev:.3} rad)")
@@ -159,8 +171,8 @@ fn tilt_text(p: &Planned) -> String {
             format!("free orientation (the cut ends tilted {tilt:.3} rad)")
         }
         TiltDecision::HeldUntil { held, until, .. } => format!(
-            "upright within {:.3} rad up to step {until}, then free (the cup turns)",
-            held.tolerance
+            "upright {} up to step {until}, then free (the cup turns)",
+            held_text(held)
         ),
     }
 }

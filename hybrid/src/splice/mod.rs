@@ -17,7 +17,9 @@
 //!   tilt's standard deviation at its last step, propagated from the fused joint covariance
 //!   through the tilt Jacobian, below [`TiltParams::held_std_dev`]), the cut is planned under
 //!   [`crate::arm::upright_constraint`] about the tilt there, with [`TiltParams::tolerance`] (widened, and
-//!   reported, when the cut's end is itself tilted further). A cut that ends tilted past
+//!   reported, when the cut's end is itself tilted further; when only the end needs it, the
+//!   cut is planned in two pieces and only the one after the GP path's last step within the
+//!   tolerance gets the widening, [`HeldTilt::widened_from`]). A cut that ends tilted past
 //!   [`TiltParams::max_tolerance`] (the demonstrations start turning the cup inside it) is
 //!   split where the GP path leaves the tolerance: held up to there, free after
 //!   ([`TiltDecision::HeldUntil`]).
@@ -191,6 +193,10 @@ pub struct HeldTilt {
     /// Whether the tolerance was widened beyond [`TiltParams::tolerance`] because the cut's
     /// end is tilted from the reference.
     pub relaxed: bool,
+    /// Where the widening starts when only the cut's end needed it: the cut is planned in two
+    /// pieces, up to this step with [`TiltParams::tolerance`] and from it with `tolerance`, so
+    /// that the widened tolerance is spent near the tilted end only. `None`: one piece.
+    pub widened_from: Option<usize>,
 }
 
 /// What was decided about the tool's orientation for a cut.
@@ -677,24 +683,26 @@ impl<P: Replanner> Splicer<P> {
                 return Ok(None);
             }
         }
-        let tilt = self.tilt_decision(robot, policy, cl, index, from, to);
+        let tilt = self.tilt_decision(robot, policy, cl, checker, index, from, to);
         // The pieces planned: the whole cut, or, when the cut ends tilted on purpose, the held
         // part up to where the GP path leaves the tolerance and the free rest.
         let (tilt, pieces) = match tilt {
             TiltDecision::Held(h) => {
-                let piece = (from, to, Some(h.clone()));
-                (TiltDecision::Held(h), vec![piece])
+                let pieces = self.held_pieces(from, to, &h);
+                (TiltDecision::Held(h), pieces)
             }
             TiltDecision::EndTilted { tilt, std_dev } => {
                 match self.split_point(robot, policy, checker, from, to, std_dev) {
-                    Some((until, held)) => (
-                        TiltDecision::HeldUntil {
-                            held: held.clone(),
+                    Some((until, held)) => {
+                        let mut pieces = self.held_pieces(from, until, &held);
+                        pieces.push((until, to, None));
+                        let decision = TiltDecision::HeldUntil {
+                            held,
                             until,
                             end_tilt: tilt,
-                        },
-                        vec![(from, until, Some(held)), (until, to, None)],
-                    ),
+                        };
+                        (decision, pieces)
+                    }
                     None => (
                         TiltDecision::EndTilted { tilt, std_dev },
                         vec![(from, to, None)],
@@ -844,11 +852,13 @@ impl<P: Replanner> Splicer<P> {
 
     /// Whether to hand the tool's pitch and roll to the planner for the cut after segment
     /// `index − 1` (module docs).
+    #[allow(clippy::too_many_arguments)]
     fn tilt_decision(
         &self,
         robot: &Robot,
         policy: &Policy,
         cl: &Classification,
+        checker: &ArmChecker,
         index: usize,
         from: usize,
         to: usize,
@@ -884,7 +894,51 @@ impl<P: Replanner> Splicer<P> {
             std_dev,
             tolerance,
             relaxed: tolerance > p.tolerance,
+            widened_from: self.widening_start(&f, policy, checker, from, to, tolerance),
         })
+    }
+
+    /// Where a held piece `from..=to` planned with a widened `tolerance` starts to need it, when
+    /// only its end does: the latest collision-free GP step before the path first needs the
+    /// widening. Every state of a piece may use its tolerance (simplified shortcuts bulge up to
+    /// it), so a widening for the end alone applied to the whole piece let the planned cup tilt
+    /// past the task's tolerance in the middle of the carry. `None` when the tolerance is not
+    /// widened, when the reference itself needs it (then it is needed all along), or when no
+    /// step splits the piece.
+    fn widening_start(
+        &self,
+        f: &TiltFunction,
+        policy: &Policy,
+        checker: &ArmChecker,
+        from: usize,
+        to: usize,
+        tolerance: f64,
+    ) -> Option<usize> {
+        let p = &self.params.tilt;
+        let fits =
+            |k: usize| f.tilt(&policy.steps[k].mean) + defaults::TILT_EDGE_MARGIN <= p.tolerance;
+        if tolerance <= p.tolerance || !fits(from) {
+            return None;
+        }
+        let leaves = (from + 1..=to).find(|&k| !fits(k))?;
+        free_steps_before(checker, policy, from, leaves, to).next()
+    }
+
+    /// The pieces a held cut `from..=to` is planned in: one, or two when the tolerance is
+    /// widened for its end only ([`HeldTilt::widened_from`]).
+    fn held_pieces(&self, from: usize, to: usize, h: &HeldTilt) -> Vec<Piece> {
+        match h.widened_from {
+            Some(w) => {
+                let strict = HeldTilt {
+                    tolerance: self.params.tilt.tolerance,
+                    relaxed: false,
+                    widened_from: None,
+                    ..h.clone()
+                };
+                vec![(from, w, Some(strict)), (w, to, Some(h.clone()))]
+            }
+            None => vec![(from, to, Some(h.clone()))],
+        }
     }
 }
 
@@ -907,11 +961,7 @@ impl<P: Replanner> Splicer<P> {
         let f = self.tilt_function(robot, &policy.steps[from].mean).ok()?;
         let tilt_at = |k: usize| f.tilt(&policy.steps[k].mean);
         let turn = (from + 1..=to).find(|&k| tilt_at(k) > p.max_tolerance)?;
-        let candidates = || {
-            (from + 2..turn)
-                .rev()
-                .filter(|&k| k + 2 <= to && checker.is_valid(&policy.steps[k].mean))
-        };
+        let candidates = || free_steps_before(checker, policy, from, turn, to);
         // First choice: an end that fits the tolerance without widening it, so that the held
         // piece keeps the tolerance all along (a widened one applies to every step of it).
         let until = candidates()
@@ -930,9 +980,27 @@ impl<P: Replanner> Splicer<P> {
                 std_dev,
                 tolerance,
                 relaxed: tolerance > p.tolerance,
+                widened_from: self.widening_start(&f, policy, checker, from, until, tolerance),
             },
         ))
     }
+}
+
+/// A piece of a cut planned on its own: its anchor steps and, when held, its constraint.
+type Piece = (usize, usize, Option<HeldTilt>);
+
+/// The steps of the cut `from..=to` before step `before` where it may be split, latest first:
+/// collision-free on the GP path, with at least one step on each side.
+fn free_steps_before<'a>(
+    checker: &'a ArmChecker,
+    policy: &'a Policy,
+    from: usize,
+    before: usize,
+    to: usize,
+) -> impl Iterator<Item = usize> + 'a {
+    (from + 2..before)
+        .rev()
+        .filter(move |&k| k + 2 <= to && checker.is_valid(&policy.steps[k].mean))
 }
 
 /// The tilt's standard deviation at `q` (rad): the larger principal value of `F Σ Fᵀ`, with `F`
