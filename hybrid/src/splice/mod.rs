@@ -18,8 +18,8 @@
 //!   through the tilt Jacobian, below [`TiltParams::held_std_dev`]), the cut is planned under
 //!   [`crate::arm::upright_constraint`] about the tilt there, with [`TiltParams::tolerance`] (widened, and
 //!   reported, when the cut's end is itself tilted further; when only the end needs it, the
-//!   cut is planned in two pieces and only the one after the GP path's last step within the
-//!   tolerance gets the widening, [`HeldTilt::widened_from`]). A cut that ends tilted past
+//!   cut is planned in two pieces split at the latest GP step that fits without it, and only
+//!   the second gets the widening, [`HeldTilt::widened_from`]). A cut that ends tilted past
 //!   [`TiltParams::max_tolerance`] (the demonstrations start turning the cup inside it) is
 //!   split where the GP path leaves the tolerance: held up to there, free after
 //!   ([`TiltDecision::HeldUntil`]).
@@ -899,10 +899,12 @@ impl<P: Replanner> Splicer<P> {
     }
 
     /// Where a held piece `from..=to` planned with a widened `tolerance` starts to need it, when
-    /// only its end does: the latest collision-free GP step before the path first needs the
-    /// widening. Every state of a piece may use its tolerance (simplified shortcuts bulge up to
-    /// it), so a widening for the end alone applied to the whole piece let the planned cup tilt
-    /// past the task's tolerance in the middle of the carry. `None` when the tolerance is not
+    /// only its end does: the latest collision-free GP step that fits without the widening.
+    /// Every state of a piece may use its tolerance (simplified shortcuts bulge up to it), so a
+    /// widening for the end alone applied to the whole piece let the planned cup tilt past the
+    /// task's tolerance in the middle of the carry. The GP path may leave the tolerance before
+    /// that step: the planner does not follow it (its states are projected onto the
+    /// reference's orientation), only the split step must fit. `None` when the tolerance is not
     /// widened, when the reference itself needs it (then it is needed all along), or when no
     /// step splits the piece.
     fn widening_start(
@@ -920,8 +922,7 @@ impl<P: Replanner> Splicer<P> {
         if tolerance <= p.tolerance || !fits(from) {
             return None;
         }
-        let leaves = (from + 1..=to).find(|&k| !fits(k))?;
-        free_steps_before(checker, policy, from, leaves, to).next()
+        free_steps_before(checker, policy, from, to - 1, to).find(|&k| fits(k))
     }
 
     /// The pieces a held cut `from..=to` is planned in: one, or two when the tolerance is

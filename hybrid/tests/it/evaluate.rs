@@ -442,30 +442,33 @@ fn a_small_run_tallies_rates_causes_and_segments() {
     assert!((r.planning_time_s.median - 0.001).abs() < 1e-9);
 }
 
-/// Demonstration seed 2 learns a Katana skill whose GP path tilts the cup 0.054 rad where the
-/// pour's kept segment begins, so the transfer cut's tolerance is widened for its end. Applied
-/// to the whole cut, the widening let the planned cup tilt up to 0.068 rad in the middle of
-/// the carry (task tolerance 0.053): 11 false successes in these 20 scenes (134 in 200).
+/// Demonstration seeds 2 and 8 learn Katana skills whose GP path tilts the cup about 0.054 rad
+/// where the pour's kept segment begins, so the transfer cut's tolerance is widened for its end.
+/// Applied to the whole cut, the widening let the planned cup tilt up to 0.068 rad in the middle
+/// of the carry (task tolerance 0.053): 11 and 18 false successes in these 20 scenes (134 and
+/// 178 in 200).
 #[test]
 fn a_tolerance_widened_for_the_cut_end_is_not_spent_on_the_carry() {
     let hybrid = HybridMode::default();
     let modes: [&dyn Mode; 1] = [&hybrid];
-    let config = EvalConfig {
-        seed: 2,
-        ..config(20, 2)
-    };
-    let eval = evaluate::evaluate(
-        &Robot::katana(),
-        &SynthParams::katana(Task::GraspAndEmpty),
-        &config,
-        &modes,
-        &|_| {},
-    )
-    .unwrap();
-    let h = &eval.modes["hybrid"];
-    assert_eq!(h.causes.get("tilt"), None, "{h:?}");
-    assert!(h.false_success <= 1, "{h:?}");
-    assert!(h.successes >= 16, "{h:?}");
+    for seed in [2, 8] {
+        let config = EvalConfig {
+            seed,
+            ..config(20, 2)
+        };
+        let eval = evaluate::evaluate(
+            &Robot::katana(),
+            &SynthParams::katana(Task::GraspAndEmpty),
+            &config,
+            &modes,
+            &|_| {},
+        )
+        .unwrap();
+        let h = &eval.modes["hybrid"];
+        assert_eq!(h.causes.get("tilt"), None, "seed {seed}: {h:?}");
+        assert!(h.false_success <= 1, "seed {seed}: {h:?}");
+        assert!(h.successes >= 16, "seed {seed}: {h:?}");
+    }
 }
 
 #[test]
