@@ -44,6 +44,20 @@ fn scene(index: usize) -> SceneSpec {
     scenes::generate(katana(), index, seed::derive(SEED, index as u64), 1).unwrap()
 }
 
+/// `evaluate` of the Katana's grasp-and-empty skill, without progress reports.
+fn grasp_and_empty(
+    config: &EvalConfig,
+    modes: &[&dyn Mode],
+) -> Result<evaluate::Evaluation, evaluate::EvalError> {
+    evaluate::evaluate(
+        &Robot::katana(),
+        &SynthParams::katana(Task::GraspAndEmpty),
+        config,
+        modes,
+        &|_| {},
+    )
+}
+
 /// The scene's objects without any obstacle.
 fn without_obstacles(scene: &Scene) -> Scene {
     Scene {
@@ -402,14 +416,7 @@ fn a_small_run_tallies_rates_causes_and_segments() {
     let plan_only = PlanOnlyMode::default();
     let hybrid = HybridMode::default();
     let modes: [&dyn Mode; 4] = [&GpMode, &hybrid, &plan_only, &SegmentRefuser];
-    let eval = evaluate::evaluate(
-        &Robot::katana(),
-        &SynthParams::katana(Task::GraspAndEmpty),
-        &config(40, 2),
-        &modes,
-        &|_| {},
-    )
-    .unwrap();
+    let eval = grasp_and_empty(&config(40, 2), &modes).unwrap();
     assert_eq!((eval.scenes, eval.feasible), (40, 36));
     let gp = &eval.modes["gp"];
     // Every obstacle is on the GP path.
@@ -456,14 +463,7 @@ fn a_tolerance_widened_for_the_cut_end_is_not_spent_on_the_carry() {
             seed,
             ..config(20, 2)
         };
-        let eval = evaluate::evaluate(
-            &Robot::katana(),
-            &SynthParams::katana(Task::GraspAndEmpty),
-            &config,
-            &modes,
-            &|_| {},
-        )
-        .unwrap();
+        let eval = grasp_and_empty(&config, &modes).unwrap();
         let h = &eval.modes["hybrid"];
         assert_eq!(h.causes.get("tilt"), None, "seed {seed}: {h:?}");
         assert!(h.false_success <= 1, "seed {seed}: {h:?}");
@@ -477,14 +477,7 @@ fn the_result_does_not_depend_on_the_thread_count() {
     let hybrid = HybridMode::default();
     let modes: [&dyn Mode; 3] = [&GpMode, &hybrid, &plan_only];
     let run = |threads| {
-        let mut e = evaluate::evaluate(
-            &Robot::katana(),
-            &SynthParams::katana(Task::GraspAndEmpty),
-            &config(6, threads),
-            &modes,
-            &|_| {},
-        )
-        .unwrap();
+        let mut e = grasp_and_empty(&config(6, threads), &modes).unwrap();
         for r in &mut e.records {
             for o in r.modes.values_mut() {
                 o.time_s = 0.0;
@@ -512,14 +505,7 @@ fn bad_settings_are_refused() {
             ..config(1, 1)
         },
     ] {
-        let e = evaluate::evaluate(
-            &Robot::katana(),
-            &SynthParams::katana(Task::GraspAndEmpty),
-            &bad,
-            &modes,
-            &|_| {},
-        )
-        .unwrap_err();
+        let e = grasp_and_empty(&bad, &modes).unwrap_err();
         assert!(e.to_string().contains("evaluation setting"), "{e}");
     }
 }

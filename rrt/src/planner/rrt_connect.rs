@@ -316,113 +316,61 @@ where
 {
     let space = problem.space();
     let (near_id, dist2) = tree.nn.nearest_with_distance(space, &tree.data, target);
-    let Some(domain) = domain else {
-        return step(
-            tree,
-            problem,
-            range,
-            forward,
-            target,
-            target_is_state,
-            near_id,
-            dist2,
-            new,
-            scratch,
-            stats,
-            watch,
-        );
-    };
-    let radius = tree.radius[near_id];
-    if dist2 > radius * radius {
-        return Grow::Trapped;
+    if domain.is_some() {
+        let radius = tree.radius[near_id];
+        if dist2 > radius * radius {
+            return Grow::Trapped;
+        }
     }
-    let outcome = step(
-        tree,
-        problem,
-        range,
-        forward,
-        target,
-        target_is_state,
-        near_id,
-        dist2,
-        new,
-        scratch,
-        stats,
-        watch,
-    );
-    domain.update(&mut tree.radius[near_id], outcome != Grow::Trapped);
+    let outcome = 'step: {
+        let d = space.dimension();
+        let near = &tree.data[near_id * d..(near_id + 1) * d];
+        let mut reach = true;
+        if dist2 > range * range {
+            space.interpolate(near, target, range / dist2.sqrt(), new);
+            reach = false;
+            // A step that rounding swallowed (coordinates too large for the range to move them)
+            // makes no progress: a CONNECT would add the same state forever.
+            if C::IS_UNCONSTRAINED
+                && new
+                    .iter()
+                    .zip(near)
+                    .all(|(a, b)| a.to_bits() == b.to_bits())
+            {
+                break 'step Grow::Trapped;
+            }
+        } else {
+            new.copy_from_slice(target);
+        }
+        if !(C::IS_UNCONSTRAINED || target_is_state && reach) {
+            if !problem.constraint().apply(near, new) || !space.satisfies_bounds(new) {
+                break 'step Grow::Trapped;
+            }
+            if space.distance(near, new) < defaults::MIN_PROGRESS_FRACTION * range {
+                break 'step Grow::Trapped;
+            }
+            // A projected state is not the target any more.
+            reach = reach
+                && new
+                    .iter()
+                    .zip(target)
+                    .all(|(a, b)| a.to_bits() == b.to_bits());
+        }
+        let valid = if forward {
+            problem.check_motion_watched(near, new, scratch, stats, watch)
+        } else {
+            problem.check_motion_to_valid_watched(new, near, scratch, stats, watch)
+        };
+        if !valid {
+            break 'step Grow::Trapped;
+        }
+        tree.add(space, new, near_id as u32);
+        if reach { Grow::Reached } else { Grow::Advanced }
+    };
+    if let Some(domain) = domain {
+        domain.update(&mut tree.radius[near_id], outcome != Grow::Trapped);
+    }
     outcome
-}
-
-/// The step of [`grow`] from tree state `near_id`, at squared distance `dist2` from `target`.
-#[allow(clippy::too_many_arguments)]
-#[inline]
-fn step<N, S, V, C, M, T>(
-    tree: &mut Tree<N>,
-    problem: &Problem<S, V, C, M>,
-    range: f64,
-    forward: bool,
-    target: &[f64],
-    target_is_state: bool,
-    near_id: usize,
-    dist2: f64,
-    new: &mut [f64],
-    scratch: &mut [f64],
-    stats: &mut CheckStats,
-    watch: &Watch<'_, T>,
-) -> Grow
-where
-    N: NearestNeighbors,
-    S: StateSpace,
-    V: ValidityChecker,
-    C: Constraint,
-    M: MotionValidator<S>,
-    T: Termination + ?Sized,
-{
-    let space = problem.space();
-    let d = space.dimension();
-    let near = &tree.data[near_id * d..(near_id + 1) * d];
-    let mut reach = true;
-    if dist2 > range * range {
-        space.interpolate(near, target, range / dist2.sqrt(), new);
-        reach = false;
-        // A step that rounding swallowed (coordinates too large for the range to move them)
-        // makes no progress: a CONNECT would add the same state forever.
-        if C::IS_UNCONSTRAINED
-            && new
-                .iter()
-                .zip(near)
-                .all(|(a, b)| a.to_bits() == b.to_bits())
-        {
-            return Grow::Trapped;
-        }
-    } else {
-        new.copy_from_slice(target);
-    }
-    if !(C::IS_UNCONSTRAINED || target_is_state && reach) {
-        if !problem.constraint().apply(near, new) || !space.satisfies_bounds(new) {
-            return Grow::Trapped;
-        }
-        if space.distance(near, new) < defaults::MIN_PROGRESS_FRACTION * range {
-            return Grow::Trapped;
-        }
-        // A projected state is not the target any more.
-        reach = reach
-            && new
-                .iter()
-                .zip(target)
-                .all(|(a, b)| a.to_bits() == b.to_bits());
-    }
-    let valid = if forward {
-        problem.check_motion_watched(near, new, scratch, stats, watch)
-    } else {
-        problem.check_motion_to_valid_watched(new, near, scratch, stats, watch)
-    };
-    if !valid {
-        return Grow::Trapped;
-    }
-    tree.add(space, new, near_id as u32);
-    if reach { Grow::Reached } else { Grow::Advanced }
 }
 
 /// One solve in progress: what [`RrtConnect`] must remember to pause a search and resume it
