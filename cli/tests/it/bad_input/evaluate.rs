@@ -1,8 +1,6 @@
 //! `splice evaluate` on bad input: every argument out of its range is refused before any work,
 //! and a report folder that cannot be one is refused before the evaluation runs.
 
-use std::time::{Duration, Instant};
-
 use super::{dir, existing_output, fails, refused, s, says, survives};
 
 #[test]
@@ -37,14 +35,10 @@ fn out_of_range_arguments_are_refused_with_the_range() {
 fn a_report_path_that_is_a_file_is_refused_before_evaluating() {
     let d = dir("evaluate-report");
     let report = existing_output(&d, "report");
-    let started = Instant::now();
-    let line = fails(&["evaluate", "--scenes", "1", "--report", s(&report)]);
+    // Refused up front, without reading the clock: 100 000 scenes take many minutes, so
+    // a command that evaluated before it looked at the folder would hold the suite up for that
+    // long instead of passing.
+    let line = fails(&["evaluate", "--scenes", "100000", "--report", s(&report)]);
     says(&line, &["--report", "report", "not a folder"]);
-    // refused up front: no skill is learned, no scene run
-    assert!(
-        started.elapsed() < Duration::from_secs(5),
-        "{:?}",
-        started.elapsed()
-    );
     survives(&report);
 }
