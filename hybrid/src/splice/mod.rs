@@ -195,7 +195,9 @@ pub struct HeldTilt {
     pub relaxed: bool,
     /// Where the widening starts when only the cut's end needed it: the cut is planned in two
     /// pieces, up to this step with [`TiltParams::tolerance`] and from it with `tolerance`, so
-    /// that the widened tolerance is spent near the tilted end only. `None`: one piece.
+    /// that the widened tolerance is spent near the tilted end only. Each piece is re-timed on
+    /// its own, so the motion is at rest for an instant at this step (as at a
+    /// [`TiltDecision::HeldUntil`] split). `None`: one piece.
     pub widened_from: Option<usize>,
 }
 
@@ -684,8 +686,9 @@ impl<P: Replanner> Splicer<P> {
             }
         }
         let tilt = self.tilt_decision(robot, policy, cl, checker, index, from, to);
-        // The pieces planned: the whole cut, or, when the cut ends tilted on purpose, the held
-        // part up to where the GP path leaves the tolerance and the free rest.
+        // The pieces planned: the whole cut (two pieces when its end alone needs a widened
+        // tolerance), or, when the cut ends tilted on purpose, the held part up to where the GP
+        // path leaves the tolerance and the free rest.
         let (tilt, pieces) = match tilt {
             TiltDecision::Held(h) => {
                 let pieces = self.held_pieces(from, to, &h);
