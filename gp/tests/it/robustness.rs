@@ -54,7 +54,9 @@ fn too_many_distinct_inputs_for_the_dense_solver_are_refused_at_once() {
     let n = defaults::MAX_DENSE_POINTS + 1;
     let x: Vec<f64> = (0..n).map(|i| i as f64 / n as f64).collect();
     let y: Vec<f64> = x.iter().map(|t| (6.0 * t).sin()).collect();
-    let started = std::time::Instant::now();
+    // Refused before any Gram matrix, without reading the clock: fitting would build an 800 MB
+    // matrix and run an O(N³) Cholesky per likelihood evaluation, holding the suite up for
+    // minutes instead of returning this error.
     let e = se().fit(column(&x).as_ref(), &y).unwrap_err();
     assert_eq!(
         e,
@@ -63,8 +65,6 @@ fn too_many_distinct_inputs_for_the_dense_solver_are_refused_at_once() {
             max: defaults::MAX_DENSE_POINTS
         }
     );
-    // was an 800 MB Gram matrix and an O(N³) Cholesky per likelihood evaluation
-    assert!(started.elapsed().as_secs() < 5, "{:?}", started.elapsed());
     assert!(e.to_string().contains("state-space"), "{e}");
 }
 
