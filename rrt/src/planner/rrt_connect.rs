@@ -70,9 +70,9 @@ impl Default for RrtConnectParams {
 /// that state's radius is dropped before any check; the radius shrinks slowly with each further
 /// failure (to half a range at least) and widens with each success. Only EXTEND toward a random
 /// sample uses and updates the radii: CONNECT's target is a state of the other tree. On the
-/// narrow C-space problems it cuts the state checks 2–8× and the time up to 1.9×; on the
-/// MotionBenchMaker problems the checks fall 7 % at the same time (`dynamic_domain: false`
-/// turns it off).
+/// narrow C-space problems it cuts the median state checks 1.4–7.8× and the time up to 1.9×;
+/// on the MotionBenchMaker problems the checks fall 7 % at the same time
+/// (`dynamic_domain: false` turns it off).
 ///
 /// The termination rule is also asked inside each iteration, every
 /// [`defaults::CHECKS_PER_STOP_QUERY`] state checks (a [`Watch`]), so one long motion check
