@@ -1,5 +1,6 @@
-//! Does the race pay? One worker against the two race rules, interleaved seed by seed so that
-//! every planner sees the same load, with an A/A pair (one worker twice) to show the noise.
+//! Does the race pay? One worker against the two race rules, each planner solving all seeds in a
+//! block (block order rotating by round, so that load drift is shared), with an A/A pair (one
+//! worker twice) to show the noise.
 //!
 //! `cargo run --release -p splice-rrt --example race_stats -- [SEEDS=20] [ROUNDS=3] [--dir=PATH] [--threads=2] [--solo-us=N] [--solo-iterations=N] [--planners=one_again,first_to_connect]`
 //! (default folder: `data/problems/narrow/`, the generated narrow problems; exact segment test;
@@ -9,9 +10,10 @@
 //! rounds the median of those medians and their range. `ratio` is a planner's round median over
 //! the first single worker's in the same round (median of the rounds, and their range);
 //! `one_again` is the same single-threaded planner measured a second time, so its ratio is what
-//! noise alone gives. Planners: `one` (1 worker: `RrtConnect`), `first_to_connect` (the default
+//! noise alone gives. Planners: `one` (1 worker: `RrtConnect`), `first_to_connect` (the timed
 //! race: skipped while the machine's cores are all taken), `first_forced` (the same race, run
-//! whatever the load), `fewest_iterations` (the deterministic race, 1000 solo iterations).
+//! whatever the load), `fewest_iterations` (the deterministic race, [`defaults::PARALLEL_SOLO_ITERATIONS`] solo
+//! iterations).
 //! Also printed: the CPU pressure (`/proc/pressure/cpu`, `some avg10`) before each problem.
 
 use std::time::Duration;
@@ -121,11 +123,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let mut times = vec![vec![Vec::new(); planners.len()]; rounds];
         let mut solved = vec![0usize; planners.len()];
         for (round, this_round) in times.iter_mut().enumerate() {
-            for seed in 1..=seeds {
-                // Rotate the order, so no planner always runs right after another.
-                for k in 0..planners.len() {
-                    let i = (k + seed as usize + round) % planners.len();
-                    let s = &mut solvers[i];
+            // Each planner solves every seed in one block, as a planner solves the splicer's
+            // segments one after another: interleaving planners seed by seed measured each
+            // solve with the code and data of another planner in the caches, and two identical
+            // single-threaded planners then differed by 7-12 % on the 3-D problems (10 µs
+            // solves). The blocks' order rotates from round to round, so load drift is shared.
+            for k in 0..planners.len() {
+                let i = (k + round) % planners.len();
+                let s = &mut solvers[i];
+                for seed in 1..=seeds {
                     s.set_seed(seed);
                     let sol = s.solve(&problem, IterationLimit(100_000_000))?;
                     if sol.is_exact() {
