@@ -138,7 +138,7 @@ fn rrt_connect(c: &mut Criterion) {
 /// One worker against the races, on the generated narrow problems (exact segments), in the
 /// same run: `one` is the single-threaded planner, `first_to_connect` the default race of two
 /// (pooled threads, solo stretch in time), `fewest_iterations` the deterministic race of two
-/// with the old rule (1000 solo iterations, the winner by iteration count; on the pool).
+/// (the default solo stretch in iterations, the winner by work on the race's clock; on the pool).
 /// Each iteration is one solve of the next seed of 1..=40, so a sample averages seeds.
 fn race(c: &mut Criterion) {
     let mut g = c.benchmark_group("race");

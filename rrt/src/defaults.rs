@@ -26,12 +26,28 @@ pub const DYNAMIC_DOMAIN_ALPHA: f64 = 1e-4;
 pub const MIN_RANGE_AS_EXTENT_FRACTION: f64 = 1e-6;
 
 /// Parallel RRT-Connect, deterministic race ([`Race::FewestIterations`]): iterations the first
-/// worker makes alone before the others start. Waking the helpers costs some microseconds,
-/// about a thousand cheap C-space iterations; most problems that are not narrow are solved
-/// within this many.
+/// worker makes alone before the others start (they are handed their searches half-way).
+/// Handing over costs the caller up to 11 µs, and on the project's 2-core VM a busy second core
+/// slowed the first by up to 50 % at times, so the race must start where it pays: with 1000,
+/// the 4-D narrow problem (median solve about 1000 iterations, 40 µs) took 1.27–1.34× one
+/// worker's time in two runs of three; with 2000, every generated narrow problem (3–7-D) was
+/// within 0.98–1.05× of one worker or faster (5–7-D: 0.64–0.91×), and 4000 gave away the 5-D
+/// gain (`race_stats 60 3`, 2026-12-24).
 ///
 /// [`Race::FewestIterations`]: crate::Race::FewestIterations
-pub const PARALLEL_SOLO_ITERATIONS: u64 = 1000;
+pub const PARALLEL_SOLO_ITERATIONS: u64 = 2000;
+
+/// Parallel RRT-Connect, deterministic race ([`Race::FewestIterations`]): a state check's
+/// weight, in iterations, on the race's clock of work (iterations plus this many per state
+/// check). The clock must track wall time: a worker that connects first on it waits for the
+/// others to reach its count, so a worker whose work runs slower in wall time holds the race up.
+/// Fitted over 40 single-threaded solves of each generated narrow problem (3–7-D), time is
+/// about a + b·checks per iteration with b/a of 0.9–3.3 (10 on the 7-D `s1` file): a clock of
+/// iterations + 2·checks predicted each solve's time within 2–7 % (mean relative error), state
+/// checks alone within 8–16 % (the race lost 1.2–1.4× to one worker on it).
+///
+/// [`Race::FewestIterations`]: crate::Race::FewestIterations
+pub const RACE_CLOCK_CHECK_WEIGHT: u64 = 2;
 
 /// Parallel RRT-Connect, the timed race ([`Race::FirstToConnect`]): how long the first worker
 /// searches alone before the others join. A time rather than an iteration count, so that it
@@ -40,12 +56,6 @@ pub const PARALLEL_SOLO_ITERATIONS: u64 = 1000;
 ///
 /// [`Race::FirstToConnect`]: crate::Race::FirstToConnect
 pub const PARALLEL_SOLO_TIME: std::time::Duration = std::time::Duration::from_micros(100);
-
-/// Longest first half of a solo stretch after which [`ParallelRrtConnect`](crate::ParallelRrtConnect)
-/// still wakes its helpers ahead of the race (they spin until it starts): for longer stretches
-/// a helper's wake-up (tens of microseconds) is small beside the stretch, and a core spinning
-/// that long is not worth it.
-pub const PARALLEL_WARM_LIMIT: std::time::Duration = std::time::Duration::from_millis(1);
 
 /// Parallel RRT-Connect: the most workers a planner starts (more are capped to this; `splice
 /// plan` refuses more). Each worker is a thread with its own trees; far more workers than cores

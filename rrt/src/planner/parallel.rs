@@ -19,21 +19,28 @@
 //!   within the stretch is a matter of time).
 //! - [`Race::FewestIterations`] (the default): the winner is the worker that connected earliest
 //!   on the race's clock (ties: the lower index), and every worker searches until it connects or
-//!   its clock reaches the best connection so far. The clock counts work (state checks), worker
-//!   0's from the start and a helper's from the end of worker 0's solo stretch, so no helper
-//!   redoes the head start, and a fresh search, whose first iterations check more states, is
-//!   not left behind in wall time. The same seed and thread count give the same path for any
-//!   thread schedule; the price is that a race waits for the slowest worker to reach the
-//!   winning count (on a loaded machine, a worker that lost its core). The solo stretch is
-//!   counted in iterations, so that it is deterministic too.
+//!   its clock reaches the best connection so far. The clock counts work (iterations plus
+//!   [`defaults::RACE_CLOCK_CHECK_WEIGHT`] per state check, which tracks wall time within a few
+//!   percent), worker 0's from the start and a helper's from the end of worker 0's solo
+//!   stretch, so no helper redoes the head start. The same seed and thread count give the same
+//!   path for any thread schedule; the price is that a race waits for the slowest worker to
+//!   reach the winning count (on a loaded machine, a worker that lost its core). The solo
+//!   stretch is counted in iterations, so that it is deterministic too.
 //!
-//! The helper threads are started at the first race and parked between solves (a futex wake, a
-//! few microseconds, instead of a thread start and join per race); dropping the planner joins
-//! them. Half-way through worker 0's solo stretch they are woken to spin until the race
-//! starts, and the caller spins while it waits for them at the end: a wake-up from sleep took
-//! 7–150 µs on the project's 2-core VM, and the race by iteration count waits for every worker.
+//! Half-way through worker 0's solo stretch the helpers are handed their searches, so that
+//! they are searching, not waking up (7–150 µs on the project's 2-core VM), when the race
+//! starts. What they find before the stretch ends counts only from its end: the head start
+//! changes no winner, only how soon the others reach the winner's count. A solve that worker 0
+//! finishes in the second half of its stretch calls the helpers off (they stop within an
+//! iteration) and is still exactly [`RrtConnect`]'s.
+//!
+//! The helper threads are started at the first hand-over and parked between solves (a futex
+//! wake instead of a thread start and join per race); dropping the planner joins them. After a
+//! job a helper spins for a short while before it sleeps, since waking a sleeping thread cost the
+//! caller 11 µs on the project's VM and solves come one after another; the caller spins while
+//! it waits for the helpers at the end of a race.
 
-use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
 use super::busy::CpuPressure;
@@ -65,8 +72,8 @@ pub enum Race {
         skip_when_busy: bool,
     },
     /// Worker 0 searches alone for `solo_iterations`; then the worker that connects in the
-    /// least work (state checks, counted from worker 0's at the end of the stretch) wins. Same
-    /// seed, same thread count: same path, whatever the schedule.
+    /// least work (iterations and state checks, counted from worker 0's at the end of the
+    /// stretch) wins. Same seed, same thread count: same path, whatever the schedule.
     FewestIterations {
         /// Iterations worker 0 makes alone before the others start.
         solo_iterations: u64,
@@ -151,9 +158,10 @@ impl Default for ParallelParams {
 pub struct ParallelRrtConnect<N = SoaScan> {
     params: ParallelParams,
     workers: Vec<Slot<RrtConnect<N>>>,
-    /// Races run since the seed was set: after race r every worker's stream is moved to a
-    /// place that depends on r only (see [`solve`](Self::solve)).
-    races: u64,
+    /// Solves since the seed was set in which the helpers searched: after the r-th, the
+    /// helpers' streams (and, if it was raced, worker 0's) are moved to a place that depends
+    /// on r only (see [`solve`](Self::solve)).
+    epochs: u64,
     /// The helpers' threads (one per worker but the first), started at the first race.
     pool: Pool,
     /// Whether the machine has a core to spare ([`Race::FirstToConnect`]'s `skip_when_busy`).
@@ -165,7 +173,7 @@ impl<N: Clone> Clone for ParallelRrtConnect<N> {
         Self {
             params: self.params,
             workers: self.workers.clone(),
-            races: self.races,
+            epochs: self.epochs,
             pool: Pool::default(),
             pressure: CpuPressure::default(),
         }
@@ -193,7 +201,7 @@ impl<N: NearestNeighbors + Send> ParallelRrtConnect<N> {
         Self {
             params,
             workers,
-            races: 0,
+            epochs: 0,
             pool: Pool::default(),
             pressure: CpuPressure::default(),
         }
@@ -213,14 +221,14 @@ impl<N: NearestNeighbors + Send> ParallelRrtConnect<N> {
     /// Sets the seed of every worker and rewinds their random streams.
     pub fn set_seed(&mut self, seed: u64) {
         self.params.rrt.seed = seed;
-        self.races = 0;
+        self.epochs = 0;
         self.workers.iter_mut().for_each(|w| w.0.set_seed(seed));
     }
 
     /// Forgets all trees and rewinds every worker's random stream.
     pub fn clear(&mut self) {
         use super::Planner;
-        self.races = 0;
+        self.epochs = 0;
         self.workers.iter_mut().for_each(|w| w.0.clear());
     }
 
@@ -292,7 +300,7 @@ impl<N: NearestNeighbors + Send> ParallelRrtConnect<N> {
             };
             done || lead.was_interrupted() || stop.should_stop(started, lead.iterations())
         };
-        if alone(first, &mut lead, WARM_AT) {
+        if alone(first, &mut lead, HAND_OVER_AT) {
             return Ok(first.finish(problem, &lead));
         }
         let skip = matches!(
@@ -306,28 +314,17 @@ impl<N: NearestNeighbors + Send> ParallelRrtConnect<N> {
             first.advance(problem, &mut lead, &stop);
             return Ok(first.finish(problem, &lead));
         }
-        // Half-way through the stretch (`WARM_AT`) the helpers wake and spin until the race
-        // starts, so that it does not wait for their wake-up (7–150 µs on the project's 2-core
-        // VM). The spin lasts twice the expected rest of the stretch; stretches so long that a
-        // wake-up is small beside them are not worth a spinning core.
-        let so_far = started.elapsed();
-        if so_far <= defaults::PARALLEL_WARM_LIMIT {
-            let rest = so_far.mul_f64((1.0 - WARM_AT) / WARM_AT);
-            self.pool.warm(others.len(), rest * 2 + WARM_MARGIN);
-        }
-        if alone(first, &mut lead, 1.0) {
-            return Ok(first.finish(problem, &lead));
-        }
-        // Helpers without a thread (the system refused to start one) sit this race out.
+        // Half-way through the stretch (`HAND_OVER_AT`) the helpers get their searches: they
+        // are searching, not waking up (7–150 µs on the project's 2-core VM), when the race
+        // starts. Their clock still starts at the end of the stretch, and a connection they make
+        // before it counts only from then, so the head start changes no winner, only the wall
+        // time at which the race is decided. Helpers without a thread (the system refused to
+        // start one) sit this solve out.
         let helpers = self.pool.reserve(others.len()).min(others.len());
         let others = &mut others[..helpers];
         let mut searches: Vec<Slot<Option<Search>>> = (0..helpers).map(|_| Slot(None)).collect();
         let deterministic = matches!(race, Race::FewestIterations { .. });
-        // The race's clock counts state checks: the helpers start when worker 0 has made
-        // `head_start` of them, so a helper's k-th check comes beside worker 0's
-        // (head_start + k)-th.
-        let head_start = lead.state_checks();
-        let board = Board::new(head_start);
+        let board = Board::new();
         let board = &board;
         let jobs: Vec<ScopedJob<'_>> = others
             .iter_mut()
@@ -349,19 +346,38 @@ impl<N: NearestNeighbors + Send> ParallelRrtConnect<N> {
                 }) as ScopedJob<'_>
             })
             .collect();
-        // The first to connect does not wait for a helper that has not started yet (its
-        // thread still waiting for a core); the deterministic rule needs every worker's count.
-        self.pool.scope(jobs, !deterministic, || {
-            let _guard = StopAllOnPanic(board);
-            board.run(
-                &mut *first,
-                problem,
-                &mut lead,
-                0,
-                deterministic,
-                stop.clone(),
-            );
-        });
+        // A solve that worker 0 finishes within its stretch does not wait for a helper that has
+        // not started yet (its thread still waiting for a core), nor does the first to connect;
+        // the deterministic race needs every worker's count.
+        let raced = self.pool.scope(
+            jobs,
+            |raced: &bool| !raced || !deterministic,
+            || {
+                let _guard = StopAllOnPanic(board);
+                if alone(first, &mut lead, 1.0) {
+                    board.call_off();
+                    return false;
+                }
+                board.start(lead.work());
+                board.run(
+                    &mut *first,
+                    problem,
+                    &mut lead,
+                    0,
+                    deterministic,
+                    stop.clone(),
+                );
+                true
+            },
+        );
+        self.epochs += 1;
+        let epoch = self.epochs;
+        if !raced {
+            // The helpers' streams moved by as much as the schedule let them search: they move
+            // on to fresh ones, and worker 0's stays where the single-threaded planner's is.
+            others.iter_mut().for_each(|w| w.0.reposition(epoch));
+            return Ok(first.finish(problem, &lead));
+        }
 
         let mut results: Vec<(usize, &RrtConnect<N>, &Search)> = vec![(0, &*first, &lead)];
         results.extend(
@@ -371,13 +387,14 @@ impl<N: NearestNeighbors + Send> ParallelRrtConnect<N> {
                 .enumerate()
                 .filter_map(|(i, (w, s))| s.0.as_ref().map(|s| (i + 1, &w.0, s))),
         );
+        let head_start = board.head_start().unwrap_or(0);
         let winner = if deterministic {
-            // The earliest connection on the race's clock, in state checks (ties: the lower
-            // index, the order of `results`).
+            // The earliest connection on the race's clock (ties: the lower index, the order of
+            // `results`).
             results
                 .iter()
                 .filter(|(_, _, s)| s.is_solved())
-                .min_by_key(|(i, _, s)| board.clock(*i, s.state_checks()))
+                .min_by_key(|(i, _, s)| board.clock(*i, s.work(), head_start))
         } else {
             let w = board.winner.load(Ordering::Acquire);
             results.iter().find(|(i, _, _)| *i == w)
@@ -392,9 +409,7 @@ impl<N: NearestNeighbors + Send> ParallelRrtConnect<N> {
                 .unwrap_or_else(|| first.finish(problem, &lead)),
         };
         solution.stats.time = started.elapsed();
-        self.races += 1;
-        let races = self.races;
-        self.workers.iter_mut().for_each(|w| w.0.reposition(races));
+        self.workers.iter_mut().for_each(|w| w.0.reposition(epoch));
         Ok(solution)
     }
 }
@@ -423,14 +438,18 @@ impl<N: NearestNeighbors + Send> Replanner for ParallelRrtConnect<N> {
 #[derive(Debug, Clone)]
 struct Slot<T>(T);
 
-/// What the racing workers share, each atomic alone on its cache lines: read by every worker
-/// on every iteration, written once or twice a race.
+/// What the workers share, each atomic alone on its cache lines: read by every worker on every
+/// iteration, written a few times a solve.
 struct Board {
     /// [`Race::FewestIterations`]: the earliest connection so far on the race's clock
     /// ([`Board::clock`]).
     best: Line<AtomicU64>,
-    /// Worker 0's state checks when the helpers started (its solo stretch).
-    head_start: u64,
+    /// Worker 0's work at the end of its solo stretch ([`PENDING`] until then): the helpers'
+    /// clock starts there, and its publication starts the race.
+    head_start: Line<AtomicU64>,
+    /// Worker 0 finished within its solo stretch (or a worker panicked): the helpers stop,
+    /// and what they found is not used.
+    called_off: Line<AtomicBool>,
     /// [`Race::FirstToConnect`]: the index of the first worker to connect ([`NONE`] until then).
     winner: Line<AtomicUsize>,
 }
@@ -438,16 +457,9 @@ struct Board {
 #[repr(align(128))]
 struct Line<T>(T);
 
-impl std::ops::Deref for Line<AtomicU64> {
-    type Target = AtomicU64;
-    fn deref(&self) -> &AtomicU64 {
-        &self.0
-    }
-}
-
-impl std::ops::Deref for Line<AtomicUsize> {
-    type Target = AtomicUsize;
-    fn deref(&self) -> &AtomicUsize {
+impl<T> std::ops::Deref for Line<T> {
+    type Target = T;
+    fn deref(&self) -> &T {
         &self.0
     }
 }
@@ -455,12 +467,15 @@ impl std::ops::Deref for Line<AtomicUsize> {
 /// No worker has connected yet.
 const NONE: usize = usize::MAX;
 
-/// The share of worker 0's solo stretch after which the helpers are woken ahead of the race.
-/// Half-way: a wake-up (7–40 µs measured on the project's VM) fits in the rest even of a
-/// C-space stretch (1000 iterations: about 60 µs in 5-D); waking later (3/4) left the race
-/// waiting for the helper on the 5-D problems, and the solves that end alone after this point
-/// pay only the wake call (about a microsecond).
-const WARM_AT: f64 = 0.5;
+/// The race has not started: worker 0 is still in its solo stretch.
+const PENDING: u64 = u64::MAX;
+
+/// The share of worker 0's solo stretch after which the helpers get their searches. Half-way:
+/// a wake-up (7–40 µs measured on the project's VM, up to 150 µs) fits in the rest even of a
+/// C-space stretch (2000 iterations: about 50–100 µs), and the solves that end alone after this
+/// point pay only the hand-over (half a microsecond to a lingering helper, 11 µs to a sleeping
+/// one) and the helpers' stop (one of their iterations).
+const HAND_OVER_AT: f64 = 0.5;
 
 /// `share` (in [0, 1]) of a solo stretch in time; all of it (even `Duration::MAX`) for 1.
 fn part_of(solo: Duration, share: f64) -> Duration {
@@ -480,34 +495,75 @@ fn part_of_count(solo: u64, share: f64) -> u64 {
     }
 }
 
-/// Added to a warm helper's spin beyond twice the expected rest of the stretch.
-const WARM_MARGIN: Duration = Duration::from_micros(20);
-
 impl Board {
-    fn new(head_start: u64) -> Self {
+    fn new() -> Self {
         Self {
             best: Line(AtomicU64::new(u64::MAX)),
-            head_start,
+            head_start: Line(AtomicU64::new(PENDING)),
+            called_off: Line(AtomicBool::new(false)),
             winner: Line(AtomicUsize::new(NONE)),
         }
     }
 
-    /// Worker `index`'s time on the race's clock, given its state checks so far: the clock
-    /// counts work, because a fresh search's first iterations check more states than a long
-    /// one's (its trees still grow) and a clock in iterations left worker 0 waiting for the
-    /// helper (116 µs a race on the 5-D narrow problem, `data/problems/narrow/README.md`). A
-    /// helper starts when worker 0's solo stretch ends, so its count starts from worker 0's
-    /// there; comparing raw counts made every helper redo that head start before it could win
-    /// or stop (1.2–1.4× one worker on the 4–5-D narrow problems).
-    fn clock(&self, index: usize, checks: u64) -> u64 {
-        if index == 0 {
-            checks
-        } else {
-            checks.saturating_add(self.head_start)
+    /// Ends worker 0's solo stretch, `work` into its search: the race starts.
+    fn start(&self, work: u64) {
+        self.head_start
+            .store(work.min(PENDING - 1), Ordering::Release);
+    }
+
+    /// Worker 0 decided the solve alone: the helpers stop.
+    fn call_off(&self) {
+        self.called_off.store(true, Ordering::Release);
+    }
+
+    /// Worker 0's work at the end of its solo stretch, once it has ended.
+    fn head_start(&self) -> Option<u64> {
+        let h = self.head_start.load(Ordering::Acquire);
+        (h != PENDING).then_some(h)
+    }
+
+    /// Whether the race has started (`true`) or been called off (`false`), waiting for one
+    /// or the other: a helper that connects within worker 0's solo stretch waits for its end,
+    /// when its connection starts to count. The wait yields now and then, in case worker 0
+    /// shares the helper's core.
+    fn wait_for_start(&self) -> bool {
+        let mut spins = 0u32;
+        loop {
+            if self.called_off.load(Ordering::Acquire) {
+                return false;
+            }
+            if self.head_start().is_some() {
+                return true;
+            }
+            spins = spins.wrapping_add(1);
+            if spins.is_multiple_of(64) {
+                std::thread::yield_now();
+            } else {
+                std::hint::spin_loop();
+            }
         }
     }
 
-    /// Runs worker `index`'s search under the race's rule and records a connection.
+    /// Worker `index`'s time on the race's clock, given its work so far (`head_start`: worker
+    /// 0's at the end of its solo stretch). A helper's count starts from worker 0's at the end
+    /// of the stretch, whenever the helper really started: comparing raw counts made every
+    /// helper redo that head start before it could win or stop (1.2–1.4× one worker on the 4–5-D
+    /// narrow problems). The clock counts work rather than iterations because a fresh search's
+    /// iterations are not a long one's (a clock in iterations, before the dynamic domain, left
+    /// worker 0 waiting 116 µs a race on the 5-D narrow problem), and rather than state checks
+    /// alone because those mis-timed the dynamic domain's cheap rejected iterations (see
+    /// [`defaults::RACE_CLOCK_CHECK_WEIGHT`]).
+    fn clock(&self, index: usize, work: u64, head_start: u64) -> u64 {
+        if index == 0 {
+            work
+        } else {
+            work.saturating_add(head_start)
+        }
+    }
+
+    /// Runs worker `index`'s search under the race's rule and records a connection. A helper
+    /// starts before the race does (half-way through worker 0's solo stretch); until then it
+    /// searches without looking at the clock, and it stops when the solve is called off.
     fn run<N, S, V, C, M, T>(
         &self,
         rrt: &mut RrtConnect<N>,
@@ -532,15 +588,23 @@ impl Board {
             // moment its trees join. (Strides of 2 measured the same; strides of 8 were 1.7–3.3×
             // slower on the 4-D narrow problems, for a reason not found.)
             loop {
-                let now = self.clock(index, search.state_checks());
-                if now >= self.best.load(Ordering::Relaxed) {
+                if self.called_off.load(Ordering::Relaxed) {
                     break;
+                }
+                if let Some(head) = self.head_start() {
+                    let now = self.clock(index, search.work(), head);
+                    if now >= self.best.load(Ordering::Relaxed) {
+                        break;
+                    }
                 }
                 let before = search.iterations();
                 let one_more = IterationLimit(before.saturating_add(1));
                 if rrt.advance(problem, search, &Either(one_more, &stop)) {
-                    let at = self.clock(index, search.state_checks());
-                    self.best.fetch_min(at, Ordering::Relaxed);
+                    if self.wait_for_start() {
+                        let head = self.head_start().unwrap_or(0);
+                        let at = self.clock(index, search.work(), head);
+                        self.best.fetch_min(at, Ordering::Relaxed);
+                    }
                     break;
                 }
                 if search.iterations() == before
@@ -550,7 +614,9 @@ impl Board {
                     break;
                 }
             }
-        } else if rrt.advance(problem, search, &Either(Decided(&self.winner), stop)) {
+        } else if rrt.advance(problem, search, &Either(Decided(self), stop))
+            && self.wait_for_start()
+        {
             // Two workers connecting at once: the first to get here wins, the other is ignored.
             let _ = self
                 .winner
@@ -567,6 +633,7 @@ impl Drop for StopAllOnPanic<'_> {
     fn drop(&mut self) {
         if std::thread::panicking() {
             self.0.best.store(0, Ordering::Relaxed);
+            self.0.call_off();
             let _ =
                 self.0
                     .winner
@@ -575,15 +642,16 @@ impl Drop for StopAllOnPanic<'_> {
     }
 }
 
-/// [`Race::FirstToConnect`]: stops a worker once another has connected (also inside an
-/// iteration: a loser's interrupted check only ends a search that is thrown away).
-#[derive(Debug, Clone, Copy)]
-struct Decided<'a>(&'a AtomicUsize);
+/// [`Race::FirstToConnect`]: stops a worker once another has connected or the solve was called
+/// off (also inside an iteration: a loser's interrupted check only ends a search that is thrown
+/// away).
+#[derive(Clone, Copy)]
+struct Decided<'a>(&'a Board);
 
 impl Termination for Decided<'_> {
     #[inline]
     fn should_stop(&self, _started: Instant, _iterations: u64) -> bool {
-        self.0.load(Ordering::Relaxed) != NONE
+        self.0.winner.load(Ordering::Relaxed) != NONE || self.0.called_off.load(Ordering::Relaxed)
     }
 }
 
@@ -689,9 +757,10 @@ mod tests {
 
     #[test]
     fn the_race_by_iteration_count_is_decided_on_the_race_clock() {
-        // Helpers start after worker 0's solo stretch of k iterations, in which it made c_k
-        // state checks; the clock counts state checks, so the winner is the smallest of
-        // c_0 and c_k + c_i (ties: the lower index), whatever the schedule.
+        // The helpers' clock starts after worker 0's solo stretch of k iterations, in which it
+        // did work w_k (iterations plus the weighted state checks), whenever they really
+        // started (half-way through it); so the winner is the smallest of w_0 and w_k + w_i
+        // (ties: the lower index), whatever the schedule.
         let p = narrow_6d();
         // About a third of a typical solve here (10^4–10^5 iterations), so that the rule
         // matters: comparing raw counts gives some of these seeds to another worker.
@@ -704,16 +773,18 @@ mod tests {
             let sol = planner.solve(&p, IterationLimit(10_000_000)).unwrap();
             let own = own_solves(&p, seed, race, 3);
             let n0 = own[0].stats.iterations;
-            // Worker 0's state checks in its solo stretch: its first k iterations alone.
-            let head = RrtConnect::<SoaScan>::with_stream(params(seed, 3, race).rrt, 0)
-                .solve(&p, IterationLimit(k))
-                .unwrap()
-                .stats
-                .checks
-                .state_checks;
+            let work = |s: &Solution| {
+                s.stats.iterations + defaults::RACE_CLOCK_CHECK_WEIGHT * s.stats.checks.state_checks
+            };
+            // Worker 0's work in its solo stretch: its first k iterations alone.
+            let head = work(
+                &RrtConnect::<SoaScan>::with_stream(params(seed, 3, race).rrt, 0)
+                    .solve(&p, IterationLimit(k))
+                    .unwrap(),
+            );
             let clock = |i: usize| {
-                let c = own[i].stats.checks.state_checks;
-                if i == 0 { c } else { head + c }
+                let w = work(&own[i]);
+                if i == 0 { w } else { head + w }
             };
             let winner = if n0 <= k {
                 0
@@ -754,7 +825,7 @@ mod tests {
                 assert_eq!(a.path, b.path);
                 assert_eq!(a.stats.iterations, b.stats.iterations);
             }
-            assert_eq!(par.races, 0);
+            assert_eq!(par.epochs, 0);
         }
     }
 
@@ -780,7 +851,7 @@ mod tests {
                 assert_eq!(a.path, b.path);
                 assert_eq!(a.stats.iterations, b.stats.iterations);
             }
-            assert_eq!(par.races, 0);
+            assert_eq!(par.epochs, 0);
             assert_eq!(par.pool.started(), 0);
         }
     }

@@ -42,8 +42,9 @@ struct State {
     job: Option<Job>,
     busy: bool,
     quit: bool,
-    /// [`Pool::warm`]: spin this long for a job before sleeping again.
-    warm: Option<Duration>,
+    /// The helper waits on `wake` (a hand-over must notify it; one that lingers sees the job
+    /// by itself).
+    sleeping: bool,
     panic: Option<Box<dyn Any + Send>>,
 }
 
@@ -60,6 +61,17 @@ fn lock(m: &Mutex<State>) -> MutexGuard<'_, State> {
 /// had finished, and the race by iteration count lost 1.2–1.4× to one worker on 4–5-D
 /// problems solved soon after the solo stretch.
 const DONE_SPIN: Duration = Duration::from_micros(300);
+
+/// How long a helper spins (yielding now and then) for its next job after finishing one (or
+/// after a wake whose job was taken back), before it sleeps. Handing a job to a sleeping thread
+/// cost the caller 11 µs on the project's 2-core VM (the wake-up of an idle virtual CPU),
+/// against half a microsecond for a lingering helper: solves of the 4-D narrow problem that
+/// worker 0 finished soon after the hand-over took 1.3–1.5× one worker's time. The splicer and
+/// the benchmarks solve one problem after another, so a helper is usually handed the next job
+/// within this; one that is not sleeps. The price is a core spinning this long after a race,
+/// which on that VM can slow the caller's core while it lasts (a busy second core slowed the
+/// first by 0–50 %, varying from minute to minute).
+const LINGER: Duration = Duration::from_micros(200);
 
 /// Spins until `ready()` or `budget` has passed (the clock read every 64 spins); whether it
 /// became ready. Every 64 spins it also yields: the scheduler may have put the spinner on the
@@ -102,6 +114,7 @@ impl std::fmt::Debug for Pool {
 }
 
 fn helper_loop(shared: &Shared) {
+    let mut linger = false;
     loop {
         let job = {
             let mut st = lock(&shared.state);
@@ -112,20 +125,24 @@ fn helper_loop(shared: &Shared) {
                 if st.quit {
                     return;
                 }
-                if let Some(budget) = st.warm.take() {
-                    // Awake before the job comes: the hand-over is then a flag seen within
-                    // nanoseconds, not a wake-up of tens of microseconds.
+                if std::mem::take(&mut linger) {
                     drop(st);
-                    spin_until(|| shared.busy.load(Ordering::Acquire), budget);
+                    spin_until(|| shared.busy.load(Ordering::Acquire), LINGER);
                     st = lock(&shared.state);
                     continue;
                 }
+                st.sleeping = true;
                 st = shared
                     .wake
                     .wait(st)
                     .unwrap_or_else(std::sync::PoisonError::into_inner);
+                st.sleeping = false;
+                // Woken: the caller is handing jobs over, or took back one this thread had not
+                // started yet; either way the next may come soon.
+                linger = true;
             }
         };
+        linger = true;
         let result = catch_unwind(AssertUnwindSafe(job));
         let mut st = lock(&shared.state);
         if let Err(payload) = result {
@@ -142,21 +159,6 @@ impl Pool {
     #[cfg(test)]
     pub(crate) fn started(&self) -> usize {
         self.helpers.len()
-    }
-
-    /// Starts up to `n` helpers (as [`reserve`](Self::reserve)) and wakes them into a spin of
-    /// at most `budget`, waiting for a job: a caller that expects to hand jobs over soon calls
-    /// this ahead, so that the helpers are running (and their cores awake) when the jobs come.
-    /// A hint only: a job handed over after the spin ended wakes its helper as usual.
-    pub(crate) fn warm(&mut self, n: usize, budget: Duration) {
-        let n = self.reserve(n).min(n);
-        for helper in &self.helpers[..n] {
-            let mut st = lock(&helper.shared.state);
-            if !st.busy {
-                st.warm = Some(budget);
-                helper.shared.wake.notify_one();
-            }
-        }
     }
 
     /// Starts threads until there are `n` (or the system refuses one); returns how many there
@@ -181,9 +183,10 @@ impl Pool {
 
     /// Runs `jobs[i]` on helper thread `i` and `main` on the caller's thread, and returns
     /// `main`'s result once every job has finished. Jobs beyond the started threads run on the
-    /// caller's thread after `main`. With `revoke_unstarted`, a job that its thread has not
-    /// started by the time `main` returns is dropped unrun (the race's other workers, whose work
-    /// is moot once `main` is done: no waiting for a thread that is still waiting for a core).
+    /// caller's thread after `main`. If `revoke_unstarted` says so of `main`'s result, a job
+    /// that its thread has not started by the time `main` returns is dropped unrun (the race's
+    /// other workers, whose work is moot once `main` has decided: no waiting for a thread that
+    /// is still waiting for a core).
     ///
     /// # Panics
     /// Re-raises a panic of `main` or of a job, after every job has finished. `main` and the
@@ -192,7 +195,7 @@ impl Pool {
     pub(crate) fn scope<'a, R>(
         &mut self,
         jobs: Vec<ScopedJob<'a>>,
-        revoke_unstarted: bool,
+        revoke_unstarted: impl FnOnce(&R) -> bool,
         main: impl FnOnce() -> R,
     ) -> R {
         let mut jobs = jobs.into_iter();
@@ -207,10 +210,14 @@ impl Pool {
             st.job = Some(job);
             st.busy = true;
             helper.shared.busy.store(true, Ordering::Release);
-            helper.shared.wake.notify_one();
+            if st.sleeping {
+                helper.shared.wake.notify_one();
+            }
             handed += 1;
         }
         let result = catch_unwind(AssertUnwindSafe(main));
+        // A panic of `main` revokes nothing: the panic is passed on after the jobs are done.
+        let revoke_unstarted = result.as_ref().is_ok_and(revoke_unstarted);
         // Jobs without a thread (the system refused to start one): run here, in turn.
         let mut panic = None;
         for job in jobs {
@@ -294,7 +301,7 @@ mod tests {
                         }) as ScopedJob<'_>
                     })
                     .collect();
-                let r = pool.scope(jobs, false, || 7);
+                let r = pool.scope(jobs, |_| false, || 7);
                 assert_eq!(r, 7);
                 assert_eq!(counter.load(Ordering::Relaxed), 3 + 3 * round);
                 out.into_iter().map(Option::unwrap).collect::<Vec<_>>()
@@ -315,7 +322,7 @@ mod tests {
         let mut hits = [0usize; 2];
         let (a, b) = hits.split_at_mut(1);
         let jobs: Vec<ScopedJob<'_>> = vec![Box::new(|| a[0] += 1), Box::new(|| b[0] += 2)];
-        pool.scope(jobs, true, || ());
+        pool.scope(jobs, |_| true, || ());
         assert_eq!(hits, [1, 2]);
     }
 
@@ -332,11 +339,15 @@ mod tests {
                 done = true;
             })];
             // `main` returns once the job has started: it must be waited for.
-            pool.scope(jobs, true, || {
-                while !started.load(Ordering::Acquire) {
-                    std::hint::spin_loop();
-                }
-            });
+            pool.scope(
+                jobs,
+                |_| true,
+                || {
+                    while !started.load(Ordering::Acquire) {
+                        std::hint::spin_loop();
+                    }
+                },
+            );
             assert!(done);
         }
         // `main` returns at once: the job runs to its end or not at all, never after `scope`.
@@ -345,7 +356,7 @@ mod tests {
             let jobs: Vec<ScopedJob<'_>> = vec![Box::new(|| {
                 runs.fetch_add(1, Ordering::Relaxed);
             })];
-            pool.scope(jobs, true, || ());
+            pool.scope(jobs, |_| true, || ());
         }
         let seen = runs.load(Ordering::Relaxed);
         std::thread::sleep(std::time::Duration::from_millis(20));
@@ -379,12 +390,12 @@ mod tests {
                 finished.fetch_add(1, Ordering::Relaxed);
             }),
         ];
-        let r = catch_unwind(AssertUnwindSafe(|| pool.scope(jobs, false, || ())));
+        let r = catch_unwind(AssertUnwindSafe(|| pool.scope(jobs, |_| false, || ())));
         assert!(r.is_err());
         assert_eq!(finished.load(Ordering::Relaxed), 1);
         // The pool still works.
         let mut x = 0;
-        pool.scope(vec![Box::new(|| x += 1)], false, || ());
+        pool.scope(vec![Box::new(|| x += 1)], |_| false, || ());
         assert_eq!(x, 1);
     }
 }

@@ -401,10 +401,15 @@ impl Search {
         self.started
     }
 
-    /// State checks made so far: the work done, which the race by iteration count's clock
-    /// counts (a fresh search's iterations do more of it than a long-running one's).
-    pub(crate) fn state_checks(&self) -> u64 {
-        self.w.stats.state_checks
+    /// The work done so far, on the deterministic race's clock: iterations plus
+    /// [`defaults::RACE_CLOCK_CHECK_WEIGHT`] per state check.
+    pub(crate) fn work(&self) -> u64 {
+        self.iterations.saturating_add(
+            self.w
+                .stats
+                .state_checks
+                .saturating_mul(defaults::RACE_CLOCK_CHECK_WEIGHT),
+        )
     }
 
     /// Whether the trees have been joined.

@@ -78,11 +78,10 @@ fn solved_alone_is_the_single_threaded_path() {
 }
 
 #[test]
-fn racing_workers_need_fewer_state_checks() {
+fn racing_workers_need_less_work() {
     // The winner is the earliest connection of k independent searches on the race's clock,
-    // state checks (with no solo stretch, each worker's own): never more than worker 0's own
-    // count, and on a hard problem usually fewer. (Not iterations: a sample that the dynamic
-    // domain drops is an iteration without a check.)
+    // work (iterations plus weighted state checks; with no solo stretch, each worker's own):
+    // never more than worker 0's own, and on a hard problem usually less.
     let f = cspace_files()
         .into_iter()
         .find(|f| f.name == "cspace_2d_narrow")
@@ -99,9 +98,12 @@ fn racing_workers_need_fewer_state_checks() {
         let race = ParallelRrtConnect::new(params(seed, 4, 0))
             .solve(&p, IterationLimit(1_000_000))
             .unwrap();
-        let checks = |s: &splice_rrt::Solution| s.stats.checks.state_checks;
-        assert!(checks(&race) <= checks(&single), "seed {seed}");
-        fewer += usize::from(checks(&race) < checks(&single));
+        let work = |s: &splice_rrt::Solution| {
+            s.stats.iterations
+                + splice_rrt::defaults::RACE_CLOCK_CHECK_WEIGHT * s.stats.checks.state_checks
+        };
+        assert!(work(&race) <= work(&single), "seed {seed}");
+        fewer += usize::from(work(&race) < work(&single));
     }
     assert!(fewer >= 10, "{fewer}/20");
 }
@@ -166,4 +168,47 @@ fn a_sequence_of_races_repeats_whatever_the_schedule() {
     }
     // Solves after a race are not the first one's again.
     assert_ne!(first[1], first[0]);
+}
+
+#[test]
+fn helpers_handed_a_search_that_worker_0_finishes_alone_change_nothing() {
+    // Half-way through worker 0's solo stretch the helpers start searching; a solve that worker
+    // 0 finishes in the second half is still exactly the single-threaded one, and so are the
+    // solves after it (the helpers' streams, moved by however far they got, are reset).
+    let f = cspace_files()
+        .into_iter()
+        .find(|f| f.name == "cspace_2d_narrow")
+        .unwrap();
+    let p = f.cspace_problem_exact().unwrap();
+    let solves = 8;
+    let mut single = RrtConnect::new(params(5, 2, 0).rrt);
+    let alone: Vec<_> = (0..solves)
+        .map(|_| single.solve(&p, IterationLimit(1_000_000)).unwrap())
+        .collect();
+    let iterations: Vec<u64> = alone.iter().map(|s| s.stats.iterations).collect();
+    let longest = *iterations.iter().max().unwrap();
+    // The stretch covers every solve, so none races; those past its half were handed over.
+    let handed_over = iterations.iter().filter(|&&n| n > longest / 2).count();
+    assert!(handed_over >= 2, "iterations {iterations:?}");
+    let mut par = ParallelRrtConnect::new(params(5, 2, longest));
+    for (i, expected) in alone.iter().enumerate() {
+        let s = par.solve(&p, IterationLimit(1_000_000)).unwrap();
+        assert_eq!(s.path, expected.path, "solve {i}");
+        assert_eq!(s.stats.iterations, expected.stats.iterations, "solve {i}");
+    }
+    // A stretch in the middle of the solves: some race, some are handed over and finished
+    // alone, some never hand over; the sequence repeats whatever the schedule.
+    let mut sorted = iterations.clone();
+    sorted.sort_unstable();
+    let stretch = sorted[solves / 2];
+    let run = || {
+        let mut rrt = ParallelRrtConnect::new(params(5, 2, stretch));
+        (0..solves)
+            .map(|_| rrt.solve(&p, IterationLimit(1_000_000)).unwrap().path)
+            .collect::<Vec<_>>()
+    };
+    let first = run();
+    for _ in 0..4 {
+        assert_eq!(run(), first);
+    }
 }
