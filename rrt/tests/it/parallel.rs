@@ -19,6 +19,21 @@ fn params(seed: u64, threads: usize, solo_iterations: u64) -> ParallelParams {
     }
 }
 
+/// The shared 2-D narrow passage with exact segment checks: hard enough to race, fast to solve.
+fn narrow_2d() -> Problem<
+    RealVectorSpace,
+    splice_rrt::SphereWorld,
+    splice_rrt::Unconstrained,
+    splice_rrt::SphereWorld,
+> {
+    cspace_files()
+        .into_iter()
+        .find(|f| f.name == "cspace_2d_narrow")
+        .unwrap()
+        .cspace_problem_exact()
+        .unwrap()
+}
+
 #[test]
 fn same_seed_same_path_whatever_the_schedule() {
     // solo 0: the workers race from the first iteration, so thread timing would show.
@@ -82,11 +97,7 @@ fn racing_workers_need_less_work() {
     // The winner is the earliest connection of k independent searches on the race's clock,
     // work (iterations plus weighted state checks; with no solo stretch, each worker's own):
     // never more than worker 0's own, and on a hard problem usually less.
-    let f = cspace_files()
-        .into_iter()
-        .find(|f| f.name == "cspace_2d_narrow")
-        .unwrap();
-    let p = f.cspace_problem_exact().unwrap();
+    let p = narrow_2d();
     let mut fewer = 0;
     for seed in 0..20 {
         let single = RrtConnect::new(RrtConnectParams {
@@ -133,11 +144,7 @@ fn impossible_problem_returns_within_its_budget() {
 
 #[test]
 fn clear_rewinds_every_worker() {
-    let f = cspace_files()
-        .into_iter()
-        .find(|f| f.name == "cspace_2d_narrow")
-        .unwrap();
-    let p = f.cspace_problem_exact().unwrap();
+    let p = narrow_2d();
     let mut rrt = ParallelRrtConnect::new(params(3, 2, 0));
     let a = rrt.solve(&p, IterationLimit(1_000_000)).unwrap();
     let b = rrt.solve(&p, IterationLimit(1_000_000)).unwrap();
@@ -151,11 +158,7 @@ fn clear_rewinds_every_worker() {
 #[test]
 fn a_sequence_of_races_repeats_whatever_the_schedule() {
     // How far the losing workers got in a race depends on the schedule; the next solve must not.
-    let f = cspace_files()
-        .into_iter()
-        .find(|f| f.name == "cspace_2d_narrow")
-        .unwrap();
-    let p = f.cspace_problem_exact().unwrap();
+    let p = narrow_2d();
     let run = || {
         let mut rrt = ParallelRrtConnect::new(params(4, 3, 0));
         (0..6)
@@ -175,11 +178,7 @@ fn helpers_handed_a_search_that_worker_0_finishes_alone_change_nothing() {
     // Half-way through worker 0's solo stretch the helpers start searching; a solve that worker
     // 0 finishes in the second half is still exactly the single-threaded one, and so are the
     // solves after it (the helpers' streams, moved by however far they got, are reset).
-    let f = cspace_files()
-        .into_iter()
-        .find(|f| f.name == "cspace_2d_narrow")
-        .unwrap();
-    let p = f.cspace_problem_exact().unwrap();
+    let p = narrow_2d();
     let solves = 8;
     let mut single = RrtConnect::new(params(5, 2, 0).rrt);
     let alone: Vec<_> = (0..solves)
