@@ -30,9 +30,10 @@ pub const MIN_RANGE_AS_EXTENT_FRACTION: f64 = 1e-6;
 /// Handing over costs the caller up to 11 µs, and on the project's 2-core VM a busy second core
 /// slowed the first by up to 50 % at times, so the race must start where it pays: with 1000,
 /// the 4-D narrow problem (median solve about 1000 iterations, 40 µs) took 1.27–1.34× one
-/// worker's time in two runs of three; with 2000, every generated narrow problem (3–7-D) was
-/// within 0.98–1.05× of one worker or faster (5–7-D: 0.64–0.91×), and 4000 gave away the 5-D
-/// gain (`race_stats 60 3`, 2026-12-24).
+/// worker's time in two runs of three; with 2000, the 3–4-D problems were within 0.96–1.04× of
+/// one worker and the 5–7-D ones faster (0.63–0.92×) in 29 of 30 measurements (7d_s2 took
+/// 1.16× in one run, while the timed race also lost most of its gain there), and 4000 gave
+/// away the 5-D gain (`race_stats 60 3`, 2026-12-24).
 ///
 /// [`Race::FewestIterations`]: crate::Race::FewestIterations
 pub const PARALLEL_SOLO_ITERATIONS: u64 = 2000;

@@ -158,9 +158,9 @@ impl Default for ParallelParams {
 pub struct ParallelRrtConnect<N = SoaScan> {
     params: ParallelParams,
     workers: Vec<Slot<RrtConnect<N>>>,
-    /// Solves since the seed was set in which the helpers searched: after the r-th, the
-    /// helpers' streams (and, if it was raced, worker 0's) are moved to a place that depends
-    /// on r only (see [`solve`](Self::solve)).
+    /// Solves since the seed was set in which the helpers were handed searches: after the
+    /// r-th, the helpers' streams (and, if it was raced, worker 0's) are moved to a place that
+    /// depends on r only (see [`solve`](Self::solve)).
     epochs: u64,
     /// The helpers' threads (one per worker but the first), started at the first race.
     pool: Pool,
@@ -394,7 +394,7 @@ impl<N: NearestNeighbors + Send> ParallelRrtConnect<N> {
             results
                 .iter()
                 .filter(|(_, _, s)| s.is_solved())
-                .min_by_key(|(i, _, s)| board.clock(*i, s.work(), head_start))
+                .min_by_key(|(i, _, s)| Board::clock(*i, s.work(), head_start))
         } else {
             let w = board.winner.load(Ordering::Acquire);
             results.iter().find(|(i, _, _)| *i == w)
@@ -553,7 +553,7 @@ impl Board {
     /// worker 0 waiting 116 µs a race on the 5-D narrow problem), and rather than state checks
     /// alone because those mis-timed the dynamic domain's cheap rejected iterations (see
     /// [`defaults::RACE_CLOCK_CHECK_WEIGHT`]).
-    fn clock(&self, index: usize, work: u64, head_start: u64) -> u64 {
+    fn clock(index: usize, work: u64, head_start: u64) -> u64 {
         if index == 0 {
             work
         } else {
@@ -592,7 +592,7 @@ impl Board {
                     break;
                 }
                 if let Some(head) = self.head_start() {
-                    let now = self.clock(index, search.work(), head);
+                    let now = Self::clock(index, search.work(), head);
                     if now >= self.best.load(Ordering::Relaxed) {
                         break;
                     }
@@ -602,7 +602,7 @@ impl Board {
                 if rrt.advance(problem, search, &Either(one_more, &stop)) {
                     if self.wait_for_start() {
                         let head = self.head_start().unwrap_or(0);
-                        let at = self.clock(index, search.work(), head);
+                        let at = Self::clock(index, search.work(), head);
                         self.best.fetch_min(at, Ordering::Relaxed);
                     }
                     break;
