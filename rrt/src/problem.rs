@@ -63,15 +63,11 @@ impl<V: ValidityChecker, T: Termination + ?Sized> ValidityChecker for Watched<'_
         !self.watch.tick() && self.inner.is_valid(q)
     }
 
-    /// One tick per state, then the inner batch test.
+    /// One tick per state (counted together), then the inner batch test.
     #[inline]
     fn all_valid(&self, batch: &StateBatch) -> bool {
-        for _ in 0..batch.len() {
-            if self.watch.tick() {
-                return false;
-            }
-        }
-        self.inner.all_valid(batch)
+        // A batch holds at most BATCH_LANES states.
+        !self.watch.tick_n(batch.len() as u32) && self.inner.all_valid(batch)
     }
 }
 

@@ -73,18 +73,21 @@ impl RakeMotionValidator {
         let slots = n.max(1);
         let inv = 1.0 / n as f64;
         let rounds = slots.div_ceil(BATCH_LANES);
+        let mut ts = [0.0; BATCH_LANES];
         for r in 0..rounds {
             batch.clear();
             let mut s = r;
-            while s < slots {
-                if s == 0 {
-                    batch.push(endpoint);
-                } else {
-                    space.interpolate(a, b, s as f64 * inv, scratch);
-                    batch.push(scratch);
-                }
+            if s == 0 {
+                batch.push(endpoint);
                 s += rounds;
             }
+            let mut k = 0;
+            while s < slots {
+                ts[k] = s as f64 * inv;
+                k += 1;
+                s += rounds;
+            }
+            space.push_interpolated(a, b, &ts[..k], scratch, &mut batch);
             stats.state_checks += batch.len() as u64;
             if !checker.all_valid(&batch) {
                 return false;

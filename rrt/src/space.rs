@@ -5,6 +5,7 @@
 
 use rand::Rng;
 
+use crate::batch::{BATCH_LANES, StateBatch};
 use crate::error::{PlanError, Result};
 
 /// A state space after OMPL's `StateSpace`: metric, interpolation, uniform sampling and bounds.
@@ -26,6 +27,31 @@ pub trait StateSpace: std::fmt::Debug {
 
     /// Writes the state a fraction `t` of the way from `from` to `to` into `out`.
     fn interpolate(&self, from: &[f64], to: &[f64], t: f64, out: &mut [f64]);
+
+    /// Appends `interpolate(from, to, t)` for each `t` of `ts` to `batch`, as far as it has
+    /// room; returns how many were appended. `scratch` has at least `dimension()` entries.
+    ///
+    /// A motion validator fills its batches through this, so a space can write the states
+    /// straight into the batch's lanes (as [`RealVectorSpace`] does, vectorised) instead of
+    /// one by one; the states must be exactly those of `interpolate`, bit for bit.
+    fn push_interpolated(
+        &self,
+        from: &[f64],
+        to: &[f64],
+        ts: &[f64],
+        scratch: &mut [f64],
+        batch: &mut StateBatch,
+    ) -> usize {
+        let mut pushed = 0;
+        for &t in ts {
+            self.interpolate(from, to, t, scratch);
+            if !batch.push(scratch) {
+                break;
+            }
+            pushed += 1;
+        }
+        pushed
+    }
 
     /// Writes a state drawn uniformly from the bounds into `out`.
     fn sample_uniform<R: Rng + ?Sized>(&self, rng: &mut R, out: &mut [f64]);
@@ -193,6 +219,28 @@ impl StateSpace for RealVectorSpace {
         for ((o, a), b) in out.iter_mut().zip(from).zip(to) {
             *o = a + (b - a) * t;
         }
+    }
+
+    #[inline]
+    fn push_interpolated(
+        &self,
+        from: &[f64],
+        to: &[f64],
+        ts: &[f64],
+        _scratch: &mut [f64],
+        batch: &mut StateBatch,
+    ) -> usize {
+        // `interpolate`'s arithmetic, coordinate by coordinate across all lanes (the ones past
+        // `ts` are not appended).
+        let mut t = [0.0; BATCH_LANES];
+        let k = ts.len().min(BATCH_LANES);
+        t[..k].copy_from_slice(&ts[..k]);
+        batch.push_lanes(k, |j, lanes| {
+            let (a, b) = (from[j], to[j]);
+            for (o, &t) in lanes.iter_mut().zip(&t) {
+                *o = a + (b - a) * t;
+            }
+        })
     }
 
     #[inline]

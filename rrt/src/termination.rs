@@ -143,10 +143,17 @@ impl<'a, T: Termination + ?Sized> Watch<'a, T> {
     /// or earlier).
     #[inline]
     pub fn tick(&self) -> bool {
+        self.tick_n(1)
+    }
+
+    /// Counts `n` state checks made together (a batch); `true` if they must not be made. The
+    /// rule is asked once when the count crosses a stride, as `n` ticks would ask it.
+    #[inline]
+    pub fn tick_n(&self, n: u32) -> bool {
         if self.fired.get() {
             return true;
         }
-        let left = self.countdown.get() - 1;
+        let left = self.countdown.get().saturating_sub(n);
         if left > 0 {
             self.countdown.set(left);
             return false;
@@ -324,5 +331,17 @@ mod tests {
         assert!(ticks[2 * stride - 1..].iter().all(|t| *t));
         assert!(w.fired());
         assert_eq!(asked.get(), 2, "asked once per stride, never after firing");
+        // Counted 8 at a time (a batch), the rule is asked when a stride is crossed.
+        asked.set(0);
+        let w = Watch::new(&rule, Instant::now(), 0);
+        let batches: Vec<bool> = (0..3 * stride / 8).map(|_| w.tick_n(8)).collect();
+        let crossings = |n: usize| (8 * n).div_ceil(stride);
+        let first_stop = batches.iter().position(|&b| b).unwrap();
+        assert_eq!(
+            crossings(first_stop + 1),
+            2,
+            "stopped at the second crossing"
+        );
+        assert!(batches[first_stop..].iter().all(|&b| b) && asked.get() == 2);
     }
 }

@@ -148,14 +148,15 @@ impl ValidityChecker for ArmChecker {
             return true;
         }
         // All 8 lanes, branch-free (the lanes past `len` repeat state 0 of the batch, so they
-        // change nothing): a packed compare per joint instead of a loop that exits early.
-        let mut outside = [0u8; BATCH_LANES];
+        // change nothing): packed compares per joint instead of a loop that exits early (`&`,
+        // not `&&`, and no NaN passes either compare).
+        let mut outside = [0u64; BATCH_LANES];
         for (row, l) in batch.lanes().iter().zip(limits) {
             for (o, &x) in outside.iter_mut().zip(row) {
-                *o |= u8::from(!l.contains(x));
+                *o |= u64::from(!((x >= l.lo) & (x <= l.hi)));
             }
         }
-        outside.iter().all(|&o| o == 0) && spheres.all_free(batch.lanes(), batch.len())
+        outside.iter().fold(0, |a, &o| a | o) == 0 && spheres.all_free(batch.lanes(), batch.len())
     }
 
     fn contact(&self, q: &[f64]) -> Option<splice_rrt::Contact> {

@@ -24,6 +24,38 @@ pub(crate) fn madd<const FMA: bool>(a: f32, b: f32, c: f32) -> f32 {
     if FMA { a.mul_add(b, c) } else { a * b + c }
 }
 
+/// Bit `l` set where lane `l` has its sign bit set (negative, −0 or a negative NaN): one
+/// `movmskps` for all lanes in the AVX2 copy of the kernel (`AVX`), one per 4 lanes at the
+/// x86-64 baseline (SSE), where a shifted fold of comparisons is compiled lane by lane (and
+/// made LLVM keep the values it reads as 8 scalars).
+#[inline(always)]
+pub(crate) fn sign_mask<const AVX: bool>(x: &Lane) -> u32 {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::{
+            _mm_loadu_ps, _mm_movemask_ps, _mm256_loadu_ps, _mm256_movemask_ps,
+        };
+        if AVX {
+            // SAFETY: `AVX` is set only in the kernel's copy compiled for AVX2, which runs
+            // only on CPUs that have it; the unaligned load reads the 8 lanes of `x`.
+            return unsafe { _mm256_movemask_ps(_mm256_loadu_ps(x.as_ptr())) } as u32;
+        }
+        // SAFETY: SSE is in every x86-64 CPU; the two unaligned loads read lanes 0..4 and
+        // 4..8 of `x`.
+        let (lo, hi) = unsafe {
+            (
+                _mm_movemask_ps(_mm_loadu_ps(x.as_ptr())),
+                _mm_movemask_ps(_mm_loadu_ps(x.as_ptr().add(4))),
+            )
+        };
+        (lo | hi << 4) as u32
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        (0..LANES).fold(0, |m, l| m | (x[l].to_bits() >> 31) << l)
+    }
+}
+
 /// A lane with every entry `x`.
 #[inline(always)]
 pub(crate) fn splat(x: f32) -> Lane {
@@ -80,6 +112,31 @@ pub(crate) fn sin_cos<const FMA: bool>(x: &Lane) -> (Lane, Lane) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn sign_mask_has_the_bits_of_the_negative_lanes() {
+        let x: Lane = [
+            -1.0,
+            2.0,
+            -0.0,
+            0.0,
+            f32::NEG_INFINITY,
+            3.0,
+            -1e-30,
+            f32::INFINITY,
+        ];
+        let expected = 0b0101_0101;
+        assert_eq!(sign_mask::<false>(&x), expected);
+        #[cfg(target_arch = "x86_64")]
+        if std::is_x86_feature_detected!("avx2") {
+            assert_eq!(sign_mask::<true>(&x), expected);
+        }
+        for l in 0..LANES {
+            let mut one = [1.0; LANES];
+            one[l] = -2.5;
+            assert_eq!(sign_mask::<false>(&one), 1 << l);
+        }
+    }
 
     #[test]
     fn sin_cos_is_within_a_few_ulp_of_libm() {

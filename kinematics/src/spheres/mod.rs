@@ -64,7 +64,7 @@ use crate::robot::Robot;
 use crate::shape::Primitive;
 use cover::{LocalSphere, body_spheres};
 use frame::{ChainWalk, ConstFrame, LaneFrame, LaneJoint};
-use lanes::{Lane, madd, splat};
+use lanes::{Lane, madd, sign_mask, splat};
 use obstacle::LaneObstacle;
 use prune::can_touch;
 use reach::reach;
@@ -182,13 +182,15 @@ impl Hits {
     }
 
     /// The certain lanes, and the possible but not certain ones, among `live`.
+    ///
+    /// From the sign bits (the least values are never −0 or NaN): read lane by lane, the
+    /// masks made LLVM keep the running minima as 8 scalars instead of a packed register.
     #[inline(always)]
-    fn masks(&self, live: u32) -> (u32, u32) {
-        let (mut c, mut m) = (0u32, 0u32);
-        for l in 0..LANES {
-            c |= u32::from(self.certain[l] < 0.0) << l;
-            m |= u32::from(self.maybe[l] < 0.0) << l;
-        }
+    fn masks<const AVX: bool>(&self, live: u32) -> (u32, u32) {
+        let (c, m) = (
+            sign_mask::<AVX>(&self.certain),
+            sign_mask::<AVX>(&self.maybe),
+        );
         (c & live, m & !c & live)
     }
 }
@@ -660,14 +662,14 @@ impl SphereCollision {
                         continue;
                     }
                     let live = full & !collide;
-                    let mut hits = Hits::default();
                     spheres.place::<FMA>(self, gi);
+                    let mut hits = Hits::default();
                     for s in g.start..g.end {
                         let (lo, hi) =
                             band(self.inner[s] + o.inflate, self.radii[s] + o.inflate, m);
                         hits.add(&o.distance_squared::<FMA>(spheres.centre(s)), lo, hi);
                     }
-                    merge(&hits, live, full, &mut collide, &mut uncertain, &mut dead);
+                    merge::<FMA>(&hits, live, full, &mut collide, &mut uncertain, &mut dead);
                     if early && collide & full != 0 {
                         return collide & full;
                     }
@@ -735,7 +737,7 @@ impl SphereCollision {
                         );
                     }
                 }
-                merge(&hits, live, full, &mut collide, &mut uncertain, &mut dead);
+                merge::<FMA>(&hits, live, full, &mut collide, &mut uncertain, &mut dead);
                 if early && collide & full != 0 {
                     return collide & full;
                 }
@@ -1051,7 +1053,7 @@ fn active_mask(active: usize) -> u32 {
 /// collide (and their lanes stop counting in culling tests, `dead`), possible ones are left to
 /// the scalar checker.
 #[inline(always)]
-fn merge(
+fn merge<const AVX: bool>(
     hits: &Hits,
     live: u32,
     full: u32,
@@ -1059,7 +1061,7 @@ fn merge(
     uncertain: &mut u32,
     dead: &mut Lane,
 ) {
-    let (certain, maybe) = hits.masks(live);
+    let (certain, maybe) = hits.masks::<AVX>(live);
     if certain != 0 {
         *collide |= certain;
         *dead = dead_lanes(full & !*collide);
