@@ -4,19 +4,39 @@
 use super::lanes::{LANES, Lane, madd, sin_cos, splat};
 use crate::frame::Frame;
 
+/// Entries of a constant frame within this of 0 (or ±1) count as exactly that for
+/// [`ConstFrame::axes`]. URDFs give right angles to 11 or 12 digits (the Panda's
+/// `rpy="1.57079632679 0 0"` leaves 5e-12 in its cosine, so the scalar chain's tighter test
+/// does not take them); dropping such an entry moves a point by at most 1e-9 of its distance,
+/// far below the kernel's `f32` rounding (6e-8) and its margin.
+const AXIS_TOLERANCE: f64 = 1e-9;
+
 /// A constant frame (`x_parent = r x_child + p`), `r[col][row]`, in `f32`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct ConstFrame {
     pub(crate) r: [[f32; 3]; 3],
     pub(crate) p: [f32; 3],
+    /// `(axis, sign)` per column when the rotation is a signed permutation (column `j` is
+    /// `sign · e_axis`, [`Frame::as_signed_permutation`]): URDF joints are mostly set at right
+    /// angles to each other (all of the Panda's and the Katana's), and a product with such a
+    /// frame only picks and negates columns, where a general one costs 27 multiply-adds per
+    /// lane.
+    pub(crate) axes: Option<[(usize, f32); 3]>,
+    /// Bit `k` set when `p[k]` is not 0 (the zero terms of the translation are skipped).
+    p_nonzero: u8,
 }
 
 impl ConstFrame {
     pub(crate) fn from_frame(f: &Frame) -> Self {
         let a = &f.r.data.0;
+        let p = [f.p.x, f.p.y, f.p.z];
         Self {
             r: a.map(|col| col.map(|x| x as f32)),
-            p: [f.p.x as f32, f.p.y as f32, f.p.z as f32],
+            p: p.map(|x| x as f32),
+            axes: f
+                .as_signed_permutation(AXIS_TOLERANCE)
+                .map(|axes| axes.map(|(k, sign)| (k, sign as f32))),
+            p_nonzero: (0..3).fold(0, |m, k| m | u8::from(p[k] != 0.0) << k),
         }
     }
 }
@@ -69,6 +89,48 @@ impl LaneFrame {
             }
         }
         out
+    }
+
+    /// `self * b * Rz(θ)` given cos θ and sin θ per lane, for a `b` whose rotation picks
+    /// signed columns (`axes` of [`ConstFrame`]): the revolute joint of a chain set at right
+    /// angles in about a third of the operations of [`mul_const`](Self::mul_const) and
+    /// [`rot_z`](Self::rot_z), and with the same result when `b`'s entries are exactly 0 and
+    /// ±1 in `f32` (the products skipped are by 0, the signs are exact).
+    #[inline(always)]
+    pub(crate) fn mul_axes_rot_z<const FMA: bool>(
+        &mut self,
+        b: &ConstFrame,
+        axes: &[(usize, f32); 3],
+        c: &Lane,
+        s: &Lane,
+    ) {
+        for k in 0..3 {
+            if b.p_nonzero & (1 << k) != 0 {
+                for i in 0..3 {
+                    for l in 0..LANES {
+                        self.p[i][l] = madd::<FMA>(self.r[k][i][l], b.p[k], self.p[i][l]);
+                    }
+                }
+            }
+        }
+        // As the scalar chain's `Frame::mul_perm_rot_z`: the signs folded into the cos and sin
+        // coefficients, columns picked by index.
+        let r = self.r;
+        let [(k0, s0), (k1, s1), (k2, s2)] = *axes;
+        let (x0, x1, x2) = (&r[k0], &r[k1], &r[k2]);
+        let (u0, v0, u1, v1): (Lane, Lane, Lane, Lane) = (
+            std::array::from_fn(|l| s0 * c[l]),
+            std::array::from_fn(|l| s1 * s[l]),
+            std::array::from_fn(|l| s1 * c[l]),
+            std::array::from_fn(|l| s0 * s[l]),
+        );
+        for i in 0..3 {
+            for l in 0..LANES {
+                self.r[0][i][l] = madd::<FMA>(x0[i][l], u0[l], x1[i][l] * v0[l]);
+                self.r[1][i][l] = madd::<FMA>(x1[i][l], u1[l], -(x0[i][l] * v1[l]));
+                self.r[2][i][l] = s2 * x2[i][l];
+            }
+        }
     }
 
     /// `self * Rz(θ)` given cos θ and sin θ per lane.
@@ -138,13 +200,21 @@ impl<'a, const FMA: bool> ChainWalk<'a, FMA> {
         while self.body < body && self.body <= self.joints.len() {
             match (self.joints.get(self.body), self.q.get(self.body)) {
                 (Some(j), Some(qj)) => {
-                    self.frame = self.frame.mul_const::<FMA>(&j.pre);
                     let x: Lane = qj.map(|v| v as f32);
-                    if j.revolute {
-                        let (s, c) = sin_cos::<FMA>(&x);
-                        self.frame.rot_z::<FMA>(&c, &s);
-                    } else {
-                        self.frame.trans_z::<FMA>(&x);
+                    match (&j.pre.axes, j.revolute) {
+                        (Some(axes), true) => {
+                            let (s, c) = sin_cos::<FMA>(&x);
+                            self.frame.mul_axes_rot_z::<FMA>(&j.pre, axes, &c, &s);
+                        }
+                        (_, true) => {
+                            self.frame = self.frame.mul_const::<FMA>(&j.pre);
+                            let (s, c) = sin_cos::<FMA>(&x);
+                            self.frame.rot_z::<FMA>(&c, &s);
+                        }
+                        (_, false) => {
+                            self.frame = self.frame.mul_const::<FMA>(&j.pre);
+                            self.frame.trans_z::<FMA>(&x);
+                        }
                     }
                 }
                 _ => self.frame = self.frame.mul_const::<FMA>(self.tool),
@@ -152,5 +222,81 @@ impl<'a, const FMA: bool> ChainWalk<'a, FMA> {
             self.body += 1;
         }
         &self.frame
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::robot::Robot;
+
+    /// A lane frame of some turned configurations, to multiply.
+    fn turned(seed: f32) -> LaneFrame {
+        let mut f = LaneFrame::IDENTITY;
+        let angles: Lane = std::array::from_fn(|l| seed + 0.37 * l as f32);
+        let (s, c) = sin_cos::<false>(&angles);
+        f.rot_z::<false>(&c, &s);
+        let tilt = ConstFrame::from_frame(&Frame {
+            r: nalgebra::Rotation3::from_euler_angles(0.3, -0.8, 0.5).into_inner(),
+            p: nalgebra::Vector3::new(0.1, -0.2, 0.3),
+        });
+        let mut f = f.mul_const::<false>(&tilt);
+        f.rot_z::<false>(&s, &c);
+        f
+    }
+
+    #[test]
+    fn right_angle_joints_pick_columns_with_the_dense_product() {
+        for robot in [Robot::panda_spherized(), Robot::katana()] {
+            for (j, joint) in robot.chain.joints.iter().enumerate() {
+                let pre = ConstFrame::from_frame(&joint.pre);
+                let axes = pre
+                    .axes
+                    .unwrap_or_else(|| panic!("{} joint {j} is at right angles", robot.name));
+                let base = turned(j as f32);
+                let angles: Lane = std::array::from_fn(|l| -2.0 + 0.55 * l as f32);
+                let (s, c) = sin_cos::<false>(&angles);
+                let mut dense = base.mul_const::<false>(&pre);
+                dense.rot_z::<false>(&c, &s);
+                let mut picked = base;
+                picked.mul_axes_rot_z::<false>(&pre, &axes, &c, &s);
+                let worst = (0..3)
+                    .flat_map(|i| (0..3).map(move |k| (i, k)))
+                    .flat_map(|(i, k)| {
+                        (0..LANES).map(move |l| {
+                            (dense.r[i][k][l] - picked.r[i][k][l])
+                                .abs()
+                                .max((dense.p[k][l] - picked.p[k][l]).abs())
+                        })
+                    })
+                    .fold(0.0f32, f32::max);
+                assert!(worst < 1e-6, "{} joint {j}: off by {worst}", robot.name);
+            }
+        }
+    }
+
+    #[test]
+    #[allow(
+        clippy::approx_constant,
+        reason = "right angles as URDFs write them, to 11 digits, on purpose"
+    )]
+    fn only_right_angles_pick_columns() {
+        let f = |rpy: (f64, f64, f64)| Frame {
+            r: nalgebra::Rotation3::from_euler_angles(rpy.0, rpy.1, rpy.2).into_inner(),
+            p: nalgebra::Vector3::zeros(),
+        };
+        // Right angles to 11 digits, as URDFs write them.
+        let axes = ConstFrame::from_frame(&f((1.57079632679, 0.0, 0.0))).axes;
+        assert_eq!(axes, Some([(0, 1.0), (2, 1.0), (1, -1.0)]));
+        assert!(
+            ConstFrame::from_frame(&f((1.5707, 0.0, 0.0)))
+                .axes
+                .is_none()
+        );
+        assert!(
+            ConstFrame::from_frame(&f((0.0, 0.0, -0.785398163397)))
+                .axes
+                .is_none()
+        );
     }
 }
