@@ -28,8 +28,12 @@ pub struct StateBatch {
 
 impl StateBatch {
     /// An empty batch of `dim`-dimensional states; `None` unless `1 <= dim <= MAX_BATCH_DIM`.
+    #[inline]
     pub fn new(dim: usize) -> Option<Self> {
-        (1..=MAX_BATCH_DIM).contains(&dim).then_some(Self {
+        if !(1..=MAX_BATCH_DIM).contains(&dim) {
+            return None;
+        }
+        Some(Self {
             dim,
             len: 0,
             soa: [[0.0; BATCH_LANES]; MAX_BATCH_DIM],
@@ -60,16 +64,16 @@ impl StateBatch {
         true
     }
 
-    /// Appends up to `count` states (as many as there is room for) written coordinate by
-    /// coordinate: `fill(j, lanes)` writes coordinate `j` of the new states into the first
-    /// `count` entries of `lanes` (it may write all of them: a fixed width vectorises).
-    /// Returns how many were appended; as with [`push`](Self::push), the lanes past the
-    /// batch's length repeat state 0.
+    /// Appends up to `count` states (as many as there is room for) given coordinate by
+    /// coordinate: `fill(j)` returns coordinate `j` for all lanes, of which the new states'
+    /// lanes (`len()..len() + count`) are kept; a fixed width vectorises, where copying a
+    /// run of lanes is a `memcpy` call. Returns how many were appended; as with
+    /// [`push`](Self::push), the lanes past the batch's length repeat state 0.
     #[inline]
     pub fn push_lanes(
         &mut self,
         count: usize,
-        mut fill: impl FnMut(usize, &mut [f64; BATCH_LANES]),
+        mut fill: impl FnMut(usize) -> [f64; BATCH_LANES],
     ) -> usize {
         let start = self.len;
         let count = count.min(BATCH_LANES - start);
@@ -77,12 +81,15 @@ impl StateBatch {
             return 0;
         }
         let end = start + count;
-        let mut lanes = [0.0; BATCH_LANES];
+        let new: [bool; BATCH_LANES] = std::array::from_fn(|l| l >= start && l < end);
         for (j, row) in self.soa[..self.dim].iter_mut().enumerate() {
-            fill(j, &mut lanes);
-            row[start..end].copy_from_slice(&lanes[..count]);
-            if start == 0 {
-                row[end..].fill(lanes[0]);
+            let v = fill(j);
+            for l in 0..BATCH_LANES {
+                row[l] = match (new[l], start == 0) {
+                    (true, _) => v[l],
+                    (false, true) => v[0],
+                    (false, false) => row[l],
+                };
             }
         }
         self.len = end;
@@ -171,25 +178,18 @@ mod tests {
     fn push_lanes_appends_in_place_and_pads_as_push_does() {
         let mut b = StateBatch::new(2).unwrap();
         // Into an empty batch: the lanes past the new states repeat the first one.
-        assert_eq!(
-            b.push_lanes(3, |j, lanes| *lanes = [10.0 * j as f64 + 1.0; 8]),
-            3
-        );
-        let filled = |j: usize, lanes: &mut [f64; BATCH_LANES]| {
-            for (l, x) in lanes.iter_mut().enumerate() {
-                *x = 100.0 * j as f64 + l as f64;
-            }
-        };
+        assert_eq!(b.push_lanes(3, |j| [10.0 * j as f64 + 1.0; 8]), 3);
+        let filled = |j: usize| std::array::from_fn(|l| 100.0 * j as f64 + l as f64);
         let mut c = StateBatch::new(2).unwrap();
         assert_eq!(c.push_lanes(3, filled), 3);
         assert_eq!(c.lanes()[0], [0.0, 1.0, 2.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
         assert_eq!(c.lanes()[1][..4], [100.0, 101.0, 102.0, 100.0]);
-        // After a push: appended behind it, the padding (state 0) kept.
+        // After a push: the new states' own lanes kept, the padding (state 0) too.
         b.clear();
         assert!(b.push(&[7.0, 8.0]));
         assert_eq!(b.push_lanes(2, filled), 2);
         assert_eq!(b.len(), 3);
-        assert_eq!(b.lanes()[0], [7.0, 0.0, 1.0, 7.0, 7.0, 7.0, 7.0, 7.0]);
+        assert_eq!(b.lanes()[0], [7.0, 1.0, 2.0, 7.0, 7.0, 7.0, 7.0, 7.0]);
         // No more than there is room for.
         assert_eq!(b.push_lanes(9, filled), BATCH_LANES - 3);
         assert!(b.is_full() && b.push_lanes(1, filled) == 0);

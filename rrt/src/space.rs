@@ -230,16 +230,16 @@ impl StateSpace for RealVectorSpace {
         _scratch: &mut [f64],
         batch: &mut StateBatch,
     ) -> usize {
-        // `interpolate`'s arithmetic, coordinate by coordinate across all lanes (the ones past
-        // `ts` are not appended).
+        // `interpolate`'s arithmetic, coordinate by coordinate across all lanes, with `ts` in
+        // the lanes the new states take.
+        let start = batch.len();
         let mut t = [0.0; BATCH_LANES];
-        let k = ts.len().min(BATCH_LANES);
-        t[..k].copy_from_slice(&ts[..k]);
-        batch.push_lanes(k, |j, lanes| {
+        for (lane, &ti) in t.iter_mut().skip(start).zip(ts) {
+            *lane = ti;
+        }
+        batch.push_lanes(ts.len(), |j| {
             let (a, b) = (from[j], to[j]);
-            for (o, &t) in lanes.iter_mut().zip(&t) {
-                *o = a + (b - a) * t;
-            }
+            std::array::from_fn(|l| a + (b - a) * t[l])
         })
     }
 
