@@ -99,8 +99,10 @@ struct Cluster {
     /// Its groups: `first..end` of [`SphereCollision::groups`].
     first: usize,
     end: usize,
-    /// The obstacles it can reach at all: `near_start..near_end` of [`SphereCollision::near`].
+    /// The obstacles it can reach at all: `near_start..near_end` of [`SphereCollision::near`],
+    /// the spheres first (`near_start..near_spheres`).
     near_start: usize,
+    near_spheres: usize,
     near_end: usize,
 }
 
@@ -272,6 +274,9 @@ pub struct SphereCollision {
     /// For each cluster in turn, the obstacles it can reach at all ([`reach`]; none for the
     /// base, whose contacts are decided once: `base_blocked`).
     near: Vec<LaneObstacle>,
+    /// For each entry of `near`, the squared centre distance within which its cluster's
+    /// enclosing sphere may touch it, `(radius + inflate + margin)²`.
+    near_reach2: Vec<f32>,
     /// Whether the base touches an obstacle (then nothing is free).
     base_blocked: bool,
     margin: f32,
@@ -382,6 +387,7 @@ impl SphereCollision {
                 first,
                 end,
                 near_start: 0,
+                near_spheres: 0,
                 near_end: 0,
             });
             let c = Vector3::new(centre[0], centre[1], centre[2]).cast::<f64>();
@@ -395,7 +401,7 @@ impl SphereCollision {
             .enumerate()
             .map(|(i, o)| LaneObstacle::new(o, i))
             .collect::<Result<Vec<_>>>()?;
-        let mut near = Vec::new();
+        let (mut near, mut near_reach2) = (Vec::new(), Vec::new());
         for (c, (centre, bound)) in clusters.iter_mut().zip(&reaches) {
             c.near_start = near.len();
             let at: [Lane; 3] = [centre.x, centre.y, centre.z].map(|x| splat(x as f32));
@@ -409,6 +415,13 @@ impl SphereCollision {
                 }
             }
             c.near_end = near.len();
+            // Spheres first, in order (a stable sort), so their culling loop has no dispatch.
+            near[c.near_start..].sort_by_key(|o: &LaneObstacle| !o.is_sphere());
+            c.near_spheres = c.near_start + near[c.near_start..].partition_point(|o| o.is_sphere());
+            near_reach2.extend(near[c.near_start..].iter().map(|o| {
+                let reach = c.radius + o.inflate + margin;
+                reach * reach
+            }));
         }
         let joints = robot
             .chain
@@ -436,6 +449,7 @@ impl SphereCollision {
             rule_pairs: plan.rule_pairs,
             tested_pairs: plan.tested_pairs,
             near,
+            near_reach2,
             base_blocked: base_blocked(robot, obstacles)?,
             margin,
             scalar,
@@ -572,13 +586,13 @@ impl SphereCollision {
         }
         // Non-finite lanes collide; the lanes computed are all finite (inactive and
         // non-finite ones replaced by a finite active lane, or zeros).
-        let mut nonfinite = [0u32; LANES];
+        let mut nonfinite = [0u64; LANES];
         for row in q {
             for l in 0..LANES {
-                nonfinite[l] |= u32::from(!row[l].is_finite());
+                nonfinite[l] |= u64::from(!row[l].is_finite());
             }
         }
-        let bad = (0..LANES).fold(0, |m, l| m | nonfinite[l] << l) & full;
+        let bad = flag_bits(&nonfinite) & full;
         if early && bad != 0 {
             return bad;
         }
@@ -642,22 +656,18 @@ impl SphereCollision {
                 unsafe { cluster_centres[ci].assume_init_ref() }
             }
         };
-        for (ci, c) in self.clusters.iter().enumerate().rev() {
-            let cc = cluster_centre(ci);
-            for o in &self.near[c.near_start..c.near_end] {
-                let reach = c.radius + o.inflate + m;
-                if !any_below(&o.distance_squared::<FMA>(cc), &dead, reach * reach) {
-                    continue;
-                }
+        // The groups of cluster `$c`, deepest first, against obstacle `$o`, which the
+        // cluster's enclosing sphere may touch, with `$o.$d2` its squared distance: a macro so
+        // that the sphere obstacles get a loop of their own with no dispatch on the kind
+        // (keeping the cluster's centre in registers), and the other kinds another.
+        macro_rules! test_groups {
+            ($c:expr, $o:expr, $d2:ident) => {
+                let (c, o) = ($c, $o);
                 for gi in (c.first..c.end).rev() {
                     let g = &self.groups[gi];
                     let reach = g.radius + o.inflate + m;
                     if !c.is_single()
-                        && !any_below(
-                            &o.distance_squared::<FMA>(group_centre(gi)),
-                            &dead,
-                            reach * reach,
-                        )
+                        && !any_below(&o.$d2::<FMA>(group_centre(gi)), &dead, reach * reach)
                     {
                         continue;
                     }
@@ -667,12 +677,28 @@ impl SphereCollision {
                     for s in g.start..g.end {
                         let (lo, hi) =
                             band(self.inner[s] + o.inflate, self.radii[s] + o.inflate, m);
-                        hits.add(&o.distance_squared::<FMA>(spheres.centre(s)), lo, hi);
+                        hits.add(&o.$d2::<FMA>(spheres.centre(s)), lo, hi);
                     }
                     merge::<FMA>(&hits, live, full, &mut collide, &mut uncertain, &mut dead);
                     if early && collide & full != 0 {
                         return collide & full;
                     }
+                }
+            };
+        }
+        for (ci, c) in self.clusters.iter().enumerate().rev() {
+            let cc = cluster_centre(ci);
+            let (spheres_near, others) = (c.near_start..c.near_spheres, c.near_spheres..c.near_end);
+            let near =
+                |r: std::ops::Range<usize>| self.near[r.clone()].iter().zip(&self.near_reach2[r]);
+            for (o, &reach2) in near(spheres_near) {
+                if any_below(&o.centre_distance_squared::<FMA>(cc), &dead, reach2) {
+                    test_groups!(c, o, centre_distance_squared);
+                }
+            }
+            for (o, &reach2) in near(others) {
+                if any_below(&o.distance_squared::<FMA>(cc), &dead, reach2) {
+                    test_groups!(c, o, distance_squared);
                 }
             }
         }
@@ -770,14 +796,24 @@ impl SphereCollision {
         let Some(limits) = &self.limits else {
             return 0;
         };
-        let mut out = [0u32; LANES];
+        let mut out = [0u64; LANES];
         for (row, &(lo, hi)) in q.iter().zip(limits) {
             for l in 0..LANES {
-                out[l] |= u32::from(!(row[l] >= lo && row[l] <= hi));
+                out[l] |= u64::from(!((row[l] >= lo) & (row[l] <= hi)));
             }
         }
-        (0..LANES).fold(0, |m, l| m | out[l] << l)
+        flag_bits(&out)
     }
+}
+
+/// Bit `l` set where `flags[l]` (0 or 1) is 1. The flags of a query are nearly always all
+/// clear, which a packed OR tells at once; the shifted mask is compiled lane by lane.
+#[inline(always)]
+fn flag_bits(flags: &[u64; LANES]) -> u32 {
+    if flags.iter().fold(0, |a, &f| a | f) == 0 {
+        return 0;
+    }
+    (0..LANES).fold(0, |m, l| m | (flags[l] as u32) << l)
 }
 
 /// The world sphere centres of one query, placed a group at a time when a test first needs

@@ -150,21 +150,34 @@ impl LaneObstacle {
         out
     }
 
+    /// Whether it is a sphere ([`centre_distance_squared`](Self::centre_distance_squared) is
+    /// then its `d²`).
+    pub(crate) fn is_sphere(&self) -> bool {
+        self.kind == Kind::Sphere
+    }
+
+    /// The squared distance to its centre per lane: `d²` of a sphere, with no dispatch on the
+    /// kind (the culling loop over a checker's sphere obstacles).
+    #[inline(always)]
+    pub(crate) fn centre_distance_squared<const FMA: bool>(&self, c: &[Lane; 3]) -> Lane {
+        let mut out = splat(0.0);
+        for l in 0..LANES {
+            let (x, y, z) = (
+                c[0][l] - self.t[0],
+                c[1][l] - self.t[1],
+                c[2][l] - self.t[2],
+            );
+            out[l] = madd::<FMA>(z, z, madd::<FMA>(y, y, x * x));
+        }
+        out
+    }
+
     /// `d²` of the module docs, per lane (products and sums fused with `FMA`, [`madd`]).
     #[inline(always)]
     pub(crate) fn distance_squared<const FMA: bool>(&self, c: &[Lane; 3]) -> Lane {
         let mut out = splat(0.0);
         match self.kind {
-            Kind::Sphere => {
-                for l in 0..LANES {
-                    let (x, y, z) = (
-                        c[0][l] - self.t[0],
-                        c[1][l] - self.t[1],
-                        c[2][l] - self.t[2],
-                    );
-                    out[l] = madd::<FMA>(z, z, madd::<FMA>(y, y, x * x));
-                }
-            }
+            Kind::Sphere => out = self.centre_distance_squared::<FMA>(c),
             Kind::Box { half } => {
                 let p = self.local::<FMA>(c);
                 for l in 0..LANES {
