@@ -9,10 +9,10 @@
 //!
 //! - **Structure of arrays.** Every quantity is an array of [`LANES`] `f32`, one entry per
 //!   configuration ([`lanes`]); the FK ([`frame`]) and the distance tests ([`obstacle`]) are
-//!   branch-free loops over the lanes that LLVM vectorises. The kernel is compiled twice, for
-//!   the default target (SSE2: two instructions per 8-lane operation) and for AVX2 with FMA
-//!   (one, and products fused with their sums), and the AVX2 copy is chosen at run time when
-//!   the CPU has both.
+//!   branch-free loops over the lanes that LLVM vectorises. The kernel is compiled three
+//!   times, for the default target (SSE2: two instructions per 8-lane operation), for AVX2
+//!   with FMA (one, and products fused with their sums) and for AVX-512 on the same 8 lanes
+//!   (twice the registers), and the best copy the CPU runs is chosen at run time.
 //! - **Culling, early exit.** Each body's spheres come in runs of at most six
 //!   ([`crate::collision`]'s groups) with an enclosing sphere, tested first: a run far from an
 //!   obstacle costs one test for all its spheres. Obstacles that a run cannot reach at any
@@ -281,8 +281,8 @@ pub struct SphereCollision {
     base_blocked: bool,
     margin: f32,
     scalar: ArmCollision,
-    /// Whether the running CPU has AVX2 and FMA, so the kernel's AVX2 copy is used.
-    avx2_fma: bool,
+    /// The copy of the kernel the running CPU can run fastest.
+    isa: Isa,
 }
 
 impl SphereCollision {
@@ -453,7 +453,7 @@ impl SphereCollision {
             base_blocked: base_blocked(robot, obstacles)?,
             margin,
             scalar,
-            avx2_fma: avx2_fma_available(),
+            isa: Isa::detect(),
         })
     }
 
@@ -541,20 +541,37 @@ impl SphereCollision {
     /// The colliding lanes among the first `active` (inactive lanes repeat lane 0). With
     /// `early`, returns as soon as one is found (then the mask may miss others).
     ///
-    /// Compiled twice from [`colliding_lanes`](Self::colliding_lanes): for AVX2 with FMA (one
-    /// instruction per 8-lane operation, and one per product and sum, [`lanes::madd`]) when the
-    /// CPU has both, else for the default target (two SSE2 instructions, products and sums
+    /// Compiled three times from [`colliding_lanes`](Self::colliding_lanes) ([`Isa`]): for
+    /// AVX2 with FMA (one instruction per 8-lane operation, and one per product and sum,
+    /// [`lanes::madd`]), for AVX-512 on the same 8 lanes (the same instructions and results,
+    /// with 32 vector registers instead of 16, so that less of a query's state is spilled to
+    /// the stack), and for the default target (two SSE2 instructions, products and sums
     /// apart: Rust does not fuse `a * b + c` by itself, and `mul_add` would be a libm call
-    /// there). Fused sums round differently, so the two copies' `f32` distances differ in
-    /// the last bits; both are within the kernel's margin of the exact ones, so both give the
-    /// scalar checker's answers (tested), and a full mask is the same from either.
+    /// there). Fused sums round differently, so the fused copies' `f32` distances differ from
+    /// the default one's in the last bits; all are within the kernel's margin of the exact
+    /// ones, so all give the scalar checker's answers (tested), and a full mask is the same
+    /// from each.
     fn colliding(&self, q: &[[f64; LANES]], active: usize, early: bool) -> u32 {
         #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
-        if self.avx2_fma {
-            // SAFETY: `avx2_fma` is set only when the running CPU reports AVX2 and FMA (`new`).
-            return unsafe { self.colliding_avx2_fma(q, active, early) };
+        match self.isa {
+            // SAFETY: `isa` is `Avx512` only when the running CPU reports the features the
+            // copy is compiled for, and `Avx2Fma` only when it reports AVX2 and FMA (`detect`).
+            Isa::Avx512 => return unsafe { self.colliding_avx512(q, active, early) },
+            Isa::Avx2Fma => return unsafe { self.colliding_avx2_fma(q, active, early) },
+            Isa::Baseline => {}
         }
         self.colliding_lanes::<false>(q, active, early)
+    }
+
+    /// [`colliding_lanes`](Self::colliding_lanes) compiled for AVX-512 (on 8 lanes, with its
+    /// registers) with AVX2 and FMA.
+    ///
+    /// # Safety
+    /// The CPU must support every feature enabled here ([`Isa::detect`]).
+    #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
+    #[target_feature(enable = "avx2,fma,avx512f,avx512vl,avx512bw,avx512dq")]
+    unsafe fn colliding_avx512(&self, q: &[[f64; LANES]], active: usize, early: bool) -> u32 {
+        self.colliding_lanes::<true>(q, active, early)
     }
 
     /// [`colliding_lanes`](Self::colliding_lanes) compiled for AVX2 and FMA.
@@ -1063,15 +1080,33 @@ fn base_blocked(robot: &Robot, obstacles: &[Obstacle]) -> Result<bool> {
     Ok(!ArmCollision::new(&base, obstacles, &[])?.is_free(&q))
 }
 
-/// Whether the running CPU has AVX2 and FMA (detected once per checker).
-fn avx2_fma_available() -> bool {
-    #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
-    {
-        std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma")
-    }
-    #[cfg(not(any(target_arch = "x86", target_arch = "x86_64")))]
-    {
-        false
+/// The instruction sets the kernel is compiled for, best last (see
+/// [`SphereCollision::colliding`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+enum Isa {
+    Baseline,
+    Avx2Fma,
+    Avx512,
+}
+
+impl Isa {
+    /// The best copy the running CPU can run (detected once per checker).
+    fn detect() -> Self {
+        #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
+        {
+            use std::is_x86_feature_detected as has;
+            if !(has!("avx2") && has!("fma")) {
+                return Self::Baseline;
+            }
+            if has!("avx512f") && has!("avx512vl") && has!("avx512bw") && has!("avx512dq") {
+                return Self::Avx512;
+            }
+            Self::Avx2Fma
+        }
+        #[cfg(not(any(target_arch = "x86", target_arch = "x86_64")))]
+        {
+            Self::Baseline
+        }
     }
 }
 

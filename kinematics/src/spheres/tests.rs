@@ -103,46 +103,59 @@ pub(super) fn scalar_mask(scalar: &ArmCollision, states: &[Vec<f64>]) -> u32 {
         .sum()
 }
 
-/// The AVX2 + FMA copy of the kernel (used when the CPU has both) and the portable one give
-/// the scalar checker's answers: the same full masks, and the same verdict with early exit
-/// (whose mask holds the collisions found first, which may differ where fused and unfused
-/// rounding put a lane on either side of the certain band). On a CPU without AVX2 and FMA
-/// both runs take the portable path, and the test checks it alone.
+/// Every copy of the kernel the CPU can run (AVX-512, AVX2 + FMA, portable) gives the scalar
+/// checker's answers: the same full masks, and the same verdict with early exit (whose mask
+/// holds the collisions found first, which may differ where fused and unfused rounding put a
+/// lane on either side of the certain band). The fused copies compute the same numbers, so
+/// their early masks agree too. On a CPU without AVX2 and FMA only the portable copy runs.
 #[test]
-fn the_avx2_and_portable_kernels_agree() {
+fn every_kernel_copy_agrees() {
     let robot = Robot::panda_spherized();
     let mut rng = ChaCha8Rng::seed_from_u64(23);
     for scene in 0..6 {
         let obstacles = clutter(100 + scene, 6 + 3 * scene as usize);
         let scalar = ArmCollision::new(&robot, &obstacles, &[]).unwrap();
         let native = SphereCollision::new(&robot, &obstacles).unwrap();
-        assert_eq!(native.avx2_fma, avx2_fma_available());
-        let mut portable = native.clone();
-        portable.avx2_fma = false;
+        assert_eq!(native.isa, Isa::detect());
+        let copies: Vec<SphereCollision> = [Isa::Baseline, Isa::Avx2Fma, Isa::Avx512]
+            .into_iter()
+            .filter(|&isa| isa <= native.isa)
+            .map(|isa| {
+                let mut c = native.clone();
+                c.isa = isa;
+                c
+            })
+            .collect();
         for _ in 0..80 {
             let states: Vec<Vec<f64>> = (0..LANES).map(|_| random_q(&robot, &mut rng)).collect();
             let want = scalar_mask(&scalar, &states);
             let q = lanes_of(&states, 7);
             for active in [1, 4, LANES] {
                 let full = active_mask(active);
-                assert_eq!(
-                    native.colliding(&q, active, false),
-                    portable.colliding(&q, active, false),
-                    "scene {scene}, active {active}"
-                );
-                assert_eq!(
-                    native.colliding(&q, active, true) & full == 0,
-                    want & full == full,
-                    "scene {scene}, active {active}, early exit"
-                );
-                assert_eq!(
-                    portable.colliding(&q, active, true) & full == 0,
-                    want & full == full,
-                    "scene {scene}, active {active}, early exit"
-                );
+                for c in &copies {
+                    let isa = c.isa;
+                    assert_eq!(
+                        c.colliding(&q, active, false),
+                        copies[0].colliding(&q, active, false),
+                        "scene {scene}, active {active}, {isa:?}"
+                    );
+                    assert_eq!(
+                        c.colliding(&q, active, true) & full == 0,
+                        want & full == full,
+                        "scene {scene}, active {active}, early exit, {isa:?}"
+                    );
+                    if isa == Isa::Avx512 {
+                        assert_eq!(
+                            c.colliding(&q, active, true),
+                            copies[1].colliding(&q, active, true),
+                            "the fused copies compute the same numbers"
+                        );
+                    }
+                }
             }
-            assert_eq!(portable.free_mask(&q, LANES), want);
-            assert_eq!(native.free_mask(&q, LANES), want);
+            for c in &copies {
+                assert_eq!(c.free_mask(&q, LANES), want, "{:?}", c.isa);
+            }
         }
     }
 }
