@@ -104,8 +104,7 @@ impl DiscreteMotionValidator {
     /// The number of segments `n = ceil(d / max_step)` of a motion of length `d`.
     #[inline]
     pub fn segment_count(&self, d: f64) -> usize {
-        // `as` saturates; a NaN distance gives 0 segments, i.e. only the end state is checked.
-        (d / self.max_step).ceil() as usize
+        ceil_count(d / self.max_step)
     }
 
     /// Checks the intermediate states `i = 1..n-1` of `a → b` coarse to fine.
@@ -150,6 +149,19 @@ impl DiscreteMotionValidator {
             stride /= 2;
         }
         true
+    }
+}
+
+/// `x.ceil() as usize` (saturating; NaN and negatives give 0) without `ceil`, which is a libm
+/// call at the x86-64 baseline (no SSE4.1) and cost 4 % of a robot solve, once per motion.
+#[inline]
+fn ceil_count(x: f64) -> usize {
+    // `as` truncates toward zero and saturates: exact for every x >= 0 that it does not clip.
+    let t = x as usize;
+    if (t as f64) < x {
+        t.saturating_add(1)
+    } else {
+        t
     }
 }
 
@@ -210,6 +222,34 @@ mod tests {
     use super::*;
     use crate::space::RealVectorSpace;
     use std::cell::RefCell;
+
+    #[test]
+    fn ceil_count_is_the_saturating_ceiling() {
+        let mut xs = vec![
+            0.0,
+            -0.0,
+            -3.5,
+            1e-300,
+            0.5,
+            1.0,
+            1.0 + f64::EPSILON,
+            2.0 - f64::EPSILON,
+            85.99999999999999,
+            86.0,
+            86.00000000000001,
+            4503599627370495.5,
+            9007199254740993.0,
+            1.8446744073709552e19,
+            1e300,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+        ];
+        xs.extend((0..2000).map(|i| f64::from(i) * 0.37 / 3.0));
+        for x in xs {
+            assert_eq!(ceil_count(x), x.ceil() as usize, "x = {x:e}");
+        }
+    }
 
     #[test]
     fn visits_every_interior_state_once() {
