@@ -25,9 +25,10 @@ pub(crate) fn madd<const FMA: bool>(a: f32, b: f32, c: f32) -> f32 {
 }
 
 /// Bit `l` set where lane `l` has its sign bit set (negative, −0 or a negative NaN): one
-/// `movmskps` for all lanes in the AVX2 copy of the kernel (`AVX`), one per 4 lanes at the
-/// x86-64 baseline (SSE), where a shifted fold of comparisons is compiled lane by lane (and
-/// made LLVM keep the values it reads as 8 scalars).
+/// `movmskps` for all lanes in the kernel's copies built with AVX2 (`AVX`: its AVX2 and
+/// AVX-512 copies), one per 4 lanes at the x86-64 baseline (SSE), where a shifted fold of
+/// comparisons is compiled lane by lane (and made LLVM keep the values it reads as 8
+/// scalars).
 #[inline(always)]
 pub(crate) fn sign_mask<const AVX: bool>(x: &Lane) -> u32 {
     #[cfg(target_arch = "x86_64")]
@@ -36,7 +37,7 @@ pub(crate) fn sign_mask<const AVX: bool>(x: &Lane) -> u32 {
             _mm_loadu_ps, _mm_movemask_ps, _mm256_loadu_ps, _mm256_movemask_ps,
         };
         if AVX {
-            // SAFETY: `AVX` is set only in the kernel's copy compiled for AVX2, which runs
+            // SAFETY: `AVX` is set only in the kernel's copies compiled with AVX2, which run
             // only on CPUs that have it; the unaligned load reads the 8 lanes of `x`.
             return unsafe { _mm256_movemask_ps(_mm256_loadu_ps(x.as_ptr())) } as u32;
         }

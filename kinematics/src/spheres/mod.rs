@@ -1122,7 +1122,7 @@ fn active_mask(active: usize) -> u32 {
 
 /// Adds a run of tests' `hits` among the `live` lanes to the query's verdict: certain contacts
 /// collide (and their lanes stop counting in culling tests, `dead`), possible ones are left to
-/// the scalar checker.
+/// the scalar checker. `AVX`: called from a copy of the kernel built with AVX2 (its `FMA`).
 #[inline(always)]
 fn merge<const AVX: bool>(
     hits: &Hits,
