@@ -34,9 +34,11 @@ impl JointLimit {
         hi: f64::INFINITY,
     };
 
-    /// Whether `x` lies inside `[lo, hi]` (false for NaN).
+    /// Whether `x` lies inside `[lo, hi]` (false for NaN). Both compares are made (`&`), so
+    /// a loop over many values vectorises.
+    #[inline]
     pub fn contains(&self, x: f64) -> bool {
-        x >= self.lo && x <= self.hi
+        (x >= self.lo) & (x <= self.hi)
     }
 
     /// `x` clamped into the limit (NaN stays NaN).

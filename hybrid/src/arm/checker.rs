@@ -148,12 +148,11 @@ impl ValidityChecker for ArmChecker {
             return true;
         }
         // All 8 lanes, branch-free (the lanes past `len` repeat state 0 of the batch, so they
-        // change nothing): packed compares per joint instead of a loop that exits early (`&`,
-        // not `&&`, and no NaN passes either compare).
+        // change nothing): packed compares per joint instead of a loop that exits early.
         let mut outside = [0u64; BATCH_LANES];
         for (row, l) in batch.lanes().iter().zip(limits) {
             for (o, &x) in outside.iter_mut().zip(row) {
-                *o |= u64::from(!((x >= l.lo) & (x <= l.hi)));
+                *o |= u64::from(!l.contains(x));
             }
         }
         outside.iter().fold(0, |a, &o| a | o) == 0 && spheres.all_free(batch.lanes(), batch.len())
