@@ -17,7 +17,6 @@
 use nalgebra::Vector3;
 
 use crate::chain::{Motion, SerialChain};
-use crate::frame::Frame;
 use crate::kinematics::Kinematics;
 
 /// Most joints between two bodies for which a proof is tried (the box search grows with the
@@ -94,6 +93,20 @@ pub(crate) fn gate(
 /// A box of joint values, one range per joint between the bodies (the first `n`).
 type JointBox = [(f64, f64); MAX_JOINTS];
 
+/// A box, and the cosine and sine of its centre on each joint (used for revolute joints): a
+/// split turns the halves' centres by a quarter of its width from the box's, so a box costs one
+/// `sin_cos` instead of one per joint.
+#[derive(Clone, Copy)]
+struct Cell {
+    range: JointBox,
+    centre: [(f64, f64); MAX_JOINTS],
+}
+
+/// Metres a box's bound must clear the reach by to be pruned: more than the rounding of a
+/// centre placed through a few hundred carried rotations (about 10⁻¹³ m), so that rounding
+/// never turns a touching box into a pruned one.
+const ROUNDING_SLACK: f64 = 1e-9;
+
 /// [`can_touch`] with the first joint's range replaced by `first` (within its limits).
 fn can_touch_within(
     chain: &SerialChain,
@@ -150,36 +163,45 @@ fn can_touch_within(
             return true;
         }
     }
-    // `pb` in body a's frame at the centre of a box.
-    let place_centre = |bx: &JointBox| {
-        let mut f = Frame::IDENTITY;
-        for (j, &(lo, hi)) in joints.clone().zip(bx) {
+    // `pb` in body a's frame at the centre of a box, applied from the tool inwards (a point
+    // through each joint, not frame products), with the cosines and sines the box carries:
+    // these proofs are most of a Panda checker's setup time.
+    let place_centre = |cell: &Cell| {
+        let mut v = tool.map_or(*pb, |t| t.apply(pb));
+        for (i, j) in joints.clone().enumerate().rev() {
             let joint = &chain.joints[j];
-            let x = 0.5 * (lo + hi);
-            f = f.mul(&joint.pre);
-            f = match joint.motion {
-                Motion::Revolute => f.rot_z(x.cos(), x.sin()),
-                Motion::Prismatic => f.trans_z(x),
+            v = match joint.motion {
+                Motion::Revolute => {
+                    let (c, s) = cell.centre[i];
+                    Vector3::new(c * v.x - s * v.y, s * v.x + c * v.y, v.z)
+                }
+                Motion::Prismatic => v + Vector3::z() * (0.5 * (cell.range[i].0 + cell.range[i].1)),
             };
+            v = joint.pre.apply(&v);
         }
-        if let Some(t) = &tool {
-            f = f.mul(t);
-        }
-        f.apply(pb)
+        v
     };
     let mut boxes = Vec::with_capacity(64);
-    boxes.push(range);
+    let cos_sin = |x: f64| {
+        let (s, c) = x.sin_cos();
+        (c, s)
+    };
+    boxes.push(Cell {
+        range,
+        centre: std::array::from_fn(|i| cos_sin(0.5 * (range[i].0 + range[i].1))),
+    });
     for _ in 0..MAX_BOXES {
-        let Some(bx) = boxes.pop() else {
+        let Some(cell) = boxes.pop() else {
             return false;
         };
-        let d = (place_centre(&bx) - pa).norm();
+        let bx = cell.range;
+        let d = (place_centre(&cell) - pa).norm();
         if d < reach {
             return true;
         }
         let moves: [f64; MAX_JOINTS] =
             std::array::from_fn(|i| speed[i] * 0.5 * (bx[i].1 - bx[i].0));
-        if d - moves[..n].iter().sum::<f64>() >= reach {
+        if d - moves[..n].iter().sum::<f64>() >= reach + ROUNDING_SLACK {
             continue;
         }
         // Split the joint that moves the point most.
@@ -187,9 +209,13 @@ fn can_touch_within(
             .max_by(|&i, &j| moves[i].total_cmp(&moves[j]))
             .unwrap_or(0);
         let mid = 0.5 * (bx[k].0 + bx[k].1);
-        let (mut left, mut right) = (bx, bx);
-        left[k].1 = mid;
-        right[k].0 = mid;
+        let (mut left, mut right) = (cell, cell);
+        left.range[k].1 = mid;
+        right.range[k].0 = mid;
+        let (c, s) = cell.centre[k];
+        let (cd, sd) = cos_sin(0.25 * (bx[k].1 - bx[k].0));
+        left.centre[k] = (c * cd + s * sd, s * cd - c * sd);
+        right.centre[k] = (c * cd - s * sd, s * cd + c * sd);
         boxes.push(left);
         boxes.push(right);
     }
