@@ -1,9 +1,10 @@
 //! Writes the generated narrow-passage problems (`splice_rrt::generate::narrow_shell`) as
 //! shared-format JSON files, each verified solvable first.
 //!
-//! `cargo run --release -p splice-rrt --example gen_narrow -- [OUT_DIR]`
-//! (default `data/problems/narrow/` of the repository). Two problems per dimension 3..=7
-//! (seeds 1 and 2, two coordinates flipped from start to goal). Each is solved by
+//! `cargo run --release -p splice-rrt --example gen_narrow -- [OUT_DIR] [FIRST_SEED LAST_SEED]`
+//! (default `data/problems/narrow/` of the repository). One problem per dimension 3..=7 and
+//! seed (default seeds 1 and 2, the repository's files; other seeds give unseen problems of
+//! the same family, for independent checks), two coordinates flipped from start to goal. Each is solved by
 //! single-threaded RRT-Connect (seed 1, exact segment-vs-sphere motion test); the path
 //! is re-checked state by state at 10× finer resolution, simplified, and stored as the
 //! `reference_solution`. A problem that is not solved within 10⁷ iterations is an error.
@@ -27,9 +28,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         },
         PathBuf::from,
     );
+    let seed_arg = |i: usize, default: u64| -> Result<u64, Box<dyn std::error::Error>> {
+        Ok(std::env::args().nth(i).map(|s| s.parse()).transpose()?.unwrap_or(default))
+    };
+    let seeds = seed_arg(2, 1)?..=seed_arg(3, 2)?;
     std::fs::create_dir_all(&out)?;
     for d in 3..=7 {
-        for seed in 1..=2 {
+        for seed in seeds.clone() {
             let mut file = narrow_shell(d, 2, seed)?;
             // The exact segment test: the reference path is free everywhere, not only at the
             // file's resolution.
