@@ -29,7 +29,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         PathBuf::from,
     );
     let seed_arg = |i: usize, default: u64| -> Result<u64, Box<dyn std::error::Error>> {
-        Ok(std::env::args().nth(i).map(|s| s.parse()).transpose()?.unwrap_or(default))
+        Ok(std::env::args()
+            .nth(i)
+            .map(|s| s.parse())
+            .transpose()?
+            .unwrap_or(default))
     };
     let seeds = seed_arg(2, 1)?..=seed_arg(3, 2)?;
     std::fs::create_dir_all(&out)?;
