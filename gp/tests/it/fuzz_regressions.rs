@@ -99,3 +99,28 @@ fn gram_with_grad_of_close_points_far_from_the_origin_matches_gram() {
         }
     }
 }
+
+/// σ_f² = f64::MAX · Matérn-5/2 (ℓ = 3.5) at two points 3e-8 apart (found by `fuzz/gram` in
+/// the CI smoke, 2026-12-25): the profile (1 + √5 r + 5r²/3) e^{−√5 r}, mathematically just
+/// below 1, rounded to 1 + 2⁻⁵², and σ_f² times it overflowed to ∞ off the diagonal. A
+/// correlation never exceeds its value at r = 0, so the profiles are capped at 1.
+#[test]
+fn matern_just_off_the_diagonal_stays_at_or_below_the_variance() {
+    let x = column(&[-3e-8, 1e-13]);
+    for k in [
+        Constant::new(f64::MAX).unwrap() * Matern52::new(3.5).unwrap(),
+        Constant::new(f64::MAX).unwrap() * Matern52::ard(vec![3.5]).unwrap(),
+    ] {
+        let g = k.gram(x.as_ref());
+        assert!(g[(0, 1)] <= f64::MAX && g[(1, 0)] <= f64::MAX, "{:?}", g);
+        assert_same_gram(&k, &x);
+    }
+    let tiny: Vec<f64> = (1..200).map(|i| f64::from(i) * 1e-9).collect();
+    for r in tiny {
+        let m32 = Matern32::new(1.0).unwrap();
+        let m52 = Matern52::new(1.0).unwrap();
+        let x = column(&[0.0, r]);
+        assert!(m32.gram(x.as_ref())[(0, 1)] <= 1.0, "Matérn-3/2 at r = {r}");
+        assert!(m52.gram(x.as_ref())[(0, 1)] <= 1.0, "Matérn-5/2 at r = {r}");
+    }
+}
