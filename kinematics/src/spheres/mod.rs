@@ -898,7 +898,7 @@ struct SelfPlan {
 const SELF_PLAN_CACHE: usize = 8;
 
 /// The [`SelfPlan`] of a robot, proved once per process and robot: the proofs take about
-/// 4 ms for the Panda and depend on the robot alone (chain, limits, spheres, pair rule), while
+/// 1 ms for the Panda and depend on the robot alone (chain, limits, spheres, pair rule), while
 /// a checker is built for every problem. Keyed by the exact bits of everything they read.
 fn self_plan(
     robot: &Robot,

@@ -3,20 +3,24 @@
 //!
 //! Why: self-collision was about 40 % of the vectorised checker's time on MotionBenchMaker,
 //! and most of its sphere pairs (link 5 against the far side of the hand, say) cannot touch
-//! at all. The proof is a branch and bound over the joints between the two bodies: the
-//! distance at the centre of a box of joint values, minus how far the point can move within
-//! the box, bounds the distance below on the whole box. Joint `j` moves a point at most
-//! `L_j` per unit (a revolute joint: the point's largest distance from the joint's origin,
-//! bounded by the offsets and prismatic strokes after it, as in [`super::reach`]; a prismatic
-//! one: 1), so over a box of half-widths `h` the point stays within `Σ L_j h_j` of where it
-//! is at the centre. A box whose bound clears the reach is pruned; a box whose centre is
-//! within reach proves the pair can touch; otherwise the box is split. Only bodies at most
-//! [`MAX_JOINTS`] joints apart are tried, with at most [`MAX_BOXES`] boxes per pair: a pair
-//! that is not proved apart is kept.
+//! at all. The proof is a branch and bound over the joints between the two bodies but the
+//! last: over the last joint's whole interval the nearest the point comes is exact (it sweeps
+//! an arc or a segment, [`Sweep`]), so a box holds values of the other joints only. That exact
+//! distance at the centre of a box, minus how far the other joints can move the point within
+//! the box, bounds the distance below on the whole box. Joint `j` moves a point at most `L_j`
+//! per unit (a revolute joint: the point's largest distance from the joint's origin, bounded by
+//! the offsets and prismatic strokes after it, as in [`super::reach`]; a prismatic one: 1), so
+//! over a box of half-widths `h` the point stays within `Σ L_j h_j` of where it is at the
+//! centre. A box whose bound clears the reach is pruned; a box whose exact distance is within
+//! reach proves the pair can touch (the distance is attained); otherwise the box is split.
+//! Bodies one joint apart need no box at all. Only bodies at most [`MAX_JOINTS`] joints apart
+//! are tried, with at most [`MAX_BOXES`] boxes per pair: a pair that is not proved apart is
+//! kept.
 
 use nalgebra::Vector3;
 
 use crate::chain::{Motion, SerialChain};
+use crate::frame::Frame;
 use crate::kinematics::Kinematics;
 
 /// Most joints between two bodies for which a proof is tried (the box search grows with the
@@ -93,9 +97,9 @@ pub(crate) fn gate(
 /// A box of joint values, one range per joint between the bodies (the first `n`).
 type JointBox = [(f64, f64); MAX_JOINTS];
 
-/// A box, and the cosine and sine of its centre on each joint (used for revolute joints): a
-/// split turns the halves' centres by a quarter of its width from the box's, so a box costs one
-/// `sin_cos` instead of one per joint.
+/// A box, and the cosine and sine of its centre on each joint (used for revolute joints before
+/// the last): a split turns the halves' centres by a quarter of its width from the box's, so a
+/// box costs one `sin_cos` instead of one per joint.
 #[derive(Clone, Copy)]
 struct Cell {
     range: JointBox,
@@ -103,8 +107,8 @@ struct Cell {
 }
 
 /// Metres a box's bound must clear the reach by to be pruned: more than the rounding of a
-/// centre placed through a few hundred carried rotations (about 10⁻¹³ m), so that rounding
-/// never turns a touching box into a pruned one.
+/// point moved through a few hundred carried rotations and of the nearest point of a sweep
+/// (about 10⁻¹³ m), so that rounding never turns a touching box into a pruned one.
 const ROUNDING_SLACK: f64 = 1e-9;
 
 /// [`can_touch`] with the first joint's range replaced by `first` (within its limits).
@@ -163,23 +167,38 @@ fn can_touch_within(
             return true;
         }
     }
-    // `pb` in body a's frame at the centre of a box, applied from the tool inwards (a point
-    // through each joint, not frame products), with the cosines and sines the box carries:
-    // these proofs are most of a Panda checker's setup time.
-    let place_centre = |cell: &Cell| {
-        let mut v = tool.map_or(*pb, |t| t.apply(pb));
-        for (i, j) in joints.clone().enumerate().rev() {
-            let joint = &chain.joints[j];
-            v = match joint.motion {
-                Motion::Revolute => {
-                    let (c, s) = cell.centre[i];
-                    Vector3::new(c * v.x - s * v.y, s * v.x + c * v.y, v.z)
-                }
-                Motion::Prismatic => v + Vector3::z() * (0.5 * (cell.range[i].0 + cell.range[i].1)),
-            };
-            v = joint.pre.apply(&v);
+    // The innermost joint's whole interval is solved exactly ([`Sweep`]), so the boxes split
+    // only the joints before it: `pa` is brought into the innermost joint's frame through the
+    // others, at the centre of a box, with the cosines and sines the box carries.
+    let inner = n - 1;
+    let sweep = Sweep::new(
+        chain.joints[joints.start + inner].motion,
+        range[inner],
+        tool.map_or(*pb, |t| t.apply(pb)),
+    );
+    let pre_inverse: [Frame; MAX_JOINTS] = std::array::from_fn(|i| {
+        if i < n {
+            chain.joints[joints.start + i].pre.inverse()
+        } else {
+            Frame::IDENTITY
         }
-        v
+    });
+    let pa_inner = |cell: &Cell| {
+        let mut c = *pa;
+        for (i, j) in joints.clone().enumerate() {
+            c = pre_inverse[i].apply(&c);
+            if i == inner {
+                break;
+            }
+            c = match chain.joints[j].motion {
+                Motion::Revolute => {
+                    let (co, si) = cell.centre[i];
+                    Vector3::new(co * c.x + si * c.y, co * c.y - si * c.x, c.z)
+                }
+                Motion::Prismatic => c - Vector3::z() * (0.5 * (cell.range[i].0 + cell.range[i].1)),
+            };
+        }
+        c
     };
     let mut boxes = Vec::with_capacity(64);
     let cos_sin = |x: f64| {
@@ -195,17 +214,22 @@ fn can_touch_within(
             return false;
         };
         let bx = cell.range;
-        let d = (place_centre(&cell) - pa).norm();
+        // Attained: at the box's centre and the innermost joint's nearest value.
+        let d = sweep.distance(&pa_inner(&cell));
         if d < reach {
             return true;
         }
         let moves: [f64; MAX_JOINTS] =
             std::array::from_fn(|i| speed[i] * 0.5 * (bx[i].1 - bx[i].0));
-        if d - moves[..n].iter().sum::<f64>() >= reach + ROUNDING_SLACK {
+        if d - moves[..inner].iter().sum::<f64>() >= reach + ROUNDING_SLACK {
             continue;
         }
+        // Within the rounding slack of the reach, with no joint left to split.
+        if inner == 0 {
+            return true;
+        }
         // Split the joint that moves the point most.
-        let k = (0..n)
+        let k = (0..inner)
             .max_by(|&i, &j| moves[i].total_cmp(&moves[j]))
             .unwrap_or(0);
         let mid = 0.5 * (bx[k].0 + bx[k].1);
@@ -220,6 +244,76 @@ fn can_touch_within(
         boxes.push(right);
     }
     !boxes.is_empty()
+}
+
+/// A point `w` fixed behind one joint, moved by the joint over an interval of its values: the
+/// nearest it comes to a point `c` (both in the joint's frame before its motion), exactly.
+enum Sweep {
+    /// A revolute joint turns `w` about z: an arc of radius `rho`, whose nearest point to `c`
+    /// is the one in `c`'s direction when that direction lies within the arc (`cos_half`: the
+    /// cosine of half its angle; `mid`: `w`'s x, y turned to the arc's middle), else an end.
+    Arc {
+        w: Vector3<f64>,
+        rho: f64,
+        mid: (f64, f64),
+        cos_half: f64,
+        ends: [Vector3<f64>; 2],
+    },
+    /// A prismatic joint slides `w` along z through `lo..=hi`.
+    Slide { w: Vector3<f64>, lo: f64, hi: f64 },
+}
+
+impl Sweep {
+    fn new(motion: Motion, (lo, hi): (f64, f64), w: Vector3<f64>) -> Self {
+        let turn = |x: f64| {
+            let (s, c) = x.sin_cos();
+            Vector3::new(c * w.x - s * w.y, s * w.x + c * w.y, w.z)
+        };
+        match motion {
+            Motion::Revolute => {
+                let middle = turn(0.5 * (lo + hi));
+                let half = 0.5 * (hi - lo);
+                Sweep::Arc {
+                    w,
+                    rho: (w.x * w.x + w.y * w.y).sqrt(),
+                    mid: (middle.x, middle.y),
+                    // A half-angle of π or more: the whole circle.
+                    cos_half: if half >= std::f64::consts::PI {
+                        -1.0
+                    } else {
+                        half.cos()
+                    },
+                    ends: [turn(lo), turn(hi)],
+                }
+            }
+            Motion::Prismatic => Sweep::Slide { w, lo, hi },
+        }
+    }
+
+    fn distance(&self, c: &Vector3<f64>) -> f64 {
+        match self {
+            Sweep::Arc {
+                w,
+                rho,
+                mid,
+                cos_half,
+                ends,
+            } => {
+                // Square roots, not `hypot` (a libm call): metres do not overflow.
+                let r = (c.x * c.x + c.y * c.y).sqrt();
+                if c.x * mid.0 + c.y * mid.1 >= r * rho * cos_half {
+                    let (dr, dz) = (r - rho, c.z - w.z);
+                    (dr * dr + dz * dz).sqrt()
+                } else {
+                    (c - ends[0]).norm().min((c - ends[1]).norm())
+                }
+            }
+            Sweep::Slide { w, lo, hi } => {
+                let x = (c.z - w.z).clamp(*lo, *hi);
+                (c - w - Vector3::z() * x).norm()
+            }
+        }
+    }
 }
 
 #[cfg(test)]
@@ -278,6 +372,66 @@ mod tests {
                 }
             }
             assert!(closest.is_finite() || pruned.is_empty());
+        }
+    }
+
+    /// A sweep's distance is the least over its interval: never above a sampled value, and
+    /// within the sampling's spacing of the least sample (arcs narrow and wider than a turn,
+    /// points on and off the axis, slides).
+    #[test]
+    fn sweeps_give_the_nearest_distance_over_the_interval() {
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let mut v = || {
+            Vector3::new(
+                rng.random_range(-1.0..1.0),
+                rng.random_range(-1.0..1.0),
+                rng.random_range(-1.0..1.0),
+            )
+        };
+        let (mut samples, mut pts) = (Vec::new(), Vec::new());
+        for _ in 0..200 {
+            samples.push((v(), v()));
+        }
+        let mut rng = ChaCha8Rng::seed_from_u64(6);
+        for (case, &(w, c)) in samples.iter().enumerate() {
+            let w = if case % 10 == 0 {
+                Vector3::new(0.0, 0.0, w.z)
+            } else {
+                w
+            };
+            let lo = rng.random_range(-4.0..3.0);
+            let hi = lo + rng.random_range(0.0..8.0);
+            for motion in [Motion::Revolute, Motion::Prismatic] {
+                let sweep = Sweep::new(motion, (lo, hi), w);
+                let exact = sweep.distance(&c);
+                pts.clear();
+                let steps = 20_000;
+                for i in 0..=steps {
+                    let x = lo + (hi - lo) * f64::from(i) / f64::from(steps);
+                    let (s, co) = x.sin_cos();
+                    pts.push(match motion {
+                        Motion::Revolute => {
+                            Vector3::new(co * w.x - s * w.y, s * w.x + co * w.y, w.z)
+                        }
+                        Motion::Prismatic => w + Vector3::z() * x,
+                    });
+                }
+                let sampled = pts
+                    .iter()
+                    .map(|p| (p - c).norm())
+                    .fold(f64::INFINITY, f64::min);
+                // A sample is at most half a step from the nearest point: 2 · (8 / 20 000) m or
+                // rad × radius ≤ √3.
+                let spacing = 2.0 * (hi - lo) / f64::from(steps) * 2.0;
+                assert!(
+                    exact <= sampled + 1e-12,
+                    "{motion:?} case {case}: {exact} > {sampled}"
+                );
+                assert!(
+                    exact >= sampled - spacing,
+                    "{motion:?} case {case}: {exact} < {sampled}"
+                );
+            }
         }
     }
 
