@@ -249,11 +249,12 @@ fn can_touch_within(
 /// A point `w` fixed behind one joint, moved by the joint over an interval of its values: the
 /// nearest it comes to a point `c` (both in the joint's frame before its motion), exactly.
 enum Sweep {
-    /// A revolute joint turns `w` about z: an arc of radius `rho`, whose nearest point to `c`
-    /// is the one in `c`'s direction when that direction lies within the arc (`cos_half`: the
-    /// cosine of half its angle; `mid`: `w`'s x, y turned to the arc's middle), else an end.
+    /// A revolute joint turns `w` about z: an arc of radius `rho` at height `z`, whose nearest
+    /// point to `c` is the one in `c`'s direction when that direction lies within the arc
+    /// (`cos_half`: the cosine of half its angle; `mid`: `w`'s x, y turned to the arc's
+    /// middle), else an end.
     Arc {
-        w: Vector3<f64>,
+        z: f64,
         rho: f64,
         mid: (f64, f64),
         cos_half: f64,
@@ -274,7 +275,7 @@ impl Sweep {
                 let middle = turn(0.5 * (lo + hi));
                 let half = 0.5 * (hi - lo);
                 Sweep::Arc {
-                    w,
+                    z: w.z,
                     rho: (w.x * w.x + w.y * w.y).sqrt(),
                     mid: (middle.x, middle.y),
                     // A half-angle of π or more: the whole circle.
@@ -293,7 +294,7 @@ impl Sweep {
     fn distance(&self, c: &Vector3<f64>) -> f64 {
         match self {
             Sweep::Arc {
-                w,
+                z,
                 rho,
                 mid,
                 cos_half,
@@ -302,7 +303,7 @@ impl Sweep {
                 // Square roots, not `hypot` (a libm call): metres do not overflow.
                 let r = (c.x * c.x + c.y * c.y).sqrt();
                 if c.x * mid.0 + c.y * mid.1 >= r * rho * cos_half {
-                    let (dr, dz) = (r - rho, c.z - w.z);
+                    let (dr, dz) = (r - rho, c.z - z);
                     (dr * dr + dz * dz).sqrt()
                 } else {
                     (c - ends[0]).norm().min((c - ends[1]).norm())
@@ -420,8 +421,8 @@ mod tests {
                     .iter()
                     .map(|p| (p - c).norm())
                     .fold(f64::INFINITY, f64::min);
-                // A sample is at most half a step from the nearest point: 2 · (8 / 20 000) m or
-                // rad × radius ≤ √3.
+                // The nearest point is within half a step of a sample, and a step moves the point
+                // by at most (hi − lo) / steps times max(ρ, 1) ≤ √2: twice that is allowed.
                 let spacing = 2.0 * (hi - lo) / f64::from(steps) * 2.0;
                 assert!(
                     exact <= sampled + 1e-12,
