@@ -59,6 +59,7 @@ pub use lanes::LANES;
 use crate::collision::{ArmCollision, Attachment, GROUP_SIZE, Obstacle, checks_body_pair};
 use crate::defaults::{MAX_DOF, MAX_SHAPES, SPHERE_F32_MARGIN};
 use crate::error::{KinError, Result};
+use crate::joint::JointLimit;
 use crate::kinematics::Kinematics;
 use crate::robot::Robot;
 use crate::shape::Primitive;
@@ -270,7 +271,7 @@ pub struct SphereCollision {
     tested_pairs: usize,
     /// The joint limits, when some pair was pruned: a lane outside them is decided by the
     /// scalar checker.
-    limits: Option<Vec<(f64, f64)>>,
+    limits: Option<Vec<JointLimit>>,
     /// For each cluster in turn, the obstacles it can reach at all ([`reach`]; none for the
     /// base, whose contacts are decided once: `base_blocked`).
     near: Vec<LaneObstacle>,
@@ -442,8 +443,7 @@ impl SphereCollision {
             original,
             groups,
             clusters,
-            limits: (plan.tested_pairs < plan.rule_pairs)
-                .then(|| robot.chain.limits().iter().map(|l| (l.lo, l.hi)).collect()),
+            limits: (plan.tested_pairs < plan.rule_pairs).then(|| robot.chain.limits().to_vec()),
             self_groups: plan.groups.clone(),
             self_clusters: plan.clusters.clone(),
             rule_pairs: plan.rule_pairs,
@@ -814,9 +814,9 @@ impl SphereCollision {
             return 0;
         };
         let mut out = [0u64; LANES];
-        for (row, &(lo, hi)) in q.iter().zip(limits) {
-            for l in 0..LANES {
-                out[l] |= u64::from(!((row[l] >= lo) & (row[l] <= hi)));
+        for (row, limit) in q.iter().zip(limits) {
+            for (o, &x) in out.iter_mut().zip(row) {
+                *o |= u64::from(!limit.contains(x));
             }
         }
         flag_bits(&out)
