@@ -581,38 +581,22 @@ impl Board {
         T: Termination,
     {
         if deterministic {
-            // One iteration at a time: the clock is the work done, which only the search knows
-            // between calls. A worker whose clock has reached the best connection can no
-            // longer win (a connection comes after at least one more check), so stopping it
-            // then changes no winner; a connection's clock is exact, as the search stops the
-            // moment its trees join. (Strides of 2 measured the same; strides of 8 were 1.7–3.3×
-            // slower on the 4-D narrow problems, for a reason not found.)
-            loop {
-                if self.called_off.load(Ordering::Relaxed) {
-                    break;
-                }
-                if let Some(head) = self.head_start() {
-                    let now = Self::clock(index, search.work(), head);
-                    if now >= self.best.load(Ordering::Relaxed) {
-                        break;
-                    }
-                }
-                let before = search.iterations();
-                let one_more = IterationLimit(before.saturating_add(1));
-                if rrt.advance(problem, search, &Either(one_more, &stop)) {
-                    if self.wait_for_start() {
-                        let head = self.head_start().unwrap_or(0);
-                        let at = Self::clock(index, search.work(), head);
-                        self.best.fetch_min(at, Ordering::Relaxed);
-                    }
-                    break;
-                }
-                if search.iterations() == before
-                    || search.was_interrupted()
-                    || stop.should_stop(search.started(), search.iterations())
-                {
-                    break;
-                }
+            // The clock is the work done, which only the search knows: it asks between
+            // iterations. A worker whose clock has reached the best connection can no longer
+            // win (a connection comes after at least one more check), so stopping it then
+            // changes no winner; a connection's clock is exact, as the search stops the moment
+            // its trees join. Before the race starts (a helper's head start) the clock is not
+            // looked at.
+            let past_best = |work: u64| {
+                self.called_off.load(Ordering::Relaxed)
+                    || self.head_start().is_some_and(|head| {
+                        Self::clock(index, work, head) >= self.best.load(Ordering::Relaxed)
+                    })
+            };
+            if rrt.advance_until(problem, search, &stop, past_best) && self.wait_for_start() {
+                let head = self.head_start().unwrap_or(0);
+                let at = Self::clock(index, search.work(), head);
+                self.best.fetch_min(at, Ordering::Relaxed);
             }
         } else if rrt.advance(problem, search, &Either(Decided(self), stop))
             && self.wait_for_start()

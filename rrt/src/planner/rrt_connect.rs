@@ -396,20 +396,10 @@ impl Search {
         self.iterations
     }
 
-    /// When the solve began (what the termination rule is asked with).
-    pub(crate) fn started(&self) -> Instant {
-        self.started
-    }
-
     /// The work done so far, on the deterministic race's clock: iterations plus
     /// [`defaults::RACE_CLOCK_CHECK_WEIGHT`] per state check.
     pub(crate) fn work(&self) -> u64 {
-        self.iterations.saturating_add(
-            self.w
-                .stats
-                .state_checks
-                .saturating_mul(defaults::RACE_CLOCK_CHECK_WEIGHT),
-        )
+        work(self.iterations, &self.w.stats)
     }
 
     /// Whether the trees have been joined.
@@ -502,6 +492,30 @@ impl<N: NearestNeighbors> RrtConnect<N> {
         M: MotionValidator<S>,
         T: Termination + ?Sized,
     {
+        self.advance_until(problem, search, stop, |_| false)
+    }
+
+    /// [`advance`](Self::advance), also stopping between iterations once `past(work)` says so
+    /// (`work`: [`Search::work`] so far). The deterministic race stops a worker the moment its
+    /// clock of work reaches the best connection. Asking inside the loop replaced a call of
+    /// `advance` per iteration, which on problems whose iterations cost 40–60 ns (the dynamic
+    /// domain rejecting most samples) was 10 % of a race's instructions, and with which the
+    /// race took 1.4× one worker's time on the 6-D `s4` narrow problem (seeds 1–20; 0.87–1.0×
+    /// since).
+    pub(crate) fn advance_until<S, V, C, M, T>(
+        &mut self,
+        problem: &Problem<S, V, C, M>,
+        search: &mut Search,
+        stop: &T,
+        mut past: impl FnMut(u64) -> bool,
+    ) -> bool
+    where
+        S: StateSpace,
+        V: ValidityChecker,
+        C: Constraint,
+        M: MotionValidator<S>,
+        T: Termination + ?Sized,
+    {
         let space = problem.space();
         let d = space.dimension();
         let Search {
@@ -517,7 +531,11 @@ impl<N: NearestNeighbors> RrtConnect<N> {
         } = search;
         let [ts, tg] = &mut self.trees;
         // Only a started iteration uses the try up: a zero-iteration solo stretch leaves it.
-        if *direct && joined.is_none() && !stop.should_stop(*started, *iterations) {
+        if *direct
+            && joined.is_none()
+            && !stop.should_stop(*started, *iterations)
+            && !past(work(*iterations, &w.stats))
+        {
             *direct = false;
             let watch = Watch::new(stop, *started, *iterations);
             *iterations += 1;
@@ -529,7 +547,11 @@ impl<N: NearestNeighbors> RrtConnect<N> {
             }
             *interrupted = watch.fired();
         }
-        while joined.is_none() && !*interrupted && !stop.should_stop(*started, *iterations) {
+        while joined.is_none()
+            && !*interrupted
+            && !stop.should_stop(*started, *iterations)
+            && !past(work(*iterations, &w.stats))
+        {
             let watch = Watch::new(stop, *started, *iterations);
             *iterations += 1;
             let (tree, other) = if *start_turn {
@@ -690,6 +712,17 @@ impl<N: NearestNeighbors> Planner for RrtConnect<N> {
         self.rng = self.fresh_rng();
         self.trees = Default::default();
     }
+}
+
+/// The deterministic race's clock after `iterations` with these checks: iterations plus
+/// [`defaults::RACE_CLOCK_CHECK_WEIGHT`] per state check.
+#[inline]
+fn work(iterations: u64, stats: &CheckStats) -> u64 {
+    iterations.saturating_add(
+        stats
+            .state_checks
+            .saturating_mul(defaults::RACE_CLOCK_CHECK_WEIGHT),
+    )
 }
 
 /// Whether the start tree grows in the next iteration, after one that grew the start tree
