@@ -27,14 +27,16 @@
 //!   reach the winning count (on a loaded machine, a worker that lost its core). The solo
 //!   stretch is counted in iterations, so that it is deterministic too.
 //!
-//! Half-way through worker 0's solo stretch the helpers are handed their searches, so that
-//! they are searching, not waking up (7–150 µs on the project's 2-core VM), when the race
-//! starts. What they find before the stretch ends counts only from its end: the head start
-//! changes no winner, only how soon the others reach the winner's count. A solve that worker 0
-//! finishes in the second half of its stretch calls the helpers off (they stop within an
-//! iteration) and is still exactly [`RrtConnect`]'s.
+//! Half-way through worker 0's solo stretch, helpers that are awake (spinning after their last
+//! job) are handed their searches, so that they are searching when the race starts. What they
+//! find before the stretch ends counts only from its end: the head start changes no winner,
+//! only how soon the others reach the winner's count. A solve that worker 0 finishes in the
+//! second half of its stretch calls the helpers off (they stop within an iteration) and is
+//! still exactly [`RrtConnect`]'s. Sleeping helpers are woken only at the end of the stretch,
+//! if it ends unsolved: a wake-up cost the caller 20–40 µs on the project's 2-core VM, and a
+//! woken thread starts 7–150 µs later.
 //!
-//! The helper threads are started at the first hand-over and parked between solves (a futex
+//! The helper threads are started at the first race and parked between solves (a futex
 //! wake instead of a thread start and join per race); dropping the planner joins them. After a
 //! job a helper spins for a short while before it sleeps, since waking a sleeping thread cost the
 //! caller 11 µs on the project's VM and solves come one after another; the caller spins while
@@ -314,12 +316,23 @@ impl<N: NearestNeighbors + Send> ParallelRrtConnect<N> {
             first.advance(problem, &mut lead, &stop);
             return Ok(first.finish(problem, &lead));
         }
-        // Half-way through the stretch (`HAND_OVER_AT`) the helpers get their searches: they
-        // are searching, not waking up (7–150 µs on the project's 2-core VM), when the race
-        // starts. Their clock still starts at the end of the stretch, and a connection they make
-        // before it counts only from then, so the head start changes no winner, only the wall
-        // time at which the race is decided. Helpers without a thread (the system refused to
-        // start one) sit this solve out.
+        // Half-way through the stretch (`HAND_OVER_AT`) awake helpers get their searches: they
+        // are searching when the race starts. Their clock still starts at the end of the
+        // stretch, and a connection they make before it counts only from then, so the head
+        // start changes no winner, only the wall time at which the race is decided. Sleeping
+        // helpers (or none started yet) are woken only if the stretch ends unsolved: waking one
+        // cost the caller 20–40 µs on the project's 2-core VM, which the 4-D narrow solves that
+        // worker 0 finished in the second half of its stretch paid for nothing (up to 1.46× one
+        // worker). Either way the helpers' streams move on after the stretch, so the sequence of
+        // solves does not depend on whether they were awake.
+        let early = self.pool.awake(others.len());
+        if !early && alone(first, &mut lead, 1.0) {
+            self.epochs += 1;
+            let epoch = self.epochs;
+            others.iter_mut().for_each(|w| w.0.reposition(epoch));
+            return Ok(first.finish(problem, &lead));
+        }
+        // Helpers without a thread (the system refused to start one) sit this solve out.
         let helpers = self.pool.reserve(others.len()).min(others.len());
         let others = &mut others[..helpers];
         let mut searches: Vec<Slot<Option<Search>>> = (0..helpers).map(|_| Slot(None)).collect();
@@ -354,7 +367,7 @@ impl<N: NearestNeighbors + Send> ParallelRrtConnect<N> {
             |raced: &bool| !raced || !deterministic,
             || {
                 let _guard = StopAllOnPanic(board);
-                if alone(first, &mut lead, 1.0) {
+                if early && alone(first, &mut lead, 1.0) {
                     board.call_off();
                     return false;
                 }
@@ -470,11 +483,11 @@ const NONE: usize = usize::MAX;
 /// The race has not started: worker 0 is still in its solo stretch.
 const PENDING: u64 = u64::MAX;
 
-/// The share of worker 0's solo stretch after which the helpers get their searches. Half-way:
-/// a wake-up (7–40 µs measured on the project's VM, up to 150 µs) fits in the rest even of a
-/// C-space stretch (2000 iterations: about 50–100 µs), and the solves that end alone after this
-/// point pay only the hand-over (half a microsecond to a lingering helper, 11 µs to a sleeping
-/// one) and the helpers' stop (one of their iterations).
+/// The share of worker 0's solo stretch after which awake helpers get their searches.
+/// Half-way: the solves that end alone after this point pay only the hand-over to a helper that
+/// is spinning for its next job (half a microsecond) and the helpers' stop (one of their
+/// iterations); sleeping helpers are woken only when the stretch ends unsolved (see
+/// [`ParallelRrtConnect::solve`]).
 const HAND_OVER_AT: f64 = 0.5;
 
 /// `share` (in [0, 1]) of a solo stretch in time; all of it (even `Duration::MAX`) for 1.

@@ -161,6 +161,16 @@ impl Pool {
         self.helpers.len()
     }
 
+    /// Whether the first `n` threads are started and awake (running a job, or spinning for the
+    /// next one after a job): a job handed to them starts within a microsecond, where waking a
+    /// sleeping thread costs the caller 20–40 µs on the project's 2-core VM.
+    pub(crate) fn awake(&self, n: usize) -> bool {
+        self.helpers.len() >= n
+            && self.helpers[..n]
+                .iter()
+                .all(|h| !lock(&h.shared.state).sleeping)
+    }
+
     /// Starts threads until there are `n` (or the system refuses one); returns how many there
     /// are. Threads already started are kept.
     pub(crate) fn reserve(&mut self, n: usize) -> usize {
