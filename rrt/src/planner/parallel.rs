@@ -39,7 +39,7 @@
 //! The helper threads are started at the first race and parked between solves (a futex
 //! wake instead of a thread start and join per race); dropping the planner joins them. After a
 //! job a helper spins for a short while before it sleeps, since waking a sleeping thread cost the
-//! caller 11 µs on the project's VM and solves come one after another; the caller spins while
+//! caller 11–40 µs on the project's VM and solves come one after another; the caller spins while
 //! it waits for the helpers at the end of a race.
 
 use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};

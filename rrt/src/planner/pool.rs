@@ -64,7 +64,7 @@ const DONE_SPIN: Duration = Duration::from_micros(300);
 
 /// How long a helper spins (yielding now and then) for its next job after finishing one (or
 /// after a wake whose job was taken back), before it sleeps. Handing a job to a sleeping thread
-/// cost the caller 11 µs on the project's 2-core VM (the wake-up of an idle virtual CPU),
+/// cost the caller 11–40 µs on the project's 2-core VM (the wake-up of an idle virtual CPU),
 /// against half a microsecond for a lingering helper: solves of the 4-D narrow problem that
 /// worker 0 finished soon after the hand-over took 1.3–1.5× one worker's time. The splicer and
 /// the benchmarks solve one problem after another, so a helper is usually handed the next job
