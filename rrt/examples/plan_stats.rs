@@ -5,9 +5,11 @@
 //! `cargo run --release -p splice-rrt --example plan_stats -- [SEEDS] [TIME_LIMIT_S] [--simplify] [--exact]`
 //! (`--exact`: plan with the exact segment-vs-sphere motion validator instead of the discrete rule;
 //! `--threads=N`: the OR-parallel planner with N workers instead of the single-threaded one;
-//! `--race=first` (default) or `--race=fewest`: its rule, [`Race`]; `--solo-us=N`: the first
-//! rule's solo stretch in microseconds, `--solo-iterations=N` the second's; `--force-race`: race
-//! even when the machine's cores are all taken)
+//! its rule, [`Race`]: by default `Race::default()` (the deterministic race by iteration
+//! count, as `splice plan` runs it), `--race=first` the timed first-to-connect race,
+//! `--race=fewest` the deterministic one with `--solo-iterations=N`; `--solo-us=N`: the first
+//! rule's solo stretch in microseconds; `--force-race`: race even when the machine's cores are
+//! all taken)
 //! (`PROBLEM=6d_narrow` runs only the problems whose name contains it;
 //! `--dir=PATH`: the problem files of another folder, e.g. `--dir=data/problems/narrow`, the
 //! generated narrow problems).
@@ -40,7 +42,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .transpose()?
         .unwrap_or(1);
     let race = match args.iter().find_map(|a| a.strip_prefix("--race=")) {
-        None | Some("first") => Race::FirstToConnect {
+        None => Race::default(),
+        Some("first") => Race::FirstToConnect {
             solo: match args.iter().find_map(|a| a.strip_prefix("--solo-us=")) {
                 Some(us) => Duration::from_micros(us.parse()?),
                 None => defaults::PARALLEL_SOLO_TIME,
