@@ -17,11 +17,12 @@ pub(crate) struct FkArgs {
     #[arg(long)]
     robot: Option<String>,
     /// URDF file (the chain runs from the root link, or `--base`, to the single leaf link, or
-    /// `--tip`).
+    /// the link above all leaves when only fixed joints follow it, or `--tip`).
     #[arg(long)]
     urdf: Option<PathBuf>,
-    /// With `--urdf`: the link where the chain ends; needed when the tree branches (a hand with
-    /// two fingers). Branches off the chain move with the link they hang from.
+    /// With `--urdf`: the link where the chain ends; needed when the tree branches below a
+    /// movable joint (a hand with two sliding fingers). Branches off the chain move with the
+    /// link they hang from.
     #[arg(long)]
     tip: Option<String>,
     /// With `--urdf`: the link where the chain starts (default: the root link).

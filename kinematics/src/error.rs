@@ -161,8 +161,9 @@ pub enum KinError {
         /// The link where the problem shows.
         link: String,
     },
-    /// The tree branches and no tip link was chosen.
-    #[error("URDF tree branches; choose a tip link among {leaves:?}")]
+    /// The tree branches below a movable joint (two arms, a head, an opening gripper) and no
+    /// tip link was chosen. Branches through fixed joints alone end the chain by themselves.
+    #[error("URDF tree branches below a movable joint; choose a tip link among {leaves:?}")]
     UrdfAmbiguousTip {
         /// The leaf links.
         leaves: Vec<String>,

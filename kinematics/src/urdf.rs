@@ -19,7 +19,9 @@
 //!
 //! # Which links form the robot
 //! The chain runs from [`UrdfOptions::base_link`] (default: the tree's root) to
-//! [`UrdfOptions::tip_link`] (default: the only leaf). Links joined to the chain by fixed joints
+//! [`UrdfOptions::tip_link`] (default: the only leaf; in a tree with several leaves below a
+//! link that only fixed joints follow, as a hand with fingers, sensor and tool frames, that
+//! link). Links joined to the chain by fixed joints
 //! belong to the last actuated body before them, with the fixed joints' origins composed. Side
 //! branches hanging off the chain (the two fingers of a hand, a grasp-target frame) are rigidly
 //! attached to the chain link they hang from: fixed joints as they are, movable joints held at
@@ -43,7 +45,9 @@ use crate::shape::{LinkShape, Primitive};
 /// Options of [`parse_urdf`]; see the module docs for how they shape the robot.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct UrdfOptions {
-    /// Link at which the chain ends; needed when the tree branches (e.g. gripper fingers).
+    /// Link at which the chain ends; needed when the tree branches below a movable joint (two
+    /// arms, an opening gripper). Without it the chain ends at the only leaf, or at the link
+    /// above all leaves when only fixed joints lie below it.
     pub tip_link: Option<String>,
     /// Link at which the chain starts (default: the root of the tree).
     pub base_link: Option<String>,
@@ -542,7 +546,8 @@ pub fn parse_urdf(text: &str, options: &UrdfOptions) -> Result<UrdfModel> {
                 .collect();
             match leaves.as_slice() {
                 [one] => one.clone(),
-                _ => return Err(KinError::UrdfAmbiguousTip { leaves }),
+                _ => rigid_end(&leaves, &parent_joint, &joints)
+                    .ok_or(KinError::UrdfAmbiguousTip { leaves })?,
             }
         }
     };
@@ -712,4 +717,41 @@ fn held_motion(
         ),
     };
     Ok(joint.origin * motion)
+}
+
+/// The default tip of a tree with several leaves: the deepest link above all of them, when
+/// only fixed joints lie below it (a hand with its fingers, sensor and tool frames, as UR and
+/// Robotiq URDFs have them). Any tip below it gives the same collision body, as the fixed
+/// links hang rigidly from the last actuated one; `None` when a movable joint lies below every
+/// common link (two arms, a head), where the user must choose.
+fn rigid_end(
+    leaves: &[String],
+    parent_joint: &HashMap<&str, usize>,
+    joints: &[RawJoint],
+) -> Option<String> {
+    // Links from `leaf` up to the root, the leaf first (bounded: the tree has no cycle, as
+    // every link has one parent joint and there is one root).
+    let up = |leaf: &str| -> Vec<String> {
+        let mut chain = vec![leaf.to_owned()];
+        while let Some(&ji) = parent_joint.get(chain[chain.len() - 1].as_str()) {
+            if chain.len() > joints.len() {
+                break;
+            }
+            chain.push(joints[ji].parent.clone());
+        }
+        chain
+    };
+    let chains: Vec<Vec<String>> = leaves.iter().map(|l| up(l)).collect();
+    let common = chains
+        .first()?
+        .iter()
+        .find(|link| chains.iter().all(|c| c.contains(link)))?;
+    let fixed_below = chains.iter().all(|c| {
+        c.iter().take_while(|link| *link != common).all(|link| {
+            parent_joint
+                .get(link.as_str())
+                .is_some_and(|&ji| joints[ji].joint.kind == JointKind::Fixed)
+        })
+    });
+    fixed_below.then(|| common.clone())
 }

@@ -183,8 +183,9 @@ fn malformed_urdf_names_the_element() {
         err(bad_radius),
         KinError::UrdfBadValue { element, attribute: "radius", .. } if element == "link[a]/collision[0]/geometry/sphere"
     ));
+    // Two movable branches (two arms, a head): the user must choose.
     let branching = r#"<robot><link name="a"/><link name="b"/><link name="c"/>
-      <joint name="j1" type="fixed"><parent link="a"/><child link="b"/></joint>
+      <joint name="j1" type="continuous"><parent link="a"/><child link="b"/></joint>
       <joint name="j2" type="fixed"><parent link="a"/><child link="c"/></joint></robot>"#;
     assert!(matches!(err(branching), KinError::UrdfAmbiguousTip { leaves } if leaves.len() == 2));
     let chosen = parse_urdf(
@@ -220,4 +221,60 @@ fn malformed_urdf_names_the_element() {
         ),
         Err(KinError::Io { .. })
     ));
+}
+
+/// A hand whose fingers and tool frame hang from it by fixed joints (as UR and Robotiq URDFs
+/// have them) needs no tip: the chain ends at the hand, and the body is the one any of its
+/// leaves as the tip would give.
+#[test]
+fn a_tree_branching_only_through_fixed_joints_ends_at_the_rigid_hand() {
+    let hand = r#"<robot>
+      <link name="base"><collision><geometry><sphere radius="0.1"/></geometry></collision></link>
+      <link name="arm"><collision><origin xyz="0 0 0.2"/><geometry><sphere radius="0.05"/></geometry></collision></link>
+      <link name="hand"><collision><geometry><sphere radius="0.04"/></geometry></collision></link>
+      <link name="finger_l"><collision><geometry><sphere radius="0.01"/></geometry></collision></link>
+      <link name="finger_r"><collision><geometry><sphere radius="0.01"/></geometry></collision></link>
+      <link name="tool0"/>
+      <joint name="shoulder" type="revolute"><parent link="base"/><child link="arm"/>
+        <axis xyz="0 0 1"/><limit lower="-3" upper="3"/></joint>
+      <joint name="wrist" type="fixed"><parent link="arm"/><child link="hand"/><origin xyz="0 0 0.4"/></joint>
+      <joint name="fl" type="fixed"><parent link="hand"/><child link="finger_l"/><origin xyz="0 0.02 0.05"/></joint>
+      <joint name="fr" type="fixed"><parent link="hand"/><child link="finger_r"/><origin xyz="0 -0.02 0.05"/></joint>
+      <joint name="flange" type="fixed"><parent link="hand"/><child link="tool0"/><origin xyz="0 0 0.1"/></joint>
+    </robot>"#;
+    let auto = parse_urdf(hand, &UrdfOptions::default()).unwrap();
+    assert_eq!(
+        auto.robot.chain.link_names().last().map(String::as_str),
+        Some("hand")
+    );
+    assert_eq!(auto.robot.chain.dof(), 1);
+    assert_eq!(
+        auto.robot.shapes.len(),
+        5,
+        "every link's sphere is on the body"
+    );
+    for tip in ["finger_l", "finger_r", "tool0"] {
+        let chosen = parse_urdf(
+            hand,
+            &UrdfOptions {
+                tip_link: Some(tip.into()),
+                ..UrdfOptions::default()
+            },
+        )
+        .unwrap();
+        // The same spheres (in another order) in the frame of the body they move with: so at
+        // every configuration.
+        let sorted = |r: &Robot| {
+            let mut v: Vec<String> = r.shapes.iter().map(|s| format!("{s:?}")).collect();
+            v.sort();
+            v
+        };
+        assert_eq!(sorted(&auto.robot), sorted(&chosen.robot), "tip {tip}");
+    }
+    // A movable joint below the hand (a gripper that opens) makes it the user's choice again.
+    let opening = hand.replace(
+        r#"<joint name="fl" type="fixed"><parent link="hand"/><child link="finger_l"/>"#,
+        r#"<joint name="fl" type="prismatic"><parent link="hand"/><child link="finger_l"/><limit lower="0" upper="0.04"/>"#,
+    );
+    assert!(matches!(err(&opening), KinError::UrdfAmbiguousTip { leaves } if leaves.len() == 3));
 }
