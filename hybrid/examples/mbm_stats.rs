@@ -14,12 +14,16 @@
 //! the family is the file name without the `mbm_` prefix and the `_panda_NNNN` suffix.
 //! Single-threaded RRT-Connect, seeds 0..SEEDS, each solve within LIMIT_S seconds; the
 //! simplifier runs on every solved path (its time is not part of the planning time). The last
-//! row is over all problems.
+//! row is over all problems. A problem whose start or goal is invalid under its body has no
+//! path: it is named on stderr and counted as `refused`, and it is not in `problems` (one of
+//! the 700 MBM Panda problems, table pick 41, has its goal 3.6 mm inside a box); any other
+//! error stops the run and names the file.
 
 use std::collections::BTreeMap;
 use std::path::{Path as FsPath, PathBuf};
 use std::time::Duration;
 
+use splice_hybrid::HybridError;
 use splice_hybrid::arm::{Checking, robot_problem_checked};
 use splice_rrt::{
     Constraint, MotionValidator, Planner, Problem, ProblemFile, RealVectorSpace, RrtConnect,
@@ -97,7 +101,17 @@ fn family(name: &str) -> String {
     parts.join("_")
 }
 
-fn print_row(name: &str, problems: usize, runs: &[Run]) {
+/// The problems of one family (or all) and their solves.
+#[derive(Debug, Default)]
+struct Family {
+    problems: usize,
+    /// Problems whose start or goal is invalid under the file's body: no path exists.
+    refused: usize,
+    runs: Vec<Run>,
+}
+
+fn print_row(name: &str, family: &Family) {
+    let (problems, refused, runs) = (family.problems, family.refused, &family.runs);
     let solved: Vec<&Run> = runs.iter().filter(|r| r.solved).collect();
     let ms = |d: Duration| d.as_secs_f64() * 1e3;
     let mut plan: Vec<f64> = solved.iter().map(|r| ms(r.plan)).collect();
@@ -105,7 +119,7 @@ fn print_row(name: &str, problems: usize, runs: &[Run]) {
     let mut checks: Vec<f64> = solved.iter().map(|r| r.checks as f64).collect();
     let mean = plan.iter().sum::<f64>() / plan.len().max(1) as f64;
     println!(
-        "{name},{problems},{},{},{},{:.1},{:.4},{:.4},{:.4},{:.4},{:.0}",
+        "{name},{problems},{refused},{},{},{},{:.1},{:.4},{:.4},{:.4},{:.4},{:.0}",
         runs.len(),
         solved.len(),
         solved.iter().filter(|r| r.fine).count(),
@@ -141,33 +155,44 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .filter(|p| p.extension().is_some_and(|x| x == "json"))
         .collect();
     paths.sort();
-    let mut by_family: BTreeMap<(usize, String), (usize, Vec<Run>)> = BTreeMap::new();
+    let mut by_family: BTreeMap<(usize, String), Family> = BTreeMap::new();
     for p in &paths {
-        let file = ProblemFile::from_json_str(&std::fs::read_to_string(p)?)?;
+        let with_path = |e: &dyn std::fmt::Display| format!("{}: {e}", p.display());
+        let file =
+            ProblemFile::from_json_str(&std::fs::read_to_string(p)?).map_err(|e| with_path(&e))?;
         let fine_step = file.resolution * file.space()?.maximum_extent() / 10.0;
         for (k, &(_, checking)) in checkers.iter().enumerate() {
             let dir = p.parent().or(Some(FsPath::new(".")));
-            let problem = robot_problem_checked(&file, dir, checking)?;
-            let r = runs(&problem, fine_step, seeds, limit)?;
             let entry = by_family.entry((k, family(&file.name))).or_default();
-            entry.0 += 1;
-            entry.1.extend(r);
+            let problem = match robot_problem_checked(&file, dir, checking) {
+                Ok(problem) => problem,
+                // No path exists: the problem is reported, counted, and not solved.
+                Err(
+                    e @ (HybridError::EndpointInCollision { .. }
+                    | HybridError::EndpointOutOfLimits { .. }),
+                ) => {
+                    eprintln!("refused {}", with_path(&e));
+                    entry.refused += 1;
+                    continue;
+                }
+                Err(e) => return Err(with_path(&e).into()),
+            };
+            entry.problems += 1;
+            entry.runs.extend(runs(&problem, fine_step, seeds, limit)?);
         }
     }
     println!(
-        "checker,family,problems,runs,solved,valid_10x_finer,success_pct,median_ms,p95_ms,mean_ms,median_simplify_ms,median_state_checks"
+        "checker,family,problems,refused,runs,solved,valid_10x_finer,success_pct,median_ms,p95_ms,mean_ms,median_simplify_ms,median_state_checks"
     );
     for (k, (name, _)) in checkers.iter().enumerate() {
-        let mut all = Vec::new();
-        let mut n = 0;
-        for ((_, family), (problems, runs)) in
-            by_family.range((k, String::new())..(k + 1, String::new()))
-        {
-            print_row(&format!("{name},{family}"), *problems, runs);
-            all.extend_from_slice(runs);
-            n += problems;
+        let mut all = Family::default();
+        for ((_, family), f) in by_family.range((k, String::new())..(k + 1, String::new())) {
+            print_row(&format!("{name},{family}"), f);
+            all.problems += f.problems;
+            all.refused += f.refused;
+            all.runs.extend_from_slice(&f.runs);
         }
-        print_row(&format!("{name},all"), n, &all);
+        print_row(&format!("{name},all"), &all);
     }
     Ok(())
 }
