@@ -10,8 +10,9 @@
 //! uses), `scalar` (the scalar checker state by state, the baseline), or both, comma-separated;
 //! both run in the same process, problem by problem, so the ratio is measured in one sitting.
 //!
-//! DIR holds `rrtc-bench-problem` robot files (e.g. `tests/problems/mbm`, the 70 shared ones);
-//! the family is the file name without the `mbm_` prefix and the `_panda_NNNN` suffix.
+//! DIR holds `rrtc-bench-problem` robot files (e.g. `tests/problems/mbm`, the 70 shared ones,
+//! or all 700 of the Panda or the UR5 written by `scripts/mbm_from_vamp.py`); the family is
+//! the file name without the `mbm_` prefix and the `_panda_NNNN` (`_ur5_NNNN`) suffix.
 //! Single-threaded RRT-Connect, seeds 0..SEEDS, each solve within LIMIT_S seconds; the
 //! simplifier runs on every solved path (its time is not part of the planning time). The last
 //! row is over all problems. A problem whose start or goal is invalid under its body has no
@@ -93,7 +94,7 @@ where
 
 fn family(name: &str) -> String {
     let stem = name.strip_prefix("mbm_").unwrap_or(name);
-    // `<family>_panda_NNNN`: drop the last two words.
+    // `<family>_<robot>_NNNN`: drop the last two words.
     let mut parts: Vec<&str> = stem.split('_').collect();
     if parts.len() > 2 {
         parts.truncate(parts.len() - 2);
