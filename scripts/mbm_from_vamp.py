@@ -3,23 +3,28 @@
 
 VAMP (KavrakiLab/vamp, commit f6de6a7) ships the MotionBenchMaker problems of each robot as
 MoveIt planning-scene and motion-plan-request YAML files in `resources/<robot>/problems.tar.bz2`:
-7 families x 100 problems for the Panda and the UR5. The shared `problems/mbm/` folder holds 10
+7 families x 100 problems for the Panda, the UR5 and the Fetch. The shared `problems/mbm/` folder holds 10
 Panda problems per family, converted by the same rule as here (this script reproduces those 70
-files to 1e-16); the other 630, and the UR5's 700, are problems nothing in this project was
-built or tuned on. `hybrid/examples/mbm_stats.rs` plans them.
+files to 1e-16); the other 630, and the UR5's and the Fetch's 700, are problems nothing in
+this project was built or tuned on. `hybrid/examples/mbm_stats.rs` plans them.
 
     git clone https://github.com/KavrakiLab/vamp && git -C vamp checkout f6de6a7
     tar xjf vamp/resources/panda/problems.tar.bz2 -C /tmp/vamp-panda
     python3 scripts/mbm_from_vamp.py /tmp/vamp-panda/problems /tmp/mbm700 panda
     cargo run --release -p splice-hybrid --example mbm_stats -- /tmp/mbm700 10
 
-For the UR5, extract `resources/ur5/problems.tar.bz2` the same way, run with `ur5`, and copy
-`resources/ur5/ur5_spherized.urdf` into the output folder: the files name that URDF as their
-body (40 spheres; the Robotiq hand hangs from the wrist by fixed joints, so the chain ends at
-`wrist_3_link` without a tip), and `splice plan` loads it from the problem's folder. Its
-self-collision rule is the loader's default, every pair of bodies that are not neighbours along
-the chain: the same 15 body pairs as VAMP's UR5 code checks, with all spheres of each pair (VAMP
-leaves out the hand's spheres against `wrist_1_link` but for the force-torque sensor's).
+For the UR5 or the Fetch, extract `resources/<robot>/problems.tar.bz2` the same way, run with
+`ur5` or `fetch`, and copy `resources/<robot>/<robot>_spherized.urdf` into the output folder:
+the files name it as their body, and `splice plan` loads it from the problem's folder. The UR5
+has 40 spheres (its Robotiq hand hangs from the wrist by fixed joints, so the chain ends at
+`wrist_3_link` without a tip), the Fetch 111 (torso lift and 7 arm joints; its head is fixed in
+VAMP's URDF, so the chain runs through every movable joint without a tip either). Their
+self-collision rule is the loader's default, every pair of bodies that are not neighbours
+along the chain. VAMP's rule comes from each robot's SRDF, link pair by link pair: for the UR5
+it checks the same 15 body pairs (with fewer sphere pairs between the wrist's first link and
+the hand); for the Fetch it skips the torso lift against the shoulder lift, which the default
+rule checks, and checks some neighbours, which it skips. So the Fetch files are a test of the
+checker on 8 joints, a prismatic one and 111 spheres, not a comparison with VAMP.
 
 Scene: each collision object's first primitive at `pose * primitive_pose` (boxes by half
 extents, cylinders by radius and half height about their local z, spheres by radius), in the
@@ -52,6 +57,17 @@ ROBOTS = {
         "upper": [3.14159265] * 6,
         "model": "VAMP's UR5 with a Robotiq 85 hand, 40 collision spheres (ur5_spherized.urdf)",
         "spheres": 40,
+    },
+    "fetch": {
+        "joints": ["torso_lift_joint", "shoulder_pan_joint", "shoulder_lift_joint",
+                   "upperarm_roll_joint", "elbow_flex_joint", "forearm_roll_joint",
+                   "wrist_flex_joint", "wrist_roll_joint"],
+        # The roll joints are continuous on the Fetch; VAMP's URDF bounds them at ±3.14159,
+        # and MBM puts a fifth of the goals at ±π exactly, just outside.
+        "lower": [0.0, -1.6056, -1.221, -math.pi, -2.251, -math.pi, -2.16, -math.pi],
+        "upper": [0.38615, 1.6056, 1.518, math.pi, 2.251, math.pi, 2.16, math.pi],
+        "model": "VAMP's Fetch (torso and arm), 111 collision spheres (fetch_spherized.urdf)",
+        "spheres": 111,
     },
 }
 

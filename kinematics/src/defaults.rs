@@ -6,7 +6,7 @@ pub const MAX_DOF: usize = 16;
 
 /// Most collision shapes one robot model may carry (links plus attached objects). The spherized
 /// Panda alone carries 59.
-pub const MAX_SHAPES: usize = 96;
+pub const MAX_SHAPES: usize = 128;
 
 /// Finite-difference step used by [`crate::check`] when the caller has no better choice.
 pub const FD_STEP: f64 = 1e-6;

@@ -161,9 +161,9 @@ pub enum KinError {
         /// The link where the problem shows.
         link: String,
     },
-    /// The tree branches below a movable joint (two arms, a head, an opening gripper) and no
-    /// tip link was chosen. Branches through fixed joints alone end the chain by themselves.
-    #[error("URDF tree branches below a movable joint; choose a tip link among {leaves:?}")]
+    /// Two branches of the tree hold movable joints (two arms, two sliding fingers) and no tip
+    /// link was chosen. Branches through fixed joints alone leave the chain unambiguous.
+    #[error("URDF tree has movable joints on two branches; choose a tip link among {leaves:?}")]
     UrdfAmbiguousTip {
         /// The leaf links.
         leaves: Vec<String>,

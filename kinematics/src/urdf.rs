@@ -19,9 +19,10 @@
 //!
 //! # Which links form the robot
 //! The chain runs from [`UrdfOptions::base_link`] (default: the tree's root) to
-//! [`UrdfOptions::tip_link`] (default: the only leaf; in a tree with several leaves below a
-//! link that only fixed joints follow, as a hand with fingers, sensor and tool frames, that
-//! link). Links joined to the chain by fixed joints
+//! [`UrdfOptions::tip_link`] (default: the only leaf; in a tree with several leaves whose
+//! movable joints all lie on one path from the root, that path, on to the link above the
+//! leaves below its last movable joint: a hand with fixed fingers, sensor and tool frames, a
+//! fixed head beside the arm). Links joined to the chain by fixed joints
 //! belong to the last actuated body before them, with the fixed joints' origins composed. Side
 //! branches hanging off the chain (the two fingers of a hand, a grasp-target frame) are rigidly
 //! attached to the chain link they hang from: fixed joints as they are, movable joints held at
@@ -45,9 +46,9 @@ use crate::shape::{LinkShape, Primitive};
 /// Options of [`parse_urdf`]; see the module docs for how they shape the robot.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct UrdfOptions {
-    /// Link at which the chain ends; needed when the tree branches below a movable joint (two
-    /// arms, an opening gripper). Without it the chain ends at the only leaf, or at the link
-    /// above all leaves when only fixed joints lie below it.
+    /// Link at which the chain ends; needed when two branches of the tree hold movable joints
+    /// (two arms, two sliding fingers). Without it the chain ends at the only leaf, or, when
+    /// all movable joints lie on one path, at the link above the leaves below the last one.
     pub tip_link: Option<String>,
     /// Link at which the chain starts (default: the root of the tree).
     pub base_link: Option<String>,
@@ -719,20 +720,22 @@ fn held_motion(
     Ok(joint.origin * motion)
 }
 
-/// The default tip of a tree with several leaves: the deepest link above all of them, when
-/// only fixed joints lie below it (a hand with its fingers, sensor and tool frames, as UR and
-/// Robotiq URDFs have them). Any tip below it gives the same collision body, as the fixed
-/// links hang rigidly from the last actuated one; `None` when a movable joint lies below every
-/// common link (two arms, a head), where the user must choose.
+/// The default tip of a tree with several leaves, when every movable joint lies on one path
+/// from the root: the chain is that path, on to the deepest link above all the leaves below
+/// its last movable joint (a hand with fingers, sensor and tool frames, as UR and Robotiq
+/// URDFs have them), and every other branch hangs from the chain through fixed joints only (a
+/// fixed head or a sensor mast, as VAMP's Fetch has them). Any tip below that link gives the
+/// same collision bodies, so this refuses nothing a user could mean otherwise. `None` when two
+/// branches hold movable joints (two arms, two sliding fingers), where the user must choose.
 fn rigid_end(
     leaves: &[String],
     parent_joint: &HashMap<&str, usize>,
     joints: &[RawJoint],
 ) -> Option<String> {
-    // Links from `leaf` up to the root, the leaf first (bounded: the tree has no cycle, as
-    // every link has one parent joint and there is one root).
-    let up = |leaf: &str| -> Vec<String> {
-        let mut chain = vec![leaf.to_owned()];
+    // Links from `link` up to the root, the link first (bounded: every link has one parent
+    // joint and the tree one root, checked before).
+    let up = |link: &str| -> Vec<String> {
+        let mut chain = vec![link.to_owned()];
         while let Some(&ji) = parent_joint.get(chain[chain.len() - 1].as_str()) {
             if chain.len() > joints.len() {
                 break;
@@ -741,17 +744,27 @@ fn rigid_end(
         }
         chain
     };
-    let chains: Vec<Vec<String>> = leaves.iter().map(|l| up(l)).collect();
-    let common = chains
+    let movable: Vec<&str> = joints
+        .iter()
+        .filter(|j| j.joint.kind != JointKind::Fixed)
+        .map(|j| j.joint.child_link.as_str())
+        .collect();
+    // The link after the last movable joint: the one below all the others.
+    let last = movable.iter().find_map(|&link| {
+        let above = up(link);
+        movable
+            .iter()
+            .all(|m| above.iter().any(|a| a == m))
+            .then_some(above)
+    })?;
+    let below: Vec<Vec<String>> = leaves
+        .iter()
+        .map(|l| up(l))
+        .filter(|chain| chain.contains(&last[0]))
+        .collect();
+    below
         .first()?
         .iter()
-        .find(|link| chains.iter().all(|c| c.contains(link)))?;
-    let fixed_below = chains.iter().all(|c| {
-        c.iter().take_while(|link| *link != common).all(|link| {
-            parent_joint
-                .get(link.as_str())
-                .is_some_and(|&ji| joints[ji].joint.kind == JointKind::Fixed)
-        })
-    });
-    fixed_below.then(|| common.clone())
+        .find(|link| below.iter().all(|c| c.contains(link)))
+        .cloned()
 }

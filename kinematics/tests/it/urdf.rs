@@ -183,10 +183,10 @@ fn malformed_urdf_names_the_element() {
         err(bad_radius),
         KinError::UrdfBadValue { element, attribute: "radius", .. } if element == "link[a]/collision[0]/geometry/sphere"
     ));
-    // Two movable branches (two arms, a head): the user must choose.
+    // Two branches with movable joints (two arms): the user must choose.
     let branching = r#"<robot><link name="a"/><link name="b"/><link name="c"/>
       <joint name="j1" type="continuous"><parent link="a"/><child link="b"/></joint>
-      <joint name="j2" type="fixed"><parent link="a"/><child link="c"/></joint></robot>"#;
+      <joint name="j2" type="continuous"><parent link="a"/><child link="c"/></joint></robot>"#;
     assert!(matches!(err(branching), KinError::UrdfAmbiguousTip { leaves } if leaves.len() == 2));
     let chosen = parse_urdf(
         branching,
@@ -225,7 +225,7 @@ fn malformed_urdf_names_the_element() {
 
 /// A hand whose fingers and tool frame hang from it by fixed joints (as UR and Robotiq URDFs
 /// have them) needs no tip: the chain ends at the hand, and the body is the one any of its
-/// leaves as the tip would give.
+/// leaves as the tip would give; so does a fixed branch beside the arm (a head).
 #[test]
 fn a_tree_branching_only_through_fixed_joints_ends_at_the_rigid_hand() {
     let hand = r#"<robot>
@@ -271,10 +271,21 @@ fn a_tree_branching_only_through_fixed_joints_ends_at_the_rigid_hand() {
         };
         assert_eq!(sorted(&auto.robot), sorted(&chosen.robot), "tip {tip}");
     }
-    // A movable joint below the hand (a gripper that opens) makes it the user's choice again.
-    let opening = hand.replace(
-        r#"<joint name="fl" type="fixed"><parent link="hand"/><child link="finger_l"/>"#,
-        r#"<joint name="fl" type="prismatic"><parent link="hand"/><child link="finger_l"/><limit lower="0" upper="0.04"/>"#,
+    // One sliding finger: the chain runs through it (every movable joint is a degree of
+    // freedom), and the other finger and the tool frame hang from the hand.
+    let slide = |text: &str, joint: &str, child: &str| {
+        text.replace(
+            &format!(r#"<joint name="{joint}" type="fixed"><parent link="hand"/><child link="{child}"/>"#),
+            &format!(r#"<joint name="{joint}" type="prismatic"><parent link="hand"/><child link="{child}"/><limit lower="0" upper="0.04"/>"#),
+        )
+    };
+    let one = parse_urdf(&slide(hand, "fl", "finger_l"), &UrdfOptions::default()).unwrap();
+    assert_eq!(
+        one.robot.chain.link_names().last().map(String::as_str),
+        Some("finger_l")
     );
-    assert!(matches!(err(&opening), KinError::UrdfAmbiguousTip { leaves } if leaves.len() == 3));
+    assert_eq!((one.robot.chain.dof(), one.robot.shapes.len()), (2, 5));
+    // Two sliding fingers are two branches with movable joints: the user's choice.
+    let two = slide(&slide(hand, "fl", "finger_l"), "fr", "finger_r");
+    assert!(matches!(err(&two), KinError::UrdfAmbiguousTip { leaves } if leaves.len() == 3));
 }
