@@ -450,3 +450,84 @@ fn self_plans_are_remembered_per_robot() {
     let tight = SphereCollision::new(&narrow, &[]).unwrap();
     assert!(tight.tested_self_pair_count() <= fast.tested_self_pair_count());
 }
+
+/// A URDF sphere body unlike the Panda's: a prismatic torso lift, joints set at angles that
+/// are not right angles (the dense frame product), a fixed head beside the arm and a hand with
+/// fixed fingers (the chain ends by itself). The kernel answers as the scalar checker there too.
+#[test]
+fn a_lifted_arm_at_odd_angles_agrees_with_the_scalar_checker() {
+    let sphere = |r: f64, z: f64| {
+        format!(
+            r#"<collision><origin xyz="0 0 {z}"/><geometry><sphere radius="{r}"/></geometry></collision>"#
+        )
+    };
+    let mut links = format!(
+        r#"<link name="base">{}</link><link name="torso">{}{}</link><link name="head">{}</link>"#,
+        sphere(0.15, 0.1),
+        sphere(0.1, 0.0),
+        sphere(0.1, 0.2),
+        sphere(0.08, 0.0)
+    );
+    let mut joints = String::from(
+        r#"<joint name="lift" type="prismatic"><parent link="base"/><child link="torso"/>
+        <origin xyz="0 0 0.3"/><axis xyz="0 0 1"/><limit lower="0" upper="0.4"/></joint>
+        <joint name="neck" type="fixed"><parent link="torso"/><child link="head"/>
+        <origin xyz="0 0 0.45"/></joint>"#,
+    );
+    let mut parent = "torso".to_owned();
+    for (i, rpy) in [
+        "0.3 -0.2 0.7",
+        "1.1 0.4 -0.5",
+        "-0.6 0.9 0.2",
+        "0.2 -1.3 0.8",
+        "0.5 0.5 -0.9",
+    ]
+    .iter()
+    .enumerate()
+    {
+        let link = format!("l{i}");
+        links += &format!(
+            r#"<link name="{link}">{}{}{}</link>"#,
+            sphere(0.05, 0.0),
+            sphere(0.045, 0.1),
+            sphere(0.04, 0.2)
+        );
+        joints += &format!(
+            r#"<joint name="j{i}" type="revolute"><parent link="{parent}"/><child link="{link}"/>
+            <origin xyz="0.05 0.02 0.3" rpy="{rpy}"/><axis xyz="0 0 1"/><limit lower="-2.5" upper="2.5"/></joint>"#
+        );
+        parent = link;
+    }
+    for (name, y) in [("finger_a", 0.03), ("finger_b", -0.03)] {
+        links += &format!(r#"<link name="{name}">{}</link>"#, sphere(0.015, 0.0));
+        joints += &format!(
+            r#"<joint name="{name}_fix" type="fixed"><parent link="{parent}"/><child link="{name}"/>
+            <origin xyz="0 {y} 0.28"/></joint>"#
+        );
+    }
+    let urdf = format!(r#"<robot name="lifted">{links}{joints}</robot>"#);
+    let robot = crate::urdf::parse_urdf(&urdf, &crate::urdf::UrdfOptions::default())
+        .unwrap()
+        .robot;
+    assert_eq!((robot.chain.dof(), robot.shapes.len()), (6, 21));
+    let mut rng = ChaCha8Rng::seed_from_u64(23);
+    let (mut hits, mut total) = (0, 0);
+    for scene in 0..6 {
+        let obstacles = clutter(100 + scene, 3 + scene as usize);
+        let scalar = ArmCollision::new(&robot, &obstacles, &[]).unwrap();
+        let fast = SphereCollision::new(&robot, &obstacles).unwrap();
+        for _ in 0..60 {
+            let states: Vec<Vec<f64>> = (0..LANES).map(|_| random_q(&robot, &mut rng)).collect();
+            let want = scalar_mask(&scalar, &states);
+            let q = lanes_of(&states, 6);
+            assert_eq!(fast.free_mask(&q, LANES), want, "scene {scene}");
+            assert_eq!(fast.all_free(&q, LANES), want == 0xff);
+            hits += LANES - want.count_ones() as usize;
+            total += LANES;
+        }
+    }
+    assert!(
+        hits > total / 10 && hits < 9 * total / 10,
+        "{hits} of {total} collide"
+    );
+}
