@@ -14,7 +14,6 @@
 use std::path::PathBuf;
 use std::time::Duration;
 
-use splice_hybrid::HybridError;
 use splice_hybrid::arm::{Checking, robot_problem_checked, solve_certified};
 use splice_rrt::{ProblemFile, RrtConnect, RrtConnectParams, StateSpace};
 
@@ -35,10 +34,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             ProblemFile::from_json_str(&std::fs::read_to_string(p)?).map_err(|e| named(&e))?;
         let fast = match robot_problem_checked(&file, Some(&dir), Checking::Auto) {
             Ok(problem) => problem,
-            Err(
-                e @ (HybridError::EndpointInCollision { .. }
-                | HybridError::EndpointOutOfLimits { .. }),
-            ) => {
+            Err(e) if e.is_invalid_endpoint() => {
                 eprintln!("refused {}", named(&e));
                 refused += 1;
                 continue;

@@ -24,7 +24,6 @@ use std::collections::BTreeMap;
 use std::path::{Path as FsPath, PathBuf};
 use std::time::Duration;
 
-use splice_hybrid::HybridError;
 use splice_hybrid::arm::{Checking, robot_problem_checked};
 use splice_rrt::{
     Constraint, MotionValidator, Planner, Problem, ProblemFile, RealVectorSpace, RrtConnect,
@@ -168,10 +167,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let problem = match robot_problem_checked(&file, dir, checking) {
                 Ok(problem) => problem,
                 // No path exists: the problem is reported, counted, and not solved.
-                Err(
-                    e @ (HybridError::EndpointInCollision { .. }
-                    | HybridError::EndpointOutOfLimits { .. }),
-                ) => {
+                Err(e) if e.is_invalid_endpoint() => {
                     eprintln!("refused {}", with_path(&e));
                     entry.refused += 1;
                     continue;

@@ -119,5 +119,17 @@ pub enum HybridError {
     },
 }
 
+impl HybridError {
+    /// Whether the problem's start or goal is invalid under its body (out of the joint limits
+    /// or in collision): then no path exists, which is the problem's answer rather than a
+    /// failure to read it, and a benchmark counts it apart.
+    pub fn is_invalid_endpoint(&self) -> bool {
+        matches!(
+            self,
+            Self::EndpointInCollision { .. } | Self::EndpointOutOfLimits { .. }
+        )
+    }
+}
+
 /// `Result` with [`HybridError`].
 pub type Result<T, E = HybridError> = std::result::Result<T, E>;

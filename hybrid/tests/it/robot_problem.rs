@@ -73,7 +73,9 @@ fn start_in_collision_names_the_link_and_the_obstacle() {
     let mut file = cage();
     // Arm reaching forward and down into the sphere at (0.55, 0, 0.25).
     file.start = vec![0.0, 1.0, 0.0, -1.2, 0.0, 2.0, 0.785];
-    match robot_problem(&file) {
+    let r = robot_problem(&file);
+    assert!(r.as_ref().is_err_and(HybridError::is_invalid_endpoint));
+    match r {
         Err(HybridError::EndpointInCollision { endpoint, contact }) => {
             assert_eq!(endpoint, "start");
             assert!(contact.contains("touches"), "{contact}");
@@ -100,6 +102,10 @@ fn refuses_unknown_robots_wrong_dimensions_and_cspace_files() {
     assert!(
         matches!(&r, Err(HybridError::Kinematics(KinError::UnknownRobot { name })) if name == "r2d2"),
         "{r:?}"
+    );
+    assert!(
+        !r.is_err_and(|e| e.is_invalid_endpoint()),
+        "a bad body is not an answer"
     );
     let r = robot_problem(&builtin("katana"));
     assert!(
@@ -206,6 +212,7 @@ fn an_endpoint_outside_the_limits_is_reported_as_such() {
     // Joint 4 of the file's limits is [-3.1416, 0.0873].
     file.goal[3] = 0.5;
     let r = robot_problem(&file);
+    assert!(r.as_ref().is_err_and(HybridError::is_invalid_endpoint));
     match r {
         Err(HybridError::EndpointOutOfLimits {
             endpoint,
