@@ -21,6 +21,16 @@ pub trait NearestNeighbors: Default + std::fmt::Debug {
     /// The index of the state of `data` nearest to `q` (`data` must hold at least one state).
     fn nearest<S: StateSpace>(&mut self, space: &S, data: &[f64], q: &[f64]) -> usize;
 
+    /// What the last query cost, on a structure of `len` states of `dimension` coordinates, in
+    /// coordinates compared (the linear scan's: all of them). The deterministic race counts it
+    /// on its clock of work, which must track time: in the narrow 6-D problems a search that
+    /// had grown large trees scanned them for most of an iteration's time, and a clock without
+    /// them left the race waiting milliseconds for it.
+    #[inline]
+    fn last_query_cost(&self, len: usize, dimension: usize) -> u64 {
+        (len as u64).saturating_mul(dimension as u64)
+    }
+
     /// The nearest state and its squared distance to `q` (structures that compute the distance
     /// anyway return theirs, equal to [`StateSpace::distance_squared`] up to rounding).
     #[inline]
@@ -268,6 +278,8 @@ pub struct KdTree {
     right: Vec<u32>,
     axis: Vec<u8>,
     stack: Vec<(u32, f64)>,
+    /// States the last query compared with the query point (all of them when it scanned).
+    compared: usize,
 }
 
 impl NearestNeighbors for KdTree {
@@ -314,9 +326,14 @@ impl NearestNeighbors for KdTree {
         }
     }
 
+    fn last_query_cost(&self, _len: usize, dimension: usize) -> u64 {
+        (self.compared as u64).saturating_mul(dimension as u64)
+    }
+
     fn nearest<S: StateSpace>(&mut self, space: &S, data: &[f64], q: &[f64]) -> usize {
         let d = q.len();
         let n = self.left.len();
+        self.compared = data.len() / d.max(1);
         let Some(w) = space.axis_weights() else {
             return scan(space, data, q);
         };
@@ -328,12 +345,14 @@ impl NearestNeighbors for KdTree {
         }
         let mut best = f64::INFINITY;
         let mut best_id = 0usize;
+        self.compared = 0;
         self.stack.clear();
         self.stack.push((0, 0.0));
         while let Some((node, bound)) = self.stack.pop() {
             if bound >= best {
                 continue;
             }
+            self.compared += 1;
             let node = node as usize;
             let p = &data[node * d..(node + 1) * d];
             let dist = space.distance_squared(p, q);

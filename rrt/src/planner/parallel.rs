@@ -19,13 +19,17 @@
 //!   within the stretch is a matter of time).
 //! - [`Race::FewestIterations`] (the default): the winner is the worker that connected earliest
 //!   on the race's clock (ties: the lower index), and every worker searches until it connects or
-//!   its clock reaches the best connection so far. The clock counts work (iterations plus
-//!   [`defaults::RACE_CLOCK_CHECK_WEIGHT`] per state check, which tracks wall time within a few
-//!   percent), worker 0's from the start and a helper's from the end of worker 0's solo
-//!   stretch, so no helper redoes the head start. The same seed and thread count give the same
-//!   path for any thread schedule; the price is that a race waits for the slowest worker to
-//!   reach the winning count (on a loaded machine, a worker that lost its core). The solo
-//!   stretch is counted in iterations, so that it is deterministic too.
+//!   its clock reaches the best connection so far. The clock counts work (iterations, plus
+//!   [`defaults::RACE_CLOCK_CHECK_WEIGHT`] per state check, plus the coordinates the
+//!   nearest-neighbour queries compared over [`defaults::RACE_CLOCK_SCAN_COORDINATES`], which
+//!   tracks wall time within a few percent), worker 0's from the start and a helper's from the
+//!   end of worker 0's solo stretch, so no helper redoes the head start. From there worker 0's
+//!   clock runs at [`defaults::RACE_FIRST_WORKER_CLOCK_PERCENT`] of the helpers', so a helper wins only by
+//!   connecting well before worker 0: the race then never waits for a helper running at that
+//!   share of worker 0's pace or more, and worker 0 never searches past its own connection. The
+//!   same seed and thread count give the same path for any thread schedule; the price is that
+//!   a race still waits for a helper slower than that (on a loaded machine, one that lost its
+//!   core). The solo stretch is counted in iterations, so that it is deterministic too.
 //!
 //! Half-way through worker 0's solo stretch, helpers that are awake (spinning after their last
 //! job) are handed their searches, so that they are searching when the race starts. What they
@@ -74,8 +78,10 @@ pub enum Race {
         skip_when_busy: bool,
     },
     /// Worker 0 searches alone for `solo_iterations`; then the worker that connects in the
-    /// least work (iterations and state checks, counted from worker 0's at the end of the
-    /// stretch) wins. Same seed, same thread count: same path, whatever the schedule.
+    /// least work (iterations, state checks and nearest-neighbour work, a helper's counted from
+    /// worker 0's at the end of the stretch, worker 0's at
+    /// [`defaults::RACE_FIRST_WORKER_CLOCK_PERCENT`]) wins. Same seed, same thread count: same
+    /// path, whatever the schedule.
     FewestIterations {
         /// Iterations worker 0 makes alone before the others start.
         solo_iterations: u64,
@@ -565,12 +571,24 @@ impl Board {
     /// iterations are not a long one's (a clock in iterations, before the dynamic domain, left
     /// worker 0 waiting 116 µs a race on the 5-D narrow problem), and rather than state checks
     /// alone because those mis-timed the dynamic domain's cheap rejected iterations (see
-    /// [`defaults::RACE_CLOCK_CHECK_WEIGHT`]).
+    /// [`defaults::RACE_CLOCK_CHECK_WEIGHT`] and [`defaults::RACE_CLOCK_SCAN_COORDINATES`]).
+    ///
+    /// From the end of the solo stretch, worker 0's clock runs at
+    /// [`defaults::RACE_FIRST_WORKER_CLOCK_PERCENT`] of the helpers' (every clock is scaled by
+    /// 100 to stay in integers), so a helper wins only by connecting well before worker 0
+    /// would: once worker 0 connects, a helper whose search ran at least that share of its pace
+    /// has passed the winning time already, and the race ends without waiting for it; once a
+    /// helper connects, worker 0 searches on no later than its own connection, which is one
+    /// worker's solve. (Scaling worker 0's whole clock instead, solo stretch included, left the
+    /// helpers almost no chance on solves a little longer than the stretch.)
     fn clock(index: usize, work: u64, head_start: u64) -> u64 {
         if index == 0 {
-            work
+            let raced = work.saturating_sub(head_start);
+            (work - raced)
+                .saturating_mul(100)
+                .saturating_add(raced.saturating_mul(defaults::RACE_FIRST_WORKER_CLOCK_PERCENT))
         } else {
-            work.saturating_add(head_start)
+            work.saturating_add(head_start).saturating_mul(100)
         }
     }
 
@@ -600,11 +618,27 @@ impl Board {
             // changes no winner; a connection's clock is exact, as the search stops the moment
             // its trees join. Before the race starts (a helper's head start) the clock is not
             // looked at.
-            let past_best = |work: u64| {
-                self.called_off.load(Ordering::Relaxed)
-                    || self.head_start().is_some_and(|head| {
-                        Self::clock(index, work, head) >= self.best.load(Ordering::Relaxed)
-                    })
+            //
+            // The head start is read until the race starts and then kept, so that a question
+            // costs one load (the best connection) and a comparison (the search asks every
+            // few iterations, see `PAST_STRIDE`). Once the race has started only a panic calls
+            // it off, and that also sets the best connection to 0.
+            let mut head = None;
+            let past_best = move |work: u64| {
+                let h = match head {
+                    Some(h) => h,
+                    None => {
+                        if self.called_off.load(Ordering::Relaxed) {
+                            return true;
+                        }
+                        let Some(h) = self.head_start() else {
+                            return false;
+                        };
+                        head = Some(h);
+                        h
+                    }
+                };
+                Self::clock(index, work, h) >= self.best.load(Ordering::Relaxed)
             };
             if rrt.advance_until(problem, search, &stop, past_best) && self.wait_for_start() {
                 let head = self.head_start().unwrap_or(0);
@@ -752,12 +786,32 @@ mod tests {
         assert!(won_by_helper >= 1, "{won_by_helper}/12");
     }
 
+    /// Worker i's search alone for up to `limit` iterations, as the race runs it (a helper skips
+    /// the direct motion), and its work on the race's clock.
+    fn own_search<V: ValidityChecker, M: MotionValidator<crate::RealVectorSpace>>(
+        p: &Problem<crate::RealVectorSpace, V, crate::Unconstrained, M>,
+        seed: u64,
+        race: Race,
+        (n, i): (usize, usize),
+        limit: u64,
+    ) -> (Solution, u64) {
+        let mut rrt = RrtConnect::<SoaScan>::with_stream(params(seed, n, race).rrt, i as u64);
+        let mut search = rrt.begin(p, Instant::now()).unwrap();
+        if i > 0 {
+            search.skip_direct();
+        }
+        rrt.advance(p, &mut search, &IterationLimit(limit));
+        (rrt.finish(p, &search), search.work())
+    }
+
     #[test]
     fn the_race_by_iteration_count_is_decided_on_the_race_clock() {
         // The helpers' clock starts after worker 0's solo stretch of k iterations, in which it
-        // did work w_k (iterations plus the weighted state checks), whenever they really
-        // started (half-way through it); so the winner is the smallest of w_0 and w_k + w_i
-        // (ties: the lower index), whatever the schedule.
+        // did work w_k (iterations, weighted state checks and nearest-neighbour coordinates),
+        // whenever they really started (half-way through it), and from there worker 0's runs at
+        // RACE_FIRST_WORKER_CLOCK_PERCENT of theirs; so the winner is the smallest of
+        // 100·w_k + P·(w_0 − w_k) and 100·(w_k + w_i) (ties: the lower index), whatever the
+        // schedule.
         let p = narrow_6d();
         // About a third of a typical solve here (10^4–10^5 iterations), so that the rule
         // matters: comparing raw counts gives some of these seeds to another worker.
@@ -768,20 +822,19 @@ mod tests {
         for seed in 0..10 {
             planner.set_seed(seed);
             let sol = planner.solve(&p, IterationLimit(10_000_000)).unwrap();
-            let own = own_solves(&p, seed, race, 3);
-            let n0 = own[0].stats.iterations;
-            let work = |s: &Solution| {
-                s.stats.iterations + defaults::RACE_CLOCK_CHECK_WEIGHT * s.stats.checks.state_checks
-            };
+            let own: Vec<(Solution, u64)> = (0..3)
+                .map(|i| own_search(&p, seed, race, (3, i), 10_000_000))
+                .collect();
+            let n0 = own[0].0.stats.iterations;
             // Worker 0's work in its solo stretch: its first k iterations alone.
-            let head = work(
-                &RrtConnect::<SoaScan>::with_stream(params(seed, 3, race).rrt, 0)
-                    .solve(&p, IterationLimit(k))
-                    .unwrap(),
-            );
+            let head = own_search(&p, seed, race, (3, 0), k).1;
             let clock = |i: usize| {
-                let w = work(&own[i]);
-                if i == 0 { w } else { head + w }
+                let w = own[i].1;
+                if i == 0 {
+                    100 * head + defaults::RACE_FIRST_WORKER_CLOCK_PERCENT * (w - head)
+                } else {
+                    100 * (head + w)
+                }
             };
             let winner = if n0 <= k {
                 0
@@ -790,7 +843,7 @@ mod tests {
                 (0..3).min_by_key(|&i| clock(i)).unwrap()
             };
             assert_eq!(
-                sol.path, own[winner].path,
+                sol.path, own[winner].0.path,
                 "seed {seed}: worker {winner} should win"
             );
             won_by_helper += usize::from(winner > 0);

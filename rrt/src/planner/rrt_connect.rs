@@ -166,6 +166,9 @@ struct Work {
     new: Vec<f64>,
     scratch: Vec<f64>,
     stats: CheckStats,
+    /// What the nearest-neighbour queries cost, in coordinates compared
+    /// ([`NearestNeighbors::last_query_cost`]): part of the deterministic race's clock.
+    scanned: u64,
 }
 
 impl RrtConnect<SoaScan> {
@@ -304,6 +307,7 @@ fn grow<N, S, V, C, M, T>(
     new: &mut [f64],
     scratch: &mut [f64],
     stats: &mut CheckStats,
+    scanned: &mut u64,
     watch: &Watch<'_, T>,
 ) -> Grow
 where
@@ -316,6 +320,7 @@ where
 {
     let space = problem.space();
     let (near_id, dist2) = tree.nn.nearest_with_distance(space, &tree.data, target);
+    *scanned = scanned.saturating_add(tree.nn.last_query_cost(tree.len(), space.dimension()));
     if domain.is_some() {
         let radius = tree.radius[near_id];
         if dist2 > radius * radius {
@@ -396,10 +401,9 @@ impl Search {
         self.iterations
     }
 
-    /// The work done so far, on the deterministic race's clock: iterations plus
-    /// [`defaults::RACE_CLOCK_CHECK_WEIGHT`] per state check.
+    /// The work done so far, on the deterministic race's clock ([`work`]).
     pub(crate) fn work(&self) -> u64 {
-        work(self.iterations, &self.w.stats)
+        work(self.iterations, &self.w)
     }
 
     /// Whether the trees have been joined.
@@ -466,6 +470,7 @@ impl<N: NearestNeighbors> RrtConnect<N> {
                 new: vec![0.0; d],
                 scratch: vec![0.0; d],
                 stats: CheckStats::default(),
+                scanned: 0,
             },
         })
     }
@@ -534,7 +539,7 @@ impl<N: NearestNeighbors> RrtConnect<N> {
         if *direct
             && joined.is_none()
             && !stop.should_stop(*started, *iterations)
-            && !past(work(*iterations, &w.stats))
+            && !past(work(*iterations, w))
         {
             *direct = false;
             let watch = Watch::new(stop, *started, *iterations);
@@ -547,10 +552,19 @@ impl<N: NearestNeighbors> RrtConnect<N> {
             }
             *interrupted = watch.fired();
         }
+        // `past` is asked every `PAST_STRIDE` iterations only (see there).
+        let mut ask_at = *iterations;
+        let mut past_now = |iterations: u64, w: &Work| {
+            if iterations < ask_at {
+                return false;
+            }
+            ask_at = iterations.saturating_add(PAST_STRIDE);
+            past(work(iterations, w))
+        };
         while joined.is_none()
             && !*interrupted
             && !stop.should_stop(*started, *iterations)
-            && !past(work(*iterations, &w.stats))
+            && !past_now(*iterations, w)
         {
             let watch = Watch::new(stop, *started, *iterations);
             *iterations += 1;
@@ -571,6 +585,7 @@ impl<N: NearestNeighbors> RrtConnect<N> {
                 &mut w.new,
                 &mut w.scratch,
                 &mut w.stats,
+                &mut w.scanned,
                 &watch,
             );
             if gs != Grow::Trapped {
@@ -589,6 +604,7 @@ impl<N: NearestNeighbors> RrtConnect<N> {
                         &mut w.new,
                         &mut w.scratch,
                         &mut w.stats,
+                        &mut w.scanned,
                         &watch,
                     );
                 }
@@ -714,15 +730,28 @@ impl<N: NearestNeighbors> Planner for RrtConnect<N> {
     }
 }
 
-/// The deterministic race's clock after `iterations` with these checks: iterations plus
-/// [`defaults::RACE_CLOCK_CHECK_WEIGHT`] per state check.
+/// How many iterations [`RrtConnect::advance_until`] makes between two questions to `past`. The
+/// deterministic race asks whether a worker's clock has reached the best connection: asked
+/// between every two iterations, the question (three atomic loads then) was 4.7 % of worker 0's
+/// instructions on the 7-D narrow problems (callgrind, seeds 1–5), and worker 0 ran about that
+/// much slower than one worker on the seeds it won; one load every 8 iterations is 0.8 %. A
+/// worker past the best connection can no longer win (a connection it makes later has a later
+/// clock), so the few more iterations it makes change no winner; they delay the race's end by at
+/// most as many iterations of one worker.
+const PAST_STRIDE: u64 = 8;
+
+/// The deterministic race's clock after `iterations` with this work: iterations, plus
+/// [`defaults::RACE_CLOCK_CHECK_WEIGHT`] per state check, plus one per
+/// [`defaults::RACE_CLOCK_SCAN_COORDINATES`] coordinates the nearest-neighbour queries compared.
 #[inline]
-fn work(iterations: u64, stats: &CheckStats) -> u64 {
-    iterations.saturating_add(
-        stats
-            .state_checks
-            .saturating_mul(defaults::RACE_CLOCK_CHECK_WEIGHT),
-    )
+fn work(iterations: u64, w: &Work) -> u64 {
+    iterations
+        .saturating_add(
+            w.stats
+                .state_checks
+                .saturating_mul(defaults::RACE_CLOCK_CHECK_WEIGHT),
+        )
+        .saturating_add(w.scanned / defaults::RACE_CLOCK_SCAN_COORDINATES)
 }
 
 /// Whether the start tree grows in the next iteration, after one that grew the start tree
