@@ -10,7 +10,9 @@
 //! rounds the median of those medians and their range. `ratio` is a planner's round median over
 //! the first single worker's in the same round (median of the rounds, and their range);
 //! `one_again` is the same single-threaded planner measured a second time, so its ratio is what
-//! noise alone gives. Planners: `one` (1 worker: `RrtConnect`), `first_to_connect` (the timed
+//! noise alone gives. `seed_min_median_ms`: each seed's fastest solve over the rounds, the
+//! median of those over the seeds (`seed_min_ratio`: over one worker's), which leaves out the
+//! minutes in which the machine ran slow for one planner's block but not another's. Planners: `one` (1 worker: `RrtConnect`), `first_to_connect` (the timed
 //! race: skipped while the machine's cores are all taken), `first_forced` (the same race, run
 //! whatever the load), `fewest_iterations` (the deterministic race, [`defaults::PARALLEL_SOLO_ITERATIONS`] solo
 //! iterations).
@@ -95,7 +97,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .filter(|p| p.0 == "one" || chosen.contains(&p.0))
         .collect();
     println!(
-        "problem,planner,seeds,rounds,solved,median_ms,round_min_ms,round_max_ms,ratio,ratio_min,ratio_max"
+        "problem,planner,seeds,rounds,solved,median_ms,round_min_ms,round_max_ms,ratio,ratio_min,ratio_max,seed_min_median_ms,seed_min_ratio"
     );
     for f in files {
         let file = ProblemFile::from_json_str(&std::fs::read_to_string(&f)?)?;
@@ -119,8 +121,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 })
             })
             .collect();
-        // times[round][planner] = per-seed times in ms.
+        // times[round][planner] = per-seed times in ms; seed_min[planner][seed] = the fastest
+        // of the seed's solves over the rounds.
         let mut times = vec![vec![Vec::new(); planners.len()]; rounds];
+        let mut seed_min = vec![vec![f64::INFINITY; seeds as usize]; planners.len()];
         let mut solved = vec![0usize; planners.len()];
         for (round, this_round) in times.iter_mut().enumerate() {
             // Each planner solves every seed in one block, as a planner solves the splicer's
@@ -136,7 +140,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     let sol = s.solve(&problem, IterationLimit(100_000_000))?;
                     if sol.is_exact() {
                         solved[i] += 1;
-                        this_round[i].push(sol.stats.time.as_secs_f64() * 1e3);
+                        let ms = sol.stats.time.as_secs_f64() * 1e3;
+                        this_round[i].push(ms);
+                        let best = &mut seed_min[i][(seed - 1) as usize];
+                        *best = best.min(ms);
                     }
                 }
             }
@@ -144,6 +151,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         // round_medians[planner][round].
         let round_medians: Vec<Vec<f64>> = (0..planners.len())
             .map(|i| times.iter_mut().map(|r| median(&mut r[i])).collect())
+            .collect();
+        let min_medians: Vec<f64> = seed_min
+            .iter()
+            .map(|v| {
+                let mut solved: Vec<f64> = v.iter().copied().filter(|t| t.is_finite()).collect();
+                median(&mut solved)
+            })
             .collect();
         for (i, (name, _, _)) in planners.iter().enumerate() {
             let mut m = round_medians[i].clone();
@@ -159,11 +173,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 ratios.iter().copied().fold(0.0, f64::max),
             );
             println!(
-                "{},{name},{seeds},{rounds},{},{:.4},{lo:.4},{hi:.4},{:.3},{rlo:.3},{rhi:.3}",
+                "{},{name},{seeds},{rounds},{},{:.4},{lo:.4},{hi:.4},{:.3},{rlo:.3},{rhi:.3},{:.4},{:.3}",
                 file.name,
                 solved[i],
                 median(&mut m),
                 median(&mut ratios),
+                min_medians[i],
+                min_medians[i] / min_medians[0],
             );
         }
     }

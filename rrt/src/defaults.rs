@@ -65,23 +65,6 @@ pub const RACE_CLOCK_CHECK_WEIGHT: u64 = 2;
 /// [`NearestNeighbors::last_query_cost`]: crate::NearestNeighbors::last_query_cost
 pub const RACE_CLOCK_SCAN_COORDINATES: u64 = 256;
 
-/// Parallel RRT-Connect, deterministic race ([`Race::FewestIterations`]): from the end of its
-/// solo stretch, worker 0's clock runs at this percentage of the helpers', so a helper wins only
-/// by connecting before worker 0 has done 70 % of the work it does in the race. The race must
-/// know every worker's connection up to the winning time, so at 100 % it waits for any worker
-/// that runs slower than worker 0 (its core taken or slow at that moment: on the project's VM
-/// one planner ran the same solves 1.4× slower than another in the same process at times). At
-/// 70 % a helper running at 70 % of worker 0's pace or more never holds the race up, and worker 0
-/// never searches past its own connection, so a race costs one worker's time plus its overheads
-/// (the hand-over, and a second busy core). The price is the helpers' connections between 70 %
-/// and 100 % of worker 0's racing work, which no longer win: over the 20 generated narrow
-/// problems the geometric mean of the race's ratio to one worker went from 0.86 to 0.87, and
-/// the worst run from 1.60 to 1.36 (three alternated runs of `race_stats 20 3` each,
-/// 2026-12-25; `data/problems/narrow/README.md`).
-///
-/// [`Race::FewestIterations`]: crate::Race::FewestIterations
-pub const RACE_FIRST_WORKER_CLOCK_PERCENT: u64 = 70;
-
 /// Parallel RRT-Connect, the timed race ([`Race::FirstToConnect`]): how long the first worker
 /// searches alone before the others join. A time rather than an iteration count, so that it
 /// fits C-space iterations (tens of nanoseconds) and robot ones (microseconds) alike: problems

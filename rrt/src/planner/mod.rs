@@ -2,6 +2,7 @@
 
 mod busy;
 mod parallel;
+mod placement;
 mod pool;
 mod rrt_connect;
 

@@ -23,13 +23,10 @@
 //!   [`defaults::RACE_CLOCK_CHECK_WEIGHT`] per state check, plus the coordinates the
 //!   nearest-neighbour queries compared over [`defaults::RACE_CLOCK_SCAN_COORDINATES`], which
 //!   tracks wall time within a few percent), worker 0's from the start and a helper's from the
-//!   end of worker 0's solo stretch, so no helper redoes the head start. From there worker 0's
-//!   clock runs at [`defaults::RACE_FIRST_WORKER_CLOCK_PERCENT`] of the helpers', so a helper wins only by
-//!   connecting well before worker 0: the race then never waits for a helper running at that
-//!   share of worker 0's pace or more, and worker 0 never searches past its own connection. The
-//!   same seed and thread count give the same path for any thread schedule; the price is that
-//!   a race still waits for a helper slower than that (on a loaded machine, one that lost its
-//!   core). The solo stretch is counted in iterations, so that it is deterministic too.
+//!   end of worker 0's solo stretch, so no helper redoes the head start. The same seed and
+//!   thread count give the same path for any thread schedule; the price is that a race waits
+//!   for the slowest worker to reach the winning count (on a loaded machine, a worker that lost
+//!   its core). The solo stretch is counted in iterations, so that it is deterministic too.
 //!
 //! Half-way through worker 0's solo stretch, helpers that are awake (spinning after their last
 //! job) are handed their searches, so that they are searching when the race starts. What they
@@ -79,9 +76,8 @@ pub enum Race {
     },
     /// Worker 0 searches alone for `solo_iterations`; then the worker that connects in the
     /// least work (iterations, state checks and nearest-neighbour work, a helper's counted from
-    /// worker 0's at the end of the stretch, worker 0's at
-    /// [`defaults::RACE_FIRST_WORKER_CLOCK_PERCENT`]) wins. Same seed, same thread count: same
-    /// path, whatever the schedule.
+    /// worker 0's at the end of the stretch) wins. Same seed, same thread count: same path,
+    /// whatever the schedule.
     FewestIterations {
         /// Iterations worker 0 makes alone before the others start.
         solo_iterations: u64,
@@ -573,22 +569,11 @@ impl Board {
     /// alone because those mis-timed the dynamic domain's cheap rejected iterations (see
     /// [`defaults::RACE_CLOCK_CHECK_WEIGHT`] and [`defaults::RACE_CLOCK_SCAN_COORDINATES`]).
     ///
-    /// From the end of the solo stretch, worker 0's clock runs at
-    /// [`defaults::RACE_FIRST_WORKER_CLOCK_PERCENT`] of the helpers' (every clock is scaled by
-    /// 100 to stay in integers), so a helper wins only by connecting well before worker 0
-    /// would: once worker 0 connects, a helper whose search ran at least that share of its pace
-    /// has passed the winning time already, and the race ends without waiting for it; once a
-    /// helper connects, worker 0 searches on no later than its own connection, which is one
-    /// worker's solve. (Scaling worker 0's whole clock instead, solo stretch included, left the
-    /// helpers almost no chance on solves a little longer than the stretch.)
     fn clock(index: usize, work: u64, head_start: u64) -> u64 {
         if index == 0 {
-            let raced = work.saturating_sub(head_start);
-            (work - raced)
-                .saturating_mul(100)
-                .saturating_add(raced.saturating_mul(defaults::RACE_FIRST_WORKER_CLOCK_PERCENT))
+            work
         } else {
-            work.saturating_add(head_start).saturating_mul(100)
+            work.saturating_add(head_start)
         }
     }
 
@@ -808,10 +793,8 @@ mod tests {
     fn the_race_by_iteration_count_is_decided_on_the_race_clock() {
         // The helpers' clock starts after worker 0's solo stretch of k iterations, in which it
         // did work w_k (iterations, weighted state checks and nearest-neighbour coordinates),
-        // whenever they really started (half-way through it), and from there worker 0's runs at
-        // RACE_FIRST_WORKER_CLOCK_PERCENT of theirs; so the winner is the smallest of
-        // 100·w_k + P·(w_0 − w_k) and 100·(w_k + w_i) (ties: the lower index), whatever the
-        // schedule.
+        // whenever they really started (half-way through it); so the winner is the smallest of
+        // w_0 and w_k + w_i (ties: the lower index), whatever the schedule.
         let p = narrow_6d();
         // About a third of a typical solve here (10^4–10^5 iterations), so that the rule
         // matters: comparing raw counts gives some of these seeds to another worker.
@@ -830,11 +813,7 @@ mod tests {
             let head = own_search(&p, seed, race, (3, 0), k).1;
             let clock = |i: usize| {
                 let w = own[i].1;
-                if i == 0 {
-                    100 * head + defaults::RACE_FIRST_WORKER_CLOCK_PERCENT * (w - head)
-                } else {
-                    100 * (head + w)
-                }
+                if i == 0 { w } else { head + w }
             };
             let winner = if n0 <= k {
                 0

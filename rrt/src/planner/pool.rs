@@ -10,10 +10,16 @@
 //! job's lifetime is erased when it is handed over. That is sound because `scope` returns (or
 //! unwinds) only after every job it handed over has finished: the caller's own work runs under
 //! `catch_unwind`, and the wait for the helpers comes before any result or panic is passed on.
+//!
+//! A helper that picks up a job on the CPU its caller handed it over from steps off that CPU
+//! ([`placement`]), and the caller spins rather than sleeps on the locks it shares with the
+//! helpers: a helper and its caller that shared a CPU stayed there, one core idle.
 
 use std::any::Any;
 use std::panic::{AssertUnwindSafe, catch_unwind, resume_unwind};
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+
+use super::placement;
 use std::sync::{Arc, Condvar, Mutex, MutexGuard};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
@@ -35,6 +41,9 @@ struct Shared {
     /// A job was handed over and has not finished (mirrors `state.busy`, read without the lock
     /// while the caller spins briefly before it sleeps).
     busy: AtomicBool,
+    /// The CPU the caller ran on when it handed the last job over ([`usize::MAX`]: unknown):
+    /// the helper steps off it ([`placement`]).
+    caller_cpu: AtomicUsize,
 }
 
 #[derive(Default)]
@@ -51,6 +60,29 @@ struct State {
 /// Locks, ignoring poisoning: no code panics while holding these locks (jobs run outside them).
 fn lock(m: &Mutex<State>) -> MutexGuard<'_, State> {
     m.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
+}
+
+/// Locks for the caller, spinning instead of sleeping while a helper holds the lock (it does
+/// for a few instructions: taking a job, or marking one done). A caller that slept on the lock
+/// was woken later, sometimes onto the helper's CPU: with `lock` on these calls, the 5-D
+/// narrow problem's race took 0.19–0.27 ms over 14 processes (median of 100 seeds), and a
+/// caller that spins, 0.19–0.21. Yields now and then, in case the holder shares its CPU.
+fn lock_spinning(m: &Mutex<State>) -> MutexGuard<'_, State> {
+    let mut spins = 0u32;
+    loop {
+        match m.try_lock() {
+            Ok(guard) => return guard,
+            Err(std::sync::TryLockError::Poisoned(poisoned)) => return poisoned.into_inner(),
+            Err(std::sync::TryLockError::WouldBlock) => {
+                spins = spins.wrapping_add(1);
+                if spins.is_multiple_of(64) {
+                    std::thread::yield_now();
+                } else {
+                    std::hint::spin_loop();
+                }
+            }
+        }
+    }
 }
 
 /// How long the caller spins on a helper's `busy` flag before it sleeps on the condition
@@ -143,6 +175,9 @@ fn helper_loop(shared: &Shared) {
             }
         };
         linger = true;
+        // Not on the caller's CPU, where the two would share one core for as long as both
+        // keep busy ([`placement`]).
+        placement::step_off(shared.caller_cpu.load(Ordering::Relaxed));
         let result = catch_unwind(AssertUnwindSafe(job));
         let mut st = lock(&shared.state);
         if let Err(payload) = result {
@@ -168,7 +203,7 @@ impl Pool {
         self.helpers.len() >= n
             && self.helpers[..n]
                 .iter()
-                .all(|h| !lock(&h.shared.state).sleeping)
+                .all(|h| !lock_spinning(&h.shared.state).sleeping)
     }
 
     /// Starts threads until there are `n` (or the system refuses one); returns how many there
@@ -210,13 +245,18 @@ impl Pool {
     ) -> R {
         let mut jobs = jobs.into_iter();
         let mut handed = 0;
+        let caller_cpu = placement::current_cpu();
         for (helper, job) in self.helpers.iter().zip(jobs.by_ref()) {
             // SAFETY: the job borrows data that lives for 'a, which outlives this call; the
             // call does not return or unwind before the helper has finished the job (the waits
             // below come before anything is passed on, and `main` cannot unwind past them: it
             // runs under `catch_unwind`).
             let job: Job = unsafe { std::mem::transmute::<ScopedJob<'a>, Job>(job) };
-            let mut st = lock(&helper.shared.state);
+            helper
+                .shared
+                .caller_cpu
+                .store(caller_cpu, Ordering::Relaxed);
+            let mut st = lock_spinning(&helper.shared.state);
             st.job = Some(job);
             st.busy = true;
             helper.shared.busy.store(true, Ordering::Release);
@@ -241,7 +281,7 @@ impl Pool {
                 // A job its thread has not picked up yet (still waiting for a core, on a loaded
                 // machine) is taken back rather than waited for: `main` is done, and the job's
                 // worker would only start to find the race over.
-                let mut st = lock(&shared.state);
+                let mut st = lock_spinning(&shared.state);
                 if st.job.take().is_some() {
                     st.busy = false;
                     shared.busy.store(false, Ordering::Release);
@@ -249,7 +289,7 @@ impl Pool {
                 }
             }
             spin_until(|| !shared.busy.load(Ordering::Acquire), DONE_SPIN);
-            let mut st = lock(&shared.state);
+            let mut st = lock_spinning(&shared.state);
             while st.busy {
                 st = shared
                     .done

@@ -95,10 +95,8 @@ fn solved_alone_is_the_single_threaded_path() {
 #[test]
 fn racing_workers_need_less_work() {
     // The winner is the earliest connection of k independent searches on the race's clock,
-    // work (with no solo stretch, each worker's own), worker 0's counted at
-    // RACE_FIRST_WORKER_CLOCK_PERCENT: never more than worker 0's own, and on a hard problem
-    // often less (a helper wins by connecting before 70 % of worker 0's work; 9 of these 20
-    // seeds with three helpers, against 14 with the helpers counted at full weight).
+    // work (with no solo stretch, each worker's own): never more than worker 0's own, and on a
+    // hard problem usually less.
     let p = narrow_2d();
     let mut fewer = 0;
     for seed in 0..20 {
@@ -118,7 +116,7 @@ fn racing_workers_need_less_work() {
         assert!(work(&race) <= work(&single), "seed {seed}");
         fewer += usize::from(work(&race) < work(&single));
     }
-    assert!(fewer >= 6, "{fewer}/20");
+    assert!(fewer >= 10, "{fewer}/20");
 }
 
 #[test]
