@@ -57,7 +57,7 @@ use crate::motion::MotionValidator;
 use crate::nn::{NearestNeighbors, SoaScan};
 use crate::problem::Problem;
 use crate::space::StateSpace;
-use crate::termination::{Either, IterationLimit, Termination};
+use crate::termination::{Either, Termination};
 use crate::validity::ValidityChecker;
 
 /// How the workers of a [`ParallelRrtConnect`] race (the rules and what each guarantees: the
@@ -79,7 +79,8 @@ pub enum Race {
     /// worker 0's at the end of the stretch) wins. Same seed, same thread count: same path,
     /// whatever the schedule.
     FewestIterations {
-        /// Iterations worker 0 makes alone before the others start.
+        /// Iterations worker 0 makes alone before the others start (up to 7 more: the search
+        /// asks for the limit every 8 iterations).
         solo_iterations: u64,
     },
 }
@@ -293,14 +294,15 @@ impl<N: NearestNeighbors + Send> ParallelRrtConnect<N> {
                         Until(started.checked_add(part_of(solo, share))),
                     ),
                 ),
-                Race::FewestIterations { solo_iterations } => first.advance(
-                    problem,
-                    lead,
-                    &Either(
-                        stop.clone(),
-                        IterationLimit(part_of_count(solo_iterations, share)),
-                    ),
-                ),
+                // The limit is asked by the search loop one worker runs too (see
+                // `RrtConnect::advance_until`), so a solve that ends within the stretch runs
+                // the same compiled code as one worker's.
+                Race::FewestIterations { solo_iterations } => {
+                    let limit = part_of_count(solo_iterations, share);
+                    first.advance_until(problem, lead, &stop, &mut |iterations, _| {
+                        iterations >= limit
+                    })
+                }
             };
             done || lead.was_interrupted() || stop.should_stop(started, lead.iterations())
         };
@@ -609,7 +611,7 @@ impl Board {
             // few iterations, see `PAST_STRIDE`). Once the race has started only a panic calls
             // it off, and that also sets the best connection to 0.
             let mut head = None;
-            let past_best = move |work: u64| {
+            let mut past_best = move |_iterations: u64, work: u64| {
                 let h = match head {
                     Some(h) => h,
                     None => {
@@ -625,7 +627,7 @@ impl Board {
                 };
                 Self::clock(index, work, h) >= self.best.load(Ordering::Relaxed)
             };
-            if rrt.advance_until(problem, search, &stop, past_best) && self.wait_for_start() {
+            if rrt.advance_until(problem, search, &stop, &mut past_best) && self.wait_for_start() {
                 let head = self.head_start().unwrap_or(0);
                 let at = Self::clock(index, search.work(), head);
                 self.best.fetch_min(at, Ordering::Relaxed);
@@ -701,6 +703,7 @@ impl Termination for Until {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::termination::IterationLimit;
     use crate::{Planner, ProblemFile};
 
     fn params(seed: u64, threads: usize, race: Race) -> ParallelParams {

@@ -497,22 +497,28 @@ impl<N: NearestNeighbors> RrtConnect<N> {
         M: MotionValidator<S>,
         T: Termination + ?Sized,
     {
-        self.advance_until(problem, search, stop, |_| false)
+        self.advance_until(problem, search, stop, &mut |_, _| false)
     }
 
-    /// [`advance`](Self::advance), also stopping between iterations once `past(work)` says so
-    /// (`work`: [`Search::work`] so far). The deterministic race stops a worker the moment its
-    /// clock of work reaches the best connection. Asking inside the loop replaced a call of
-    /// `advance` per iteration, which on problems whose iterations cost 40–60 ns (the dynamic
-    /// domain rejecting most samples) was 10 % of a race's instructions, and with which the
-    /// race took 1.4× one worker's time on the 6-D `s4` narrow problem (seeds 1–20; 0.87–1.0×
-    /// since).
+    /// [`advance`](Self::advance), also stopping between iterations once `past(iterations,
+    /// work)` says so (`work`: [`Search::work`] so far), asked every [`PAST_STRIDE`] iterations.
+    /// The deterministic race stops a worker once its clock of work reaches the best
+    /// connection, and worker 0's solo stretch ends at an iteration count. Asking inside the
+    /// loop replaced a call of `advance` per iteration, which on problems whose iterations cost
+    /// 40–60 ns (the dynamic domain rejecting most samples) was 10 % of a race's instructions.
+    ///
+    /// `past` is a trait object so that one worker, the solo stretch and the race all run one
+    /// compiled copy of the search loop: with the stretch's limit in the termination type
+    /// instead (`Either<T, IterationLimit>`, a copy of its own), the race took 1.07–1.10× one
+    /// worker's time on the 3-D narrow problems, whose 5-µs solves never leave the stretch,
+    /// and 0.99–1.01× with one worker running that same copy (`race_stats 20 6`, each seed's
+    /// fastest solve).
     pub(crate) fn advance_until<S, V, C, M, T>(
         &mut self,
         problem: &Problem<S, V, C, M>,
         search: &mut Search,
         stop: &T,
-        mut past: impl FnMut(u64) -> bool,
+        past: &mut dyn FnMut(u64, u64) -> bool,
     ) -> bool
     where
         S: StateSpace,
@@ -539,7 +545,7 @@ impl<N: NearestNeighbors> RrtConnect<N> {
         if *direct
             && joined.is_none()
             && !stop.should_stop(*started, *iterations)
-            && !past(work(*iterations, w))
+            && !past(*iterations, work(*iterations, w))
         {
             *direct = false;
             let watch = Watch::new(stop, *started, *iterations);
@@ -559,7 +565,7 @@ impl<N: NearestNeighbors> RrtConnect<N> {
                 return false;
             }
             ask_at = iterations.saturating_add(PAST_STRIDE);
-            past(work(iterations, w))
+            past(iterations, work(iterations, w))
         };
         while joined.is_none()
             && !*interrupted
