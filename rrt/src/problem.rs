@@ -21,6 +21,7 @@ pub struct Problem<S, V, C = Unconstrained, M = DiscreteMotionValidator> {
     motion: M,
     start: Vec<f64>,
     goal: Vec<f64>,
+    range_fraction: f64,
 }
 
 /// A validity checker that also requires the constraint: what motion checks test on the
@@ -88,6 +89,7 @@ impl<S: StateSpace, V: ValidityChecker> Problem<S, V> {
             motion,
             start,
             goal,
+            range_fraction: defaults::RANGE_AS_EXTENT_FRACTION,
         };
         p.validate()?;
         Ok(p)
@@ -108,6 +110,7 @@ impl<S: StateSpace, V: ValidityChecker, C: Constraint, M: MotionValidator<S>> Pr
             motion: self.motion,
             start: self.start,
             goal: self.goal,
+            range_fraction: self.range_fraction,
         };
         p.validate()?;
         Ok(p)
@@ -122,7 +125,38 @@ impl<S: StateSpace, V: ValidityChecker, C: Constraint, M: MotionValidator<S>> Pr
             motion,
             start: self.start,
             goal: self.goal,
+            range_fraction: self.range_fraction,
         }
+    }
+
+    /// The same problem with another suggested RRT-Connect range, as a fraction of the space's
+    /// maximum extent: the range a planner uses when its own settings leave it open
+    /// ([`RrtConnectParams::range`](crate::RrtConnectParams::range) `None`). The default,
+    /// [`defaults::RANGE_AS_EXTENT_FRACTION`], is OMPL's. Why a problem says it: the best step
+    /// depends on what an edge costs beside an iteration, which the problem's checker and
+    /// motion rule decide. A robot edge under a discrete rule costs about 100× a C-space one
+    /// and grows with its length, so robot problems take shorter steps (see
+    /// `splice_hybrid::defaults::ROBOT_RANGE_AS_EXTENT_FRACTION`).
+    ///
+    /// # Errors
+    /// [`PlanError::InvalidParameter`] unless `fraction` is finite and in
+    /// [[`defaults::MIN_RANGE_AS_EXTENT_FRACTION`], 1].
+    pub fn with_range_fraction(mut self, fraction: f64) -> Result<Self> {
+        if !(defaults::MIN_RANGE_AS_EXTENT_FRACTION..=1.0).contains(&fraction) {
+            return Err(PlanError::InvalidParameter {
+                name: "range_fraction",
+                value: fraction,
+                reason: "must be a fraction of the extent in [1e-6, 1]",
+            });
+        }
+        self.range_fraction = fraction;
+        Ok(self)
+    }
+
+    /// The suggested RRT-Connect range as a fraction of the maximum extent
+    /// ([`with_range_fraction`](Self::with_range_fraction)).
+    pub fn range_fraction(&self) -> f64 {
+        self.range_fraction
     }
 
     fn validate(&self) -> Result<()> {

@@ -17,12 +17,13 @@ use crate::space::StateSpace;
 use crate::termination::{Termination, Watch};
 use crate::validity::ValidityChecker;
 
-/// Settings of [`RrtConnect`]. The default: OMPL's range, seed 0, VAMP's tree balance and
-/// dynamic domain.
+/// Settings of [`RrtConnect`]. The default: the problem's range (OMPL's unless the problem
+/// says otherwise), seed 0, VAMP's tree balance and dynamic domain.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RrtConnectParams {
-    /// Longest extension step; `None`: [`defaults::RANGE_AS_EXTENT_FRACTION`] of the space's
-    /// maximum extent (OMPL's default).
+    /// Longest extension step; `None`: the problem's
+    /// [`range_fraction`](Problem::range_fraction) of the space's maximum extent (by default
+    /// [`defaults::RANGE_AS_EXTENT_FRACTION`], OMPL's).
     pub range: Option<f64>,
     /// Seed of the sampler: same seed, same problem, same path.
     pub seed: u64,
@@ -223,12 +224,19 @@ impl<N: NearestNeighbors> RrtConnect<N> {
         self.rng = self.fresh_rng();
     }
 
-    /// The range a solve of this space uses.
+    /// The range a solve of this problem uses.
     ///
     /// # Errors
     /// [`PlanError::InvalidParameter`] for a given range that is not finite and > 0, or below
     /// [`defaults::MIN_RANGE_AS_EXTENT_FRACTION`] of the space's maximum extent.
-    pub fn range_for<S: StateSpace>(&self, space: &S) -> Result<f64> {
+    pub fn range_for<S, V, C, M>(&self, problem: &Problem<S, V, C, M>) -> Result<f64>
+    where
+        S: StateSpace,
+        V: ValidityChecker,
+        C: Constraint,
+        M: MotionValidator<S>,
+    {
+        let space = problem.space();
         match self.params.range {
             Some(r) if r.is_finite() && r > 0.0 => {
                 if r < defaults::MIN_RANGE_AS_EXTENT_FRACTION * space.maximum_extent() {
@@ -246,7 +254,7 @@ impl<N: NearestNeighbors> RrtConnect<N> {
                 value: r,
                 reason: "must be finite and > 0",
             }),
-            None => Ok(defaults::RANGE_AS_EXTENT_FRACTION * space.maximum_extent()),
+            None => Ok(problem.range_fraction() * space.maximum_extent()),
         }
     }
 }
@@ -441,7 +449,7 @@ impl<N: NearestNeighbors> RrtConnect<N> {
     {
         let space = problem.space();
         let d = space.dimension();
-        let range = self.range_for(space)?;
+        let range = self.range_for(problem)?;
         let [ts, tg] = &mut self.trees;
         ts.reset();
         tg.reset();
@@ -787,8 +795,47 @@ fn chain<N>(tree: &Tree<N>, id: usize, d: usize, path: &mut Path) {
 
 #[cfg(test)]
 mod tests {
-    use super::{Domain, next_turn};
+    use super::{Domain, RrtConnect, RrtConnectParams, next_turn};
     use crate::defaults::DYNAMIC_DOMAIN_ALPHA as ALPHA;
+    use crate::{PlanError, Problem, RealVectorSpace, StateSpace, defaults};
+
+    #[test]
+    #[allow(clippy::float_cmp, reason = "one product, repeated exactly")]
+    fn the_range_is_the_planners_if_set_else_the_problems_fraction_of_the_extent() {
+        let space = RealVectorSpace::new(vec![0.0; 2], vec![3.0, 4.0]).unwrap();
+        let extent = space.maximum_extent();
+        let free = |_: &[f64]| true;
+        let p = Problem::new(space, free, vec![0.0; 2], vec![1.0; 2]).unwrap();
+        let planner = |range| {
+            RrtConnect::new(RrtConnectParams {
+                range,
+                ..Default::default()
+            })
+        };
+        assert_eq!(p.range_fraction(), defaults::RANGE_AS_EXTENT_FRACTION);
+        assert_eq!(
+            planner(None).range_for(&p).unwrap(),
+            defaults::RANGE_AS_EXTENT_FRACTION * extent
+        );
+        let p = p.with_range_fraction(0.125).unwrap();
+        assert_eq!(planner(None).range_for(&p).unwrap(), 0.125 * extent);
+        assert_eq!(planner(Some(0.3)).range_for(&p).unwrap(), 0.3);
+        for bad in [0.0, -0.1, 1.5, 1e-9, f64::NAN, f64::INFINITY] {
+            let Err(e) = p.clone().with_range_fraction(bad) else {
+                panic!("{bad} accepted as a range fraction");
+            };
+            assert!(
+                matches!(
+                    e,
+                    PlanError::InvalidParameter {
+                        name: "range_fraction",
+                        ..
+                    }
+                ),
+                "{bad}"
+            );
+        }
+    }
 
     #[test]
     #[allow(

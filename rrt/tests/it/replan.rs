@@ -194,7 +194,7 @@ fn short_segments_of_the_shared_problems_are_planned_directly() {
         let p = f.cspace_problem_exact().unwrap();
         let base = rrt(1).solve(&p, IterationLimit(3_000_000)).unwrap();
         assert!(base.is_exact(), "{}", f.name);
-        let range = rrt(1).range_for(p.space()).unwrap();
+        let range = rrt(1).range_for(&p).unwrap();
         let mut tried = 0;
         for i in 0..base.path.len() - 1 {
             let (a, b) = (base.path.state(i), base.path.state(i + 1));
