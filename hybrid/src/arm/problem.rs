@@ -11,6 +11,7 @@
 //!
 //! [`SphereCollision`]: splice_kinematics::spheres::SphereCollision
 
+use crate::defaults;
 use std::path::Path;
 
 use nalgebra::Isometry3;
@@ -181,6 +182,7 @@ pub fn robot_problem_checked(
     let motion = checker.motion_rule(discrete);
     Ok(
         Problem::new(space, checker, file.start.clone(), file.goal.clone())?
-            .with_motion_validator(motion),
+            .with_motion_validator(motion)
+            .with_range_fraction(defaults::ROBOT_RANGE_AS_EXTENT_FRACTION)?,
     )
 }

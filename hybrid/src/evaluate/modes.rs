@@ -207,7 +207,16 @@ impl Mode for PlanOnlyMode {
             // The same motion rule, in batches when the checker is vectorised.
             Ok(p) => {
                 let rule = p.checker().motion_rule(*p.motion_validator());
-                p.with_motion_validator(rule)
+                let p = p.with_motion_validator(rule);
+                match p.with_range_fraction(crate::defaults::ROBOT_RANGE_AS_EXTENT_FRACTION) {
+                    Ok(p) => p,
+                    Err(e) => {
+                        return reported(Reported::Failed(Cause::new(
+                            CauseKind::ReproductionError,
+                            e.to_string(),
+                        )));
+                    }
+                }
             }
             Err(e) => {
                 return reported(Reported::Infeasible(Cause::new(

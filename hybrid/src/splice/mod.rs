@@ -721,7 +721,9 @@ impl<P: Replanner> Splicer<P> {
             let space = limits_space(robot).map_err(|e| refused(&e))?;
             let base = Problem::new(space, Borrowed(checker), q(a).to_vec(), q(b).to_vec())
                 .map_err(|e| refused(&e))?
-                .with_motion_validator(rule);
+                .with_motion_validator(rule)
+                .with_range_fraction(defaults::ROBOT_RANGE_AS_EXTENT_FRACTION)
+                .map_err(|e| refused(&e))?;
             let piece = match held {
                 Some(h) => {
                     // Projected onto the reference's orientation (on the GP path, so the

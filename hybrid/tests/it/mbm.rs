@@ -59,6 +59,11 @@ fn seventy_problems_in_seven_families_read_their_scene() {
             .unwrap();
         *families.entry(family.to_owned()).or_insert(0) += 1;
         let p = robot_problem_in_dir(f, Some(&mbm_dir())).unwrap();
+        assert_eq!(
+            p.range_fraction().to_bits(),
+            splice_hybrid::defaults::ROBOT_RANGE_AS_EXTENT_FRACTION.to_bits(),
+            "robot problems take the robots' range"
+        );
         let cc = p.checker().collision();
         assert_eq!(cc.robot().name, "panda_spherized", "{}", f.name);
         assert_eq!(cc.robot().shapes.len(), 59);
