@@ -31,12 +31,19 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .filter(|p| p.extension().is_some_and(|x| x == "json"))
         .collect();
     paths.sort();
-    let mut problems = Vec::new();
+    let (mut problems, mut refused) = (Vec::new(), 0usize);
     let setup = Instant::now();
     for p in &paths {
         let file = ProblemFile::from_json_str(&std::fs::read_to_string(p)?)?;
         let parent = p.parent().or(Some(FsPath::new(".")));
-        problems.push(robot_problem_checked(&file, parent, Checking::Auto)?);
+        match robot_problem_checked(&file, parent, Checking::Auto) {
+            Ok(problem) => problems.push(problem),
+            // As `mbm_stats`: a problem whose start or goal is invalid under its body is refused.
+            Err(e) => {
+                eprintln!("{}: refused: {e}", p.display());
+                refused += 1;
+            }
+        }
     }
     let setup = setup.elapsed().as_secs_f64() * 1e3 / paths.len().max(1) as f64;
     let (mut times, mut checks, mut unsolved) = (Vec::new(), Vec::new(), 0usize);
@@ -60,7 +67,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     checks.sort_by(f64::total_cmp);
     let mid = |v: &[f64]| v.get(v.len() / 2).copied().unwrap_or(f64::NAN);
     println!(
-        "solves {}, unsolved {unsolved}, total {total:.3} s, median {:.4} ms, median state checks {:.0}, problem setup {setup:.2} ms each",
+        "refused {refused}, solves {}, unsolved {unsolved}, total {total:.3} s, median {:.4} ms, median state checks {:.0}, problem setup {setup:.2} ms each",
         times.len(),
         mid(&times),
         mid(&checks)
