@@ -70,8 +70,8 @@ pub const CUP_BASE_CLEARANCE: f64 = 0.01;
 /// C-space one) per `max_step` of its length, so a shorter step that fails less often pays;
 /// in C-space an exact segment test costs the same at any length, and longer steps pay there.
 /// Measured (2026-12-25, callgrind instructions per solve, 0.2 → 0.125): MBM Panda 70 problems
-/// −18 %, all 699 −21 %, sphere cage −20 %, VAMP's UR5 689 problems −27 %; Fetch (141-problem
-/// subset) median 2.8 → 1.4 ms; `splice evaluate`'s hybrid mode −19 % (Katana) and −24 %
+/// −18 %, all 699 −21 %, sphere cage −20 %, VAMP's UR5 689 problems −27 %; Fetch (every fifth
+/// problem, 123 valid) median 2.8 → 1.4 ms; `splice evaluate`'s hybrid mode −19 % (Katana) and −24 %
 /// (Panda). 0.15 gained 2–11 %, 0.1 less than 0.125 on all but the cage.
 pub const ROBOT_RANGE_AS_EXTENT_FRACTION: f64 = 0.125;
 

@@ -11,7 +11,6 @@
 //!
 //! [`SphereCollision`]: splice_kinematics::spheres::SphereCollision
 
-use crate::defaults;
 use std::path::Path;
 
 use nalgebra::Isometry3;
@@ -25,6 +24,7 @@ use super::body::robot_body;
 use super::checker::ArmChecker;
 use super::motion::RobotMotion;
 use super::spec::RobotSpec;
+use crate::defaults;
 use crate::error::{HybridError, Result};
 
 /// A robot problem ready for any `rrt` planner.
