@@ -31,7 +31,7 @@ pub use constraint::{
 pub use cspace::SphereWorld;
 pub use error::{Contact, Endpoint, PlanError, Result, StateDefect};
 pub use format::{ProblemFile, ProblemKind};
-pub use motion::{CheckStats, DiscreteMotionValidator, MotionValidator};
+pub use motion::{CheckStats, DiscreteMotionValidator, FirstPass, MotionValidator};
 pub use nn::{KdTree, LinearScan, NearestNeighbors, SoaScan};
 pub use path::{Path, PathDefect, PathError};
 pub use planner::{

@@ -50,6 +50,62 @@ pub trait MotionValidator<S: StateSpace> {
         stats.state_checks += 1;
         checker.is_valid(a) && self.check_motion(space, checker, a, b, scratch, stats)
     }
+
+    /// The first part of [`check_motion`](Self::check_motion) (`to_valid == false`) or of
+    /// [`check_motion_to_valid`](Self::check_motion_to_valid) (`true`), for planners that check
+    /// edges lazily: the states most likely to find a collision, with the endpoint not assumed
+    /// valid among them. [`FirstPass::Pending`] leaves the rest to
+    /// [`finish_motion`](Self::finish_motion). The default checks the whole motion.
+    #[allow(clippy::too_many_arguments)]
+    fn check_motion_first_pass<V: ValidityChecker + ?Sized>(
+        &self,
+        space: &S,
+        checker: &V,
+        a: &[f64],
+        b: &[f64],
+        to_valid: bool,
+        scratch: &mut [f64],
+        stats: &mut CheckStats,
+    ) -> FirstPass {
+        let valid = if to_valid {
+            self.check_motion_to_valid(space, checker, a, b, scratch, stats)
+        } else {
+            self.check_motion(space, checker, a, b, scratch, stats)
+        };
+        if valid {
+            FirstPass::Valid
+        } else {
+            FirstPass::Invalid
+        }
+    }
+
+    /// The states of `a → b` that a [`FirstPass::Pending`] first pass of the same `a`, `b` left:
+    /// the two together check exactly the states of the full check, so they accept exactly the
+    /// motions it accepts. Both ends are valid by then. The default checks the whole motion
+    /// again, which is right for any validator.
+    fn finish_motion<V: ValidityChecker + ?Sized>(
+        &self,
+        space: &S,
+        checker: &V,
+        a: &[f64],
+        b: &[f64],
+        scratch: &mut [f64],
+        stats: &mut CheckStats,
+    ) -> bool {
+        self.check_motion(space, checker, a, b, scratch, stats)
+    }
+}
+
+/// What the first pass of a lazily checked motion found
+/// ([`MotionValidator::check_motion_first_pass`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FirstPass {
+    /// A state of the motion is invalid.
+    Invalid,
+    /// The whole motion is checked, and valid.
+    Valid,
+    /// The states checked are valid; [`MotionValidator::finish_motion`] checks the others.
+    Pending,
 }
 
 /// OMPL's `DiscreteMotionValidator` and the shared problems' motion rule.

@@ -5,7 +5,7 @@ use crate::batch::StateBatch;
 use crate::constraint::{Constraint, Unconstrained};
 use crate::defaults;
 use crate::error::{Endpoint, PlanError, Result, StateDefect};
-use crate::motion::{CheckStats, DiscreteMotionValidator, MotionValidator};
+use crate::motion::{CheckStats, DiscreteMotionValidator, FirstPass, MotionValidator};
 use crate::space::StateSpace;
 use crate::termination::{Termination, Watch};
 use crate::validity::ValidityChecker;
@@ -269,6 +269,25 @@ impl<S: StateSpace, V: ValidityChecker, C: Constraint, M: MotionValidator<S>> Pr
         )
     }
 
+    /// The rest of a motion whose first pass was pending ([`MotionValidator::finish_motion`]).
+    #[inline]
+    pub fn finish_motion(
+        &self,
+        a: &[f64],
+        b: &[f64],
+        scratch: &mut [f64],
+        stats: &mut CheckStats,
+    ) -> bool {
+        self.motion.finish_motion(
+            &self.space,
+            &self.constrained_checker(),
+            a,
+            b,
+            scratch,
+            stats,
+        )
+    }
+
     /// Whether `a` and the motion `a → b` are valid, `b` known valid.
     #[inline]
     pub fn check_motion_to_valid(
@@ -319,6 +338,45 @@ impl<S: StateSpace, V: ValidityChecker, C: Constraint, M: MotionValidator<S>> Pr
         };
         self.motion
             .check_motion(&self.space, &checker, a, b, scratch, stats)
+    }
+
+    /// The lazy first pass of `a → b` ([`MotionValidator::check_motion_first_pass`]) under a
+    /// [`Watch`]; `to_valid` as [`check_motion_to_valid`](Self::check_motion_to_valid).
+    #[inline]
+    pub fn first_pass_watched<T: Termination + ?Sized>(
+        &self,
+        a: &[f64],
+        b: &[f64],
+        to_valid: bool,
+        scratch: &mut [f64],
+        stats: &mut CheckStats,
+        watch: &Watch<'_, T>,
+    ) -> FirstPass {
+        let checker = Watched {
+            inner: self.constrained_checker(),
+            watch,
+        };
+        self.motion
+            .check_motion_first_pass(&self.space, &checker, a, b, to_valid, scratch, stats)
+    }
+
+    /// The rest of a motion whose first pass was pending ([`MotionValidator::finish_motion`]),
+    /// under a [`Watch`].
+    #[inline]
+    pub fn finish_motion_watched<T: Termination + ?Sized>(
+        &self,
+        a: &[f64],
+        b: &[f64],
+        scratch: &mut [f64],
+        stats: &mut CheckStats,
+        watch: &Watch<'_, T>,
+    ) -> bool {
+        let checker = Watched {
+            inner: self.constrained_checker(),
+            watch,
+        };
+        self.motion
+            .finish_motion(&self.space, &checker, a, b, scratch, stats)
     }
 
     /// [`check_motion_to_valid`](Self::check_motion_to_valid) under a [`Watch`].

@@ -13,7 +13,7 @@
 
 use crate::batch::{BATCH_LANES, StateBatch};
 use crate::error::Result;
-use crate::motion::{CheckStats, DiscreteMotionValidator, MotionValidator};
+use crate::motion::{CheckStats, DiscreteMotionValidator, FirstPass, MotionValidator};
 use crate::space::StateSpace;
 use crate::validity::ValidityChecker;
 
@@ -42,39 +42,32 @@ impl RakeMotionValidator {
         &self.discrete
     }
 
-    /// Checks the endpoint not assumed valid (`a` when `to_valid`, else `b`) and the interior
-    /// of `a → b`.
+    /// Checks rounds `first..last` (clipped to the motion's rounds) of `a → b`: round 0 holds
+    /// the endpoint not assumed valid (`a` when `to_valid`, else `b`). Returns whether they are
+    /// valid and how many rounds the motion has; `None` when the space has more than
+    /// `MAX_BATCH_DIM` dimensions (no batch: the caller checks state by state).
     #[allow(clippy::too_many_arguments)]
     #[inline]
-    fn check<S: StateSpace, V: ValidityChecker + ?Sized>(
+    fn check_rounds<S: StateSpace, V: ValidityChecker + ?Sized>(
         &self,
         space: &S,
         checker: &V,
         a: &[f64],
         b: &[f64],
         to_valid: bool,
+        (first, last): (usize, usize),
         scratch: &mut [f64],
         stats: &mut CheckStats,
-    ) -> bool {
-        let Some(mut batch) = StateBatch::new(space.dimension()) else {
-            // More than MAX_BATCH_DIM dimensions: the discrete rule, state by state.
-            return if to_valid {
-                self.discrete
-                    .check_motion_to_valid(space, checker, a, b, scratch, stats)
-            } else {
-                self.discrete
-                    .check_motion(space, checker, a, b, scratch, stats)
-            };
-        };
+    ) -> Option<(bool, usize)> {
+        let mut batch = StateBatch::new(space.dimension())?;
         let endpoint = if to_valid { a } else { b };
-        stats.motion_checks += 1;
         let n = self.discrete.segment_count(space.distance(a, b));
         // Slot 0: the endpoint; slot i in 1..n: interior state i. `n = 0`: the endpoint only.
         let slots = n.max(1);
         let inv = 1.0 / n as f64;
         let rounds = slots.div_ceil(BATCH_LANES);
         let mut ts = [0.0; BATCH_LANES];
-        for r in 0..rounds {
+        for r in first..last.min(rounds) {
             batch.clear();
             let mut s = r;
             if s == 0 {
@@ -90,12 +83,44 @@ impl RakeMotionValidator {
             space.push_interpolated(a, b, &ts[..k], scratch, &mut batch);
             stats.state_checks += batch.len() as u64;
             if !checker.all_valid(&batch) {
-                return false;
+                return Some((false, rounds));
             }
         }
-        true
+        Some((true, rounds))
+    }
+
+    /// The whole motion: every round, or the discrete rule state by state without a batch.
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    fn check<S: StateSpace, V: ValidityChecker + ?Sized>(
+        &self,
+        space: &S,
+        checker: &V,
+        a: &[f64],
+        b: &[f64],
+        to_valid: bool,
+        scratch: &mut [f64],
+        stats: &mut CheckStats,
+    ) -> bool {
+        let all = (0, usize::MAX);
+        match self.check_rounds(space, checker, a, b, to_valid, all, scratch, stats) {
+            Some((valid, _)) => {
+                stats.motion_checks += 1;
+                valid
+            }
+            None if to_valid => self
+                .discrete
+                .check_motion_to_valid(space, checker, a, b, scratch, stats),
+            None => self
+                .discrete
+                .check_motion(space, checker, a, b, scratch, stats),
+        }
     }
 }
+
+/// Rounds a lazy first pass checks ([`MotionValidator::check_motion_first_pass`]): the first,
+/// 8 states spread along the whole motion with its endpoint among them.
+const FIRST_PASS_ROUNDS: usize = 1;
 
 impl<S: StateSpace> MotionValidator<S> for RakeMotionValidator {
     #[inline]
@@ -122,6 +147,58 @@ impl<S: StateSpace> MotionValidator<S> for RakeMotionValidator {
         stats: &mut CheckStats,
     ) -> bool {
         self.check(space, checker, a, b, true, scratch, stats)
+    }
+
+    /// The first round (the endpoint and 7 states spread along the motion).
+    #[inline]
+    fn check_motion_first_pass<V: ValidityChecker + ?Sized>(
+        &self,
+        space: &S,
+        checker: &V,
+        a: &[f64],
+        b: &[f64],
+        to_valid: bool,
+        scratch: &mut [f64],
+        stats: &mut CheckStats,
+    ) -> FirstPass {
+        let head = (0, FIRST_PASS_ROUNDS);
+        match self.check_rounds(space, checker, a, b, to_valid, head, scratch, stats) {
+            Some((false, _)) => {
+                stats.motion_checks += 1;
+                FirstPass::Invalid
+            }
+            Some((true, rounds)) => {
+                stats.motion_checks += 1;
+                if rounds <= FIRST_PASS_ROUNDS {
+                    FirstPass::Valid
+                } else {
+                    FirstPass::Pending
+                }
+            }
+            None if self.check(space, checker, a, b, to_valid, scratch, stats) => FirstPass::Valid,
+            None => FirstPass::Invalid,
+        }
+    }
+
+    /// The rounds after the first. The round that held the endpoint is not repeated, so
+    /// `to_valid` does not matter here.
+    #[inline]
+    fn finish_motion<V: ValidityChecker + ?Sized>(
+        &self,
+        space: &S,
+        checker: &V,
+        a: &[f64],
+        b: &[f64],
+        scratch: &mut [f64],
+        stats: &mut CheckStats,
+    ) -> bool {
+        let tail = (FIRST_PASS_ROUNDS, usize::MAX);
+        match self.check_rounds(space, checker, a, b, false, tail, scratch, stats) {
+            Some((valid, _)) => valid,
+            None => self
+                .discrete
+                .check_motion(space, checker, a, b, scratch, stats),
+        }
     }
 }
 
@@ -217,6 +294,90 @@ mod tests {
                 prop_assert_eq!(d_st, r_st);
             }
         }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(300))]
+
+        /// A lazy check (the first pass, then the rest if it is pending) accepts exactly the
+        /// edges the state-by-state rule accepts, and on an accepted edge the two passes visit
+        /// exactly the rule's states, each once.
+        #[test]
+        fn first_pass_and_finish_together_are_the_discrete_rule(
+            dim in 1usize..=7,
+            coords in proptest::collection::vec(-1.5f64..1.5, 14),
+            centres in proptest::collection::vec(-1.5f64..1.5, 21),
+            radii in proptest::collection::vec(0.01f64..0.4, 3),
+            step in 0.001f64..0.5,
+            to_valid in any::<bool>(),
+        ) {
+            let a = &coords[..dim];
+            let b = &coords[7..7 + dim];
+            let balls = Balls {
+                balls: (0..3).map(|k| (centres[7 * k..7 * k + dim].to_vec(), radii[k])).collect(),
+                seen: RefCell::new(Vec::new()),
+            };
+            let ((d_ok, d_seen, d_st), _) = check_both(&balls, dim, a, b, step, to_valid);
+            let space = RealVectorSpace::new(vec![-2.0; dim], vec![2.0; dim]).unwrap();
+            let rake = RakeMotionValidator::with_max_step(step).unwrap();
+            let mut scratch = vec![0.0; dim];
+            let mut st = CheckStats::default();
+            balls.seen.borrow_mut().clear();
+            let first = rake.check_motion_first_pass(&space, &balls, a, b, to_valid, &mut scratch, &mut st);
+            let ok = match first {
+                FirstPass::Invalid => false,
+                FirstPass::Valid => true,
+                FirstPass::Pending => rake.finish_motion(&space, &balls, a, b, &mut scratch, &mut st),
+            };
+            prop_assert_eq!(d_ok, ok);
+            if ok {
+                let mut seen = balls.seen.borrow().clone();
+                seen.sort();
+                prop_assert_eq!(d_seen, seen);
+                prop_assert_eq!(d_st, st);
+            }
+        }
+    }
+
+    #[test]
+    fn a_first_pass_is_the_first_round_and_the_finish_the_rest() {
+        let space = RealVectorSpace::new(vec![0.0], vec![100.0]).unwrap();
+        let rake = RakeMotionValidator::with_max_step(1.0).unwrap();
+        let seen = RefCell::new(Vec::new());
+        let wall = |q: &[f64]| {
+            seen.borrow_mut().push(q[0]);
+            !(33.5..34.5).contains(&q[0])
+        };
+        let (mut st, mut scratch) = (CheckStats::default(), [0.0]);
+        let first = rake.check_motion_first_pass(
+            &space,
+            &wall,
+            &[0.0],
+            &[64.0],
+            false,
+            &mut scratch,
+            &mut st,
+        );
+        // The first round (the end, then 8, 16, …, 56) misses the wall at 34.
+        assert_eq!(first, FirstPass::Pending);
+        assert_eq!(seen.borrow().len(), 8);
+        assert!(!rake.finish_motion(&space, &wall, &[0.0], &[64.0], &mut scratch, &mut st));
+        assert!(
+            seen.borrow()[8..].iter().all(|x| x % 8.0 != 0.0),
+            "no state of the first round again"
+        );
+        assert_eq!(seen.borrow().last(), Some(&34.0));
+        // An edge of one round is done after its first pass.
+        let short = rake.check_motion_first_pass(
+            &space,
+            &wall,
+            &[0.0],
+            &[5.0],
+            false,
+            &mut scratch,
+            &mut st,
+        );
+        assert_eq!(short, FirstPass::Valid);
     }
 
     #[test]

@@ -2,8 +2,8 @@
 //! OMPL's order or in VAMP's rake order (the same states, so the same answers).
 
 use splice_rrt::{
-    CheckStats, DiscreteMotionValidator, MotionValidator, RakeMotionValidator, StateSpace,
-    ValidityChecker,
+    CheckStats, DiscreteMotionValidator, FirstPass, MotionValidator, RakeMotionValidator,
+    StateSpace, ValidityChecker,
 };
 
 /// How a robot problem checks its edges; both accept exactly the edges of the file's rule.
@@ -55,6 +55,43 @@ impl<S: StateSpace> MotionValidator<S> for RobotMotion {
         match self {
             Self::Discrete(m) => m.check_motion_to_valid(space, checker, a, b, scratch, stats),
             Self::Rake(m) => m.check_motion_to_valid(space, checker, a, b, scratch, stats),
+        }
+    }
+
+    #[inline]
+    fn check_motion_first_pass<V: ValidityChecker + ?Sized>(
+        &self,
+        space: &S,
+        checker: &V,
+        a: &[f64],
+        b: &[f64],
+        to_valid: bool,
+        scratch: &mut [f64],
+        stats: &mut CheckStats,
+    ) -> FirstPass {
+        match self {
+            Self::Discrete(m) => {
+                m.check_motion_first_pass(space, checker, a, b, to_valid, scratch, stats)
+            }
+            Self::Rake(m) => {
+                m.check_motion_first_pass(space, checker, a, b, to_valid, scratch, stats)
+            }
+        }
+    }
+
+    #[inline]
+    fn finish_motion<V: ValidityChecker + ?Sized>(
+        &self,
+        space: &S,
+        checker: &V,
+        a: &[f64],
+        b: &[f64],
+        scratch: &mut [f64],
+        stats: &mut CheckStats,
+    ) -> bool {
+        match self {
+            Self::Discrete(m) => m.finish_motion(space, checker, a, b, scratch, stats),
+            Self::Rake(m) => m.finish_motion(space, checker, a, b, scratch, stats),
         }
     }
 }

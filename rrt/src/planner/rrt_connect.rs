@@ -9,7 +9,7 @@ use super::{PlanStats, Planner, Replanner, Solution, Status};
 use crate::constraint::Constraint;
 use crate::defaults;
 use crate::error::{PlanError, Result};
-use crate::motion::{CheckStats, MotionValidator};
+use crate::motion::{CheckStats, FirstPass, MotionValidator};
 use crate::nn::{NearestNeighbors, SoaScan};
 use crate::path::Path;
 use crate::problem::Problem;
@@ -34,8 +34,17 @@ pub struct RrtConnectParams {
     /// Dynamic-domain sampling (Yershova et al., ICRA 2005; on by default in VAMP's
     /// RRT-Connect): a tree state whose EXTEND failed gets a radius, and a sample farther than
     /// its radius from its nearest state is dropped instead of extended toward. See
-    /// [`RrtConnect`]. `false` (with `strict_alternation`) restores OMPL's `RRTConnect`.
+    /// [`RrtConnect`]. `false` (with `strict_alternation`, and `lazy_edges` `false`) restores
+    /// OMPL's `RRTConnect`.
     pub dynamic_domain: bool,
+    /// Lazy edge checking: a new edge gets only its validator's first pass
+    /// ([`MotionValidator::check_motion_first_pass`]: for the rake, 8 states spread along it),
+    /// and the rest of its states are checked only when it lies on a path between the trees.
+    /// An edge found invalid then is cut from its tree with the states beyond it, and the search
+    /// goes on, checking whole edges from then on. Returned paths are checked exactly as
+    /// without it. A validator without a first pass of its own (the discrete rule state by
+    /// state, exact segment tests) checks every edge whole anyway. See [`RrtConnect`].
+    pub lazy_edges: bool,
 }
 
 impl Default for RrtConnectParams {
@@ -45,6 +54,7 @@ impl Default for RrtConnectParams {
             seed: 0,
             strict_alternation: false,
             dynamic_domain: true,
+            lazy_edges: true,
         }
     }
 }
@@ -74,6 +84,17 @@ impl Default for RrtConnectParams {
 /// narrow C-space problems it cuts the median state checks 1.4–7.8× and the time up to 1.9×;
 /// on the MotionBenchMaker problems the checks fall 7 % at the same time
 /// (`dynamic_domain: false` turns it off).
+///
+/// Lazy edges (on by default; with VAMP's rake the first pass is one batch of 8 states spread
+/// along the edge, the end among them): most edges a search adds are never on the path it
+/// returns, and with the rake a collision is nearly always found in that first batch, so the
+/// rest of an edge is checked only once it lies on a path between the trees. An edge that
+/// fails then is cut with its subtree, and from then on edges are checked whole: the first
+/// pass misses obstacles here (thin ones between its states), and every miss costs a CONNECT
+/// and a cut. On the sphere cage this cuts the instructions per solve by a third, and it
+/// leaves the MotionBenchMaker problems (thin shelves, bars) where they were (figures in
+/// `docs/ARCHITECTURE.md`). At OMPL's range of 0.2 of the extent it cost the MBM cage family
+/// 10 % more state checks: with longer edges the first batch's states lie further apart.
 ///
 /// The termination rule is also asked inside each iteration, every
 /// [`defaults::CHECKS_PER_STOP_QUERY`] state checks (a [`Watch`]), so one long motion check
@@ -119,6 +140,8 @@ struct Tree<N> {
     parent: Vec<u32>,
     /// Dynamic domain of each state: infinite until an EXTEND from it fails.
     radius: Vec<f64>,
+    /// Whether the motion from the state's parent has states still unchecked (lazy edges).
+    pending: Vec<bool>,
     nn: N,
 }
 
@@ -127,6 +150,7 @@ impl<N: NearestNeighbors> Tree<N> {
         self.data.clear();
         self.parent.clear();
         self.radius.clear();
+        self.pending.clear();
         self.nn.clear();
     }
 
@@ -135,13 +159,53 @@ impl<N: NearestNeighbors> Tree<N> {
     }
 
     #[inline]
-    fn add<S: StateSpace>(&mut self, space: &S, state: &[f64], parent: u32) -> usize {
+    fn add<S: StateSpace>(
+        &mut self,
+        space: &S,
+        state: &[f64],
+        parent: u32,
+        pending: bool,
+    ) -> usize {
         let id = self.parent.len();
         self.data.extend_from_slice(state);
         self.parent.push(parent);
         self.radius.push(f64::INFINITY);
+        self.pending.push(pending);
         self.nn.insert(space, &self.data, id);
         id
+    }
+
+    /// Removes state `cut` and every state below it, keeping the others' order (a parent
+    /// before its children), and rebuilds the nearest-neighbour structure.
+    fn prune<S: StateSpace>(&mut self, space: &S, cut: usize) {
+        let d = space.dimension();
+        let mut new_id = vec![ROOT; self.len()];
+        let mut kept = 0usize;
+        for i in 0..self.len() {
+            let parent = self.parent[i];
+            let alive = i != cut && (parent == ROOT || new_id[parent as usize] != ROOT);
+            if !alive {
+                continue;
+            }
+            new_id[i] = kept as u32;
+            self.data.copy_within(i * d..(i + 1) * d, kept * d);
+            self.parent[kept] = if parent == ROOT {
+                ROOT
+            } else {
+                new_id[parent as usize]
+            };
+            self.radius[kept] = self.radius[i];
+            self.pending[kept] = self.pending[i];
+            kept += 1;
+        }
+        self.data.truncate(kept * d);
+        self.parent.truncate(kept);
+        self.radius.truncate(kept);
+        self.pending.truncate(kept);
+        self.nn.clear();
+        for id in 0..kept {
+            self.nn.insert(space, &self.data, id);
+        }
     }
 
     #[inline]
@@ -309,6 +373,7 @@ fn grow<N, S, V, C, M, T>(
     problem: &Problem<S, V, C, M>,
     range: f64,
     domain: Option<Domain>,
+    lazy: bool,
     forward: bool,
     target: &[f64],
     target_is_state: bool,
@@ -369,15 +434,29 @@ where
                     .zip(target)
                     .all(|(a, b)| a.to_bits() == b.to_bits());
         }
-        let valid = if forward {
-            problem.check_motion_watched(near, new, scratch, stats, watch)
+        let pending = if lazy {
+            let (a, b) = if forward {
+                (near, &*new)
+            } else {
+                (&*new, near)
+            };
+            match problem.first_pass_watched(a, b, !forward, scratch, stats, watch) {
+                FirstPass::Invalid => break 'step Grow::Trapped,
+                FirstPass::Valid => false,
+                FirstPass::Pending => true,
+            }
         } else {
-            problem.check_motion_to_valid_watched(new, near, scratch, stats, watch)
+            let valid = if forward {
+                problem.check_motion_watched(near, new, scratch, stats, watch)
+            } else {
+                problem.check_motion_to_valid_watched(new, near, scratch, stats, watch)
+            };
+            if !valid {
+                break 'step Grow::Trapped;
+            }
+            false
         };
-        if !valid {
-            break 'step Grow::Trapped;
-        }
-        tree.add(space, new, near_id as u32);
+        tree.add(space, new, near_id as u32, pending);
         if reach { Grow::Reached } else { Grow::Advanced }
     };
     if let Some(domain) = domain {
@@ -400,6 +479,9 @@ pub(crate) struct Search {
     interrupted: bool,
     /// The goal is within one step of the start and the direct motion is still to be tried.
     direct: bool,
+    /// Edges are still checked lazily: [`RrtConnectParams::lazy_edges`], until the first path
+    /// between the trees that fails its check.
+    lazy: bool,
     w: Work,
 }
 
@@ -453,8 +535,8 @@ impl<N: NearestNeighbors> RrtConnect<N> {
         let [ts, tg] = &mut self.trees;
         ts.reset();
         tg.reset();
-        ts.add(space, problem.start(), ROOT);
-        tg.add(space, problem.goal(), ROOT);
+        ts.add(space, problem.start(), ROOT, false);
+        tg.add(space, problem.goal(), ROOT, false);
         // Bit for bit, as `Path::check` compares ends: a start of -0.0 and a goal of 0.0 are
         // equal numbers but different states, joined by a (zero-length) motion.
         let same = problem.start().len() == problem.goal().len()
@@ -472,6 +554,7 @@ impl<N: NearestNeighbors> RrtConnect<N> {
             joined: same.then_some((0, 0)),
             interrupted: false,
             direct: !same && space.distance(problem.start(), problem.goal()) <= range,
+            lazy: self.params.lazy_edges,
             w: Work {
                 sample: vec![0.0; d],
                 target: vec![0.0; d],
@@ -546,6 +629,7 @@ impl<N: NearestNeighbors> RrtConnect<N> {
             joined,
             interrupted,
             direct,
+            lazy,
             w,
         } = search;
         let [ts, tg] = &mut self.trees;
@@ -562,7 +646,7 @@ impl<N: NearestNeighbors> RrtConnect<N> {
             // the start tree's direction, as CONNECT checks a reached state of the other tree.
             let (start, goal) = (problem.start(), problem.goal());
             if problem.check_motion_watched(start, goal, &mut w.scratch, &mut w.stats, &watch) {
-                *joined = Some((ts.add(space, goal, 0), 0));
+                *joined = Some((ts.add(space, goal, 0, false), 0));
             }
             *interrupted = watch.fired();
         }
@@ -593,6 +677,7 @@ impl<N: NearestNeighbors> RrtConnect<N> {
                 problem,
                 *range,
                 *domain,
+                *lazy,
                 *start_turn,
                 &w.sample,
                 false,
@@ -612,6 +697,7 @@ impl<N: NearestNeighbors> RrtConnect<N> {
                         problem,
                         *range,
                         None,
+                        *lazy,
                         !*start_turn,
                         &w.target,
                         true,
@@ -624,12 +710,35 @@ impl<N: NearestNeighbors> RrtConnect<N> {
                 }
                 if gc == Grow::Reached {
                     let other_last = other.len() - 1;
-                    *joined = Some(if *start_turn {
+                    let (s_id, g_id) = if *start_turn {
                         (added, other_last)
                     } else {
                         (other_last, added)
-                    });
-                    break;
+                    };
+                    // Edges a lazy stretch left pending stay so after it ends.
+                    if finish_chain(
+                        ts,
+                        problem,
+                        true,
+                        s_id,
+                        &mut w.scratch,
+                        &mut w.stats,
+                        &watch,
+                    ) && finish_chain(
+                        tg,
+                        problem,
+                        false,
+                        g_id,
+                        &mut w.scratch,
+                        &mut w.stats,
+                        &watch,
+                    ) {
+                        *joined = Some((s_id, g_id));
+                        break;
+                    }
+                    // The first pass misses obstacles here (thin ones, between its states), and
+                    // each miss costs a CONNECT and a cut subtree: check whole edges from now on.
+                    *lazy = false;
                 }
             }
             *interrupted = watch.fired();
@@ -661,6 +770,7 @@ impl<N: NearestNeighbors> RrtConnect<N> {
         let [ts, tg] = &self.trees;
         let mut path = Path::new(d);
         let mut best = (0usize, 0.0);
+        let mut checks = search.w.stats;
         let status = match search.joined {
             Some((s_id, g_id)) => {
                 chain(ts, s_id, d, &mut path);
@@ -684,6 +794,14 @@ impl<N: NearestNeighbors> RrtConnect<N> {
                         (0, f64::INFINITY),
                         |b, (i, x)| if x < b.1 { (i, x) } else { b },
                     );
+                // Lazy edges: the path ends before its first motion that is invalid.
+                let reached = valid_prefix_end(ts, problem, best.0, &mut checks);
+                if reached != best.0 {
+                    best = (
+                        reached,
+                        space.distance(ts.state(reached, d), problem.goal()),
+                    );
+                }
                 chain(ts, best.0, d, &mut path);
                 path.reverse();
                 Status::Approximate
@@ -693,7 +811,7 @@ impl<N: NearestNeighbors> RrtConnect<N> {
             iterations: search.iterations,
             start_tree_size: ts.len(),
             goal_tree_size: tg.len(),
-            checks: search.w.stats,
+            checks,
             goal_distance: best.1,
             time: search.started.elapsed(),
         };
@@ -784,6 +902,91 @@ fn next_turn(start_turn: bool, start_len: usize, goal_len: usize, strict: bool) 
     }
 }
 
+/// Checks the pending motions on the way from state `id` up to the root of `tree` (lazy edges),
+/// in the direction the tree checked them (`forward`: parent → child, as the start tree does).
+/// Returns whether all are valid; the first found invalid is cut from the tree with the states
+/// below it, unless the watch fired (an interrupted check proves nothing, and the search stops).
+#[allow(clippy::too_many_arguments)]
+fn finish_chain<N, S, V, C, M, T>(
+    tree: &mut Tree<N>,
+    problem: &Problem<S, V, C, M>,
+    forward: bool,
+    id: usize,
+    scratch: &mut [f64],
+    stats: &mut CheckStats,
+    watch: &Watch<'_, T>,
+) -> bool
+where
+    N: NearestNeighbors,
+    S: StateSpace,
+    V: ValidityChecker,
+    C: Constraint,
+    M: MotionValidator<S>,
+    T: Termination + ?Sized,
+{
+    let space = problem.space();
+    let d = space.dimension();
+    let mut id = id as u32;
+    while id != ROOT {
+        let child = id as usize;
+        let parent = tree.parent[child];
+        if tree.pending[child] {
+            let (c, p) = (tree.state(child, d), tree.state(parent as usize, d));
+            let (a, b) = if forward { (p, c) } else { (c, p) };
+            if !problem.finish_motion_watched(a, b, scratch, stats, watch) {
+                if !watch.fired() {
+                    tree.prune(space, child);
+                }
+                return false;
+            }
+            tree.pending[child] = false;
+        }
+        id = parent;
+    }
+    true
+}
+
+/// The last state on the start tree's path from its root to state `id` that valid motions
+/// reach: the pending motions (lazy edges) are checked in order from the root, up to the first
+/// invalid one.
+fn valid_prefix_end<N, S, V, C, M>(
+    tree: &Tree<N>,
+    problem: &Problem<S, V, C, M>,
+    id: usize,
+    stats: &mut CheckStats,
+) -> usize
+where
+    N: NearestNeighbors,
+    S: StateSpace,
+    V: ValidityChecker,
+    C: Constraint,
+    M: MotionValidator<S>,
+{
+    let d = problem.dimension();
+    let mut ids = Vec::new();
+    let mut id = id as u32;
+    while id != ROOT {
+        ids.push(id as usize);
+        id = tree.parent[id as usize];
+    }
+    ids.reverse();
+    let mut scratch = vec![0.0; d];
+    for pair in ids.windows(2) {
+        let (parent, child) = (pair[0], pair[1]);
+        if tree.pending[child]
+            && !problem.finish_motion(
+                tree.state(parent, d),
+                tree.state(child, d),
+                &mut scratch,
+                stats,
+            )
+        {
+            return parent;
+        }
+    }
+    ids.last().copied().unwrap_or(0)
+}
+
 /// Appends the states from `id` up to the root of `tree` to `path`.
 fn chain<N>(tree: &Tree<N>, id: usize, d: usize, path: &mut Path) {
     let mut id = id as u32;
@@ -795,9 +998,14 @@ fn chain<N>(tree: &Tree<N>, id: usize, d: usize, path: &mut Path) {
 
 #[cfg(test)]
 mod tests {
-    use super::{Domain, RrtConnect, RrtConnectParams, next_turn};
+    use super::{Domain, ROOT, RrtConnect, RrtConnectParams, Tree, next_turn};
     use crate::defaults::DYNAMIC_DOMAIN_ALPHA as ALPHA;
-    use crate::{PlanError, Problem, RealVectorSpace, StateSpace, defaults};
+    use crate::nn::{KdTree, NearestNeighbors, SoaScan};
+    use crate::{
+        IterationLimit, PlanError, Problem, RakeMotionValidator, RealVectorSpace, StateSpace,
+        Status, defaults,
+    };
+    use std::time::Instant;
 
     #[test]
     #[allow(clippy::float_cmp, reason = "one product, repeated exactly")]
@@ -835,6 +1043,101 @@ mod tests {
                 "{bad}"
             );
         }
+    }
+
+    fn pruned<N: NearestNeighbors + Default>() {
+        let space = RealVectorSpace::new(vec![0.0; 2], vec![10.0; 2]).unwrap();
+        let mut tree = Tree::<N>::default();
+        // 0 ← 1 ← 2 ← 4, 0 ← 3 ← 5; state i at (i, i).
+        for (i, parent) in [ROOT, 0, 1, 0, 2, 3].into_iter().enumerate() {
+            tree.add(&space, &[i as f64; 2], parent, i % 2 == 1);
+        }
+        tree.prune(&space, 1);
+        assert_eq!(tree.data, vec![0.0, 0.0, 3.0, 3.0, 5.0, 5.0]);
+        assert_eq!(tree.parent, vec![ROOT, 0, 1]);
+        assert_eq!(tree.pending, vec![false, true, true]);
+        assert_eq!(tree.radius.len(), 3);
+        // The nearest-neighbour structure holds the new ids.
+        assert_eq!(tree.nn.nearest(&space, &tree.data, &[4.9, 4.9]), 2);
+        assert_eq!(tree.nn.nearest(&space, &tree.data, &[1.1, 1.1]), 0);
+    }
+
+    #[test]
+    fn a_cut_removes_the_subtree_and_renumbers_the_rest_in_order() {
+        pruned::<SoaScan>();
+        pruned::<KdTree>();
+    }
+
+    /// A wall 0.01 thick across x = 0.5 with a gap: the rake's first pass over an edge (8
+    /// states about 0.03 apart on a full step) often steps over it, so lazy solves cut edges.
+    fn thin_wall() -> impl Fn(&[f64]) -> bool {
+        |q: &[f64]| !((0.495..=0.505).contains(&q[0]) && !(0.45..=0.55).contains(&q[1]))
+    }
+
+    #[test]
+    fn lazy_solves_cut_the_edges_that_cross_a_thin_wall_and_return_valid_paths() {
+        let space = RealVectorSpace::new(vec![0.0; 2], vec![1.0; 2]).unwrap();
+        let problem = Problem::new(space, thin_wall(), vec![0.1, 0.1], vec![0.9, 0.9])
+            .unwrap()
+            .with_motion_validator(RakeMotionValidator::with_max_step(0.004).unwrap());
+        let mut cut = 0;
+        for seed in 0..40 {
+            let params = RrtConnectParams {
+                seed,
+                ..Default::default()
+            };
+            assert!(params.lazy_edges, "lazy by default");
+            let mut rrt = RrtConnect::new(params);
+            let mut search = rrt.begin(&problem, Instant::now()).unwrap();
+            rrt.advance(&problem, &mut search, &IterationLimit(100_000));
+            cut += usize::from(!search.lazy);
+            let sol = rrt.finish(&problem, &search);
+            assert_eq!(sol.status, Status::Exact, "seed {seed}");
+            assert_eq!(sol.path.check(&problem), Ok(()), "seed {seed}");
+        }
+        assert!(
+            cut >= 5,
+            "only {cut} of 40 solves cut an edge: the test misses its point"
+        );
+    }
+
+    #[test]
+    fn an_approximate_lazy_path_ends_before_its_first_invalid_edge() {
+        let space = RealVectorSpace::new(vec![0.0; 2], vec![1.0; 2]).unwrap();
+        // A thin wall with no gap, and the goal walled in: the trees never join, so no path
+        // between them checks the start tree's lazy edges, some of which cross the wall.
+        let wall = |q: &[f64]| {
+            let ring = (q[0] - 0.9).abs().max((q[1] - 0.5).abs());
+            !(0.495..=0.505).contains(&q[0]) && !(0.05..=0.08).contains(&ring)
+        };
+        let problem = Problem::new(space, wall, vec![0.1, 0.5], vec![0.9, 0.5])
+            .unwrap()
+            .with_motion_validator(RakeMotionValidator::with_max_step(0.004).unwrap());
+        let mut beyond = 0;
+        for seed in 0..40 {
+            let mut rrt = RrtConnect::new(RrtConnectParams {
+                seed,
+                ..Default::default()
+            });
+            let mut search = rrt.begin(&problem, Instant::now()).unwrap();
+            rrt.advance(&problem, &mut search, &IterationLimit(300));
+            beyond += usize::from(rrt.trees[0].data.chunks_exact(2).any(|q| q[0] > 0.5));
+            let sol = rrt.finish(&problem, &search);
+            assert_eq!(sol.status, Status::Approximate, "seed {seed}");
+            let end = sol.path.state(sol.path.len() - 1);
+            assert!(
+                end[0] < 0.5,
+                "seed {seed}: the path ends at {end:?}, beyond the wall"
+            );
+            let checked = sol
+                .path
+                .check_states_and_edges(&problem, problem.motion_validator());
+            assert_eq!(checked, Ok(()), "seed {seed}");
+        }
+        assert!(
+            beyond >= 4,
+            "only {beyond} of 40 start trees crossed the wall unchecked"
+        );
     }
 
     #[test]
