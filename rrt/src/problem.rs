@@ -269,25 +269,6 @@ impl<S: StateSpace, V: ValidityChecker, C: Constraint, M: MotionValidator<S>> Pr
         )
     }
 
-    /// The rest of a motion whose first pass was pending ([`MotionValidator::finish_motion`]).
-    #[inline]
-    pub fn finish_motion(
-        &self,
-        a: &[f64],
-        b: &[f64],
-        scratch: &mut [f64],
-        stats: &mut CheckStats,
-    ) -> bool {
-        self.motion.finish_motion(
-            &self.space,
-            &self.constrained_checker(),
-            a,
-            b,
-            scratch,
-            stats,
-        )
-    }
-
     /// Whether `a` and the motion `a → b` are valid, `b` known valid.
     #[inline]
     pub fn check_motion_to_valid(

@@ -770,7 +770,6 @@ impl<N: NearestNeighbors> RrtConnect<N> {
         let [ts, tg] = &self.trees;
         let mut path = Path::new(d);
         let mut best = (0usize, 0.0);
-        let mut checks = search.w.stats;
         let status = match search.joined {
             Some((s_id, g_id)) => {
                 chain(ts, s_id, d, &mut path);
@@ -794,8 +793,8 @@ impl<N: NearestNeighbors> RrtConnect<N> {
                         (0, f64::INFINITY),
                         |b, (i, x)| if x < b.1 { (i, x) } else { b },
                     );
-                // Lazy edges: the path ends before its first motion that is invalid.
-                let reached = valid_prefix_end(ts, problem, best.0, &mut checks);
+                // Lazy edges: the path ends before its first motion not checked whole.
+                let reached = checked_prefix_end(ts, best.0);
                 if reached != best.0 {
                     best = (
                         reached,
@@ -811,7 +810,7 @@ impl<N: NearestNeighbors> RrtConnect<N> {
             iterations: search.iterations,
             start_tree_size: ts.len(),
             goal_tree_size: tg.len(),
-            checks,
+            checks: search.w.stats,
             goal_distance: best.1,
             time: search.started.elapsed(),
         };
@@ -946,45 +945,20 @@ where
     true
 }
 
-/// The last state on the start tree's path from its root to state `id` that valid motions
-/// reach: the pending motions (lazy edges) are checked in order from the root, up to the first
-/// invalid one.
-fn valid_prefix_end<N, S, V, C, M>(
-    tree: &Tree<N>,
-    problem: &Problem<S, V, C, M>,
-    id: usize,
-    stats: &mut CheckStats,
-) -> usize
-where
-    N: NearestNeighbors,
-    S: StateSpace,
-    V: ValidityChecker,
-    C: Constraint,
-    M: MotionValidator<S>,
-{
-    let d = problem.dimension();
-    let mut ids = Vec::new();
+/// The last state on the start tree's path from its root to state `id` before its first
+/// pending motion (lazy edges): every motion up to it is checked whole. The rest is not checked
+/// here: a solve that ran out of time has no time for it (at a resolution of 1e-9 one motion
+/// holds a billion states).
+fn checked_prefix_end<N>(tree: &Tree<N>, id: usize) -> usize {
+    let mut end = id;
     let mut id = id as u32;
     while id != ROOT {
-        ids.push(id as usize);
+        if tree.pending[id as usize] {
+            end = tree.parent[id as usize] as usize;
+        }
         id = tree.parent[id as usize];
     }
-    ids.reverse();
-    let mut scratch = vec![0.0; d];
-    for pair in ids.windows(2) {
-        let (parent, child) = (pair[0], pair[1]);
-        if tree.pending[child]
-            && !problem.finish_motion(
-                tree.state(parent, d),
-                tree.state(child, d),
-                &mut scratch,
-                stats,
-            )
-        {
-            return parent;
-        }
-    }
-    ids.last().copied().unwrap_or(0)
+    end
 }
 
 /// Appends the states from `id` up to the root of `tree` to `path`.
@@ -1071,7 +1045,7 @@ mod tests {
     /// A wall 0.01 thick across x = 0.5 with a gap: the rake's first pass over an edge (8
     /// states about 0.03 apart on a full step) often steps over it, so lazy solves cut edges.
     fn thin_wall() -> impl Fn(&[f64]) -> bool {
-        |q: &[f64]| !((0.495..=0.505).contains(&q[0]) && !(0.45..=0.55).contains(&q[1]))
+        |q: &[f64]| !(0.495..=0.505).contains(&q[0]) || (0.45..=0.55).contains(&q[1])
     }
 
     #[test]
@@ -1102,7 +1076,7 @@ mod tests {
     }
 
     #[test]
-    fn an_approximate_lazy_path_ends_before_its_first_invalid_edge() {
+    fn an_approximate_lazy_path_ends_before_its_first_edge_not_checked_whole() {
         let space = RealVectorSpace::new(vec![0.0; 2], vec![1.0; 2]).unwrap();
         // A thin wall with no gap, and the goal walled in: the trees never join, so no path
         // between them checks the start tree's lazy edges, some of which cross the wall.
