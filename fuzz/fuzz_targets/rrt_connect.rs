@@ -1,6 +1,7 @@
 //! RRT-Connect (`splice_rrt::RrtConnect`) in 2-D with arbitrary bounds, up to 8 disc obstacles,
-//! starts and goals, motion-check resolutions, extension ranges, nearest-neighbour structures
-//! (SoA scan, linear scan, kd-tree) and budgets.
+//! starts and goals, motion-check resolutions (state by state, in rake order with lazy or whole
+//! edges, or exact segments), extension ranges, nearest-neighbour structures (SoA scan, linear
+//! scan, kd-tree) and budgets.
 //!
 //! Invariants:
 //! - the problem builds or says why not (bounds, obstacles, start or goal in collision);
@@ -22,8 +23,8 @@ use splice_fuzz::{Num, check_message};
 use splice_rrt::defaults::TIME_LIMIT_MARGIN;
 use splice_rrt::{
     CheckStats, DiscreteMotionValidator, IterationLimit, KdTree, LinearScan, MotionValidator,
-    NearestNeighbors, Path, Planner, Problem, RealVectorSpace, RrtConnect, RrtConnectParams,
-    SoaScan, Solution, SphereWorld, StateSpace, TimeLimit, ValidityChecker,
+    NearestNeighbors, Path, Planner, Problem, RakeMotionValidator, RealVectorSpace, RrtConnect,
+    RrtConnectParams, SoaScan, Solution, SphereWorld, StateSpace, TimeLimit, ValidityChecker,
 };
 
 #[derive(Debug, Arbitrary)]
@@ -118,9 +119,10 @@ fn plan<N, M>(
     let params = RrtConnectParams {
         range: input.range.map(|r| r.0),
         seed: input.seed,
-        // Both turn rules and both sampling rules, from the seed's low bits.
+        // Both turn rules, both sampling rules and both edge rules, from the seed's low bits.
         strict_alternation: input.seed & 1 == 1,
         dynamic_domain: input.seed & 2 == 2,
+        lazy_edges: input.seed & 4 == 4,
     };
     let mut planner = RrtConnect::<N>::with_nn(params);
     if let Some(ms) = input.time_limit_ms {
@@ -215,6 +217,9 @@ fuzz_target!(|input: Input| {
     };
     if input.exact_motion {
         with_nn(&input, &problem.with_motion_validator(world));
+    } else if input.seed & 8 == 8 {
+        // The same rule in rake order: the validator with a lazy first pass.
+        with_nn(&input, &problem.with_motion_validator(RakeMotionValidator::new(motion)));
     } else {
         with_nn(&input, &problem.with_motion_validator(motion));
     }

@@ -69,16 +69,18 @@ impl RakeMotionValidator {
         let mut ts = [0.0; BATCH_LANES];
         for r in first..last.min(rounds) {
             batch.clear();
-            let mut s = r;
-            if s == 0 {
+            let mut s = Some(r);
+            if r == 0 {
                 batch.push(endpoint);
-                s += rounds;
+                s = r.checked_add(rounds);
             }
+            // `slots` may be usize::MAX (a saturated count): the step past the last run would
+            // overflow, and ends the round instead.
             let mut k = 0;
-            while s < slots {
-                ts[k] = s as f64 * inv;
+            while let Some(slot) = s.filter(|&slot| slot < slots) {
+                ts[k] = slot as f64 * inv;
                 k += 1;
-                s += rounds;
+                s = slot.checked_add(rounds);
             }
             space.push_interpolated(a, b, &ts[..k], scratch, &mut batch);
             stats.state_checks += batch.len() as u64;

@@ -133,3 +133,29 @@ fn a_saturated_segment_count_does_not_overflow() {
     assert!(!ok);
     assert_eq!(calls.get(), 5, "the end state, then four interior states");
 }
+
+/// A rake at a resolution of 2e-306 of the extent: the motion's state count saturates at
+/// `usize::MAX`, and the step past the last run of a round overflowed (a panic with overflow
+/// checks, an index out of bounds without them). Found once the target checked edges in rake
+/// order, lazily: a first pass is one round, so it returns at once.
+#[test]
+fn a_rake_round_of_a_saturated_count_ends_at_its_last_run() {
+    use splice_rrt::{FirstPass, RakeMotionValidator};
+    let space = RealVectorSpace::new(vec![-7.1875, 0.0], vec![0.0625, 0.25]).unwrap();
+    let rake = RakeMotionValidator::with_max_step(2e-306).unwrap();
+    let seen = std::cell::Cell::new(0usize);
+    let free = |_: &[f64]| {
+        seen.set(seen.get() + 1);
+        true
+    };
+    let (mut scratch, mut stats) = ([0.0; 2], CheckStats::default());
+    let (a, b) = ([-5.8e-7, 0.0], [-7.0, 0.2]);
+    let first =
+        rake.check_motion_first_pass(&space, &free, &a, &b, false, &mut scratch, &mut stats);
+    assert_eq!(first, FirstPass::Pending);
+    assert_eq!(
+        seen.get(),
+        8,
+        "one round: the end and 7 states spread along the motion"
+    );
+}
