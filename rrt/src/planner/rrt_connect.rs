@@ -72,7 +72,8 @@ impl Default for RrtConnectParams {
 /// OMPL's strict turns). As in OMPL otherwise: no goal bias, the start tree checks motions
 /// `near → new`, the goal tree checks `new` and then `new → near` (the direction the path runs),
 /// the edge that joins the trees is checked like every other, and on timeout the path to the
-/// start-tree state closest to the goal is returned as an approximate solution.
+/// start-tree state closest to the goal is returned as an approximate solution (with lazy
+/// edges, up to its first edge not checked whole).
 ///
 /// Dynamic domain (Yershova, Jaillet, Siméon & LaValle, ICRA 2005), as VAMP's RRT-Connect has
 /// it: a state from which an EXTEND failed lies near an obstacle, and samples far from it pull
