@@ -231,14 +231,16 @@ mod tests {
     /// Accepted, the states visited (sorted, as bits), the counters.
     type Outcome = (bool, Vec<Vec<u64>>, CheckStats);
 
-    fn check_both(
+    /// The discrete rule, the rake, and the rake's lazy check (its first pass, then the rest if
+    /// that is pending) on one edge.
+    fn check_all(
         balls: &Balls,
         dim: usize,
         a: &[f64],
         b: &[f64],
         step: f64,
         to_valid: bool,
-    ) -> (Outcome, Outcome) {
+    ) -> [Outcome; 3] {
         let space = RealVectorSpace::new(vec![-2.0; dim], vec![2.0; dim]).unwrap();
         let discrete = DiscreteMotionValidator::with_max_step(step).unwrap();
         let rake = RakeMotionValidator::new(discrete);
@@ -265,14 +267,22 @@ mod tests {
                 rake.check_motion(&space, balls, a, b, s, st)
             }
         });
-        (d, r)
+        let lazy = run(&|s, st| match rake
+            .check_motion_first_pass(&space, balls, a, b, to_valid, s, st)
+        {
+            FirstPass::Invalid => false,
+            FirstPass::Valid => true,
+            FirstPass::Pending => rake.finish_motion(&space, balls, a, b, s, st),
+        });
+        [d, r, lazy]
     }
 
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(300))]
 
-        /// The rake accepts exactly the edges the state-by-state rule accepts, and on an
-        /// accepted edge it visits exactly the same states, bit for bit.
+        /// The rake, and its lazy check (the first pass, then the rest if it is pending), accept
+        /// exactly the edges the state-by-state rule accepts, and on an accepted edge they visit
+        /// exactly the same states, bit for bit, each once.
         #[test]
         fn rake_agrees_with_the_discrete_rule(
             dim in 1usize..=7,
@@ -288,55 +298,13 @@ mod tests {
                 balls: (0..3).map(|k| (centres[7 * k..7 * k + dim].to_vec(), radii[k])).collect(),
                 seen: RefCell::new(Vec::new()),
             };
-            let ((d_ok, d_seen, d_st), (r_ok, r_seen, r_st)) =
-                check_both(&balls, dim, a, b, step, to_valid);
-            prop_assert_eq!(d_ok, r_ok);
-            if d_ok {
-                prop_assert_eq!(d_seen, r_seen);
-                prop_assert_eq!(d_st, r_st);
-            }
-        }
-    }
-
-    proptest! {
-        #![proptest_config(ProptestConfig::with_cases(300))]
-
-        /// A lazy check (the first pass, then the rest if it is pending) accepts exactly the
-        /// edges the state-by-state rule accepts, and on an accepted edge the two passes visit
-        /// exactly the rule's states, each once.
-        #[test]
-        fn first_pass_and_finish_together_are_the_discrete_rule(
-            dim in 1usize..=7,
-            coords in proptest::collection::vec(-1.5f64..1.5, 14),
-            centres in proptest::collection::vec(-1.5f64..1.5, 21),
-            radii in proptest::collection::vec(0.01f64..0.4, 3),
-            step in 0.001f64..0.5,
-            to_valid in any::<bool>(),
-        ) {
-            let a = &coords[..dim];
-            let b = &coords[7..7 + dim];
-            let balls = Balls {
-                balls: (0..3).map(|k| (centres[7 * k..7 * k + dim].to_vec(), radii[k])).collect(),
-                seen: RefCell::new(Vec::new()),
-            };
-            let ((d_ok, d_seen, d_st), _) = check_both(&balls, dim, a, b, step, to_valid);
-            let space = RealVectorSpace::new(vec![-2.0; dim], vec![2.0; dim]).unwrap();
-            let rake = RakeMotionValidator::with_max_step(step).unwrap();
-            let mut scratch = vec![0.0; dim];
-            let mut st = CheckStats::default();
-            balls.seen.borrow_mut().clear();
-            let first = rake.check_motion_first_pass(&space, &balls, a, b, to_valid, &mut scratch, &mut st);
-            let ok = match first {
-                FirstPass::Invalid => false,
-                FirstPass::Valid => true,
-                FirstPass::Pending => rake.finish_motion(&space, &balls, a, b, &mut scratch, &mut st),
-            };
-            prop_assert_eq!(d_ok, ok);
-            if ok {
-                let mut seen = balls.seen.borrow().clone();
-                seen.sort();
-                prop_assert_eq!(d_seen, seen);
-                prop_assert_eq!(d_st, st);
+            let [(d_ok, d_seen, d_st), rake, lazy] = check_all(&balls, dim, a, b, step, to_valid);
+            for (ok, seen, st) in [rake, lazy] {
+                prop_assert_eq!(d_ok, ok);
+                if d_ok {
+                    prop_assert_eq!(&d_seen, &seen);
+                    prop_assert_eq!(d_st, st);
+                }
             }
         }
     }
